@@ -1,0 +1,28 @@
+// navbench: headless benchmark harness for image-goal visual navigation.
+#include "apps/Commands.h"
+#include "sim/Error.h"
+
+#include <cstdio>
+#include <exception>
+
+int main(int argc, char** argv) {
+  CLI::App app{"navbench: headless image-goal navigation benchmark"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "navbench 0.1.0");
+
+  CLI::App* bench = app.add_subcommand("bench", "speed benchmarks printing machine-readable figures");
+  bench->require_subcommand(1);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const navbench::Error& e) {
+    std::fprintf(stderr, "navbench: error: %s\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "navbench: unexpected error: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

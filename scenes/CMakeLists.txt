@@ -1,0 +1,8 @@
+# navbench_scenes: procedural homes, textures, mesh import/export (assimp).
+add_library(navbench_scenes
+  MeshLoader.cpp
+  MeshBuilder.cpp
+)
+target_link_libraries(navbench_scenes
+  PUBLIC navbench_sim
+  PRIVATE navbench_warnings assimp::assimp nlohmann_json::nlohmann_json)

@@ -1,0 +1,57 @@
+#pragma once
+// One agent in one scene: reset(pose) / step(action) -> observation. Owns its
+// mutable state (pose, renderer, buffers); shares the immutable Scene and
+// CollisionWorld with other simulators. Use a Simulator from one thread only.
+#include "sim/CollisionWorld.h"
+#include "sim/Observation.h"
+#include "sim/Renderer.h"
+#include "sim/Scene.h"
+
+#include <memory>
+
+namespace navbench::sim {
+
+struct SimulatorConfig {
+  CameraSpec camera;                 ///< 640x480, HFOV 120 by default
+  AgentShape agent;                  ///< height 1.5 m, radius 0.1 m
+  float camera_height = 1.25f;       ///< meters above the feet
+  float forward_step = 0.25f;        ///< meters per MOVE_FORWARD
+  float turn_deg = 15.0f;            ///< degrees per TURN_LEFT / TURN_RIGHT
+  bool render = true;                ///< false: motion only, empty rgb/depth
+};
+
+class Simulator {
+ public:
+  /// `collision` must have been built from `scene`. When config.render is true
+  /// an EGL context is created on the calling thread.
+  Simulator(std::shared_ptr<const Scene> scene, std::shared_ptr<const CollisionWorld> collision,
+            SimulatorConfig config = {});
+  ~Simulator();
+
+  /// Places the agent (feet at pose.position) and renders. Throws
+  /// navbench::Error for a non-finite pose.
+  const Observation& reset(const Pose& pose);
+  /// Applies one action. STOP changes nothing. The returned reference stays
+  /// valid (and its buffers are reused) until the next call.
+  const Observation& step(Action action);
+  /// Renders from any pose without moving the agent (goal images). Allocates.
+  Observation renderAt(const Pose& pose);
+
+  const Pose& pose() const;
+  const SimulatorConfig& config() const;
+  const Scene& scene() const;
+  const CollisionWorld& collision() const;
+  /// Null when config.render is false.
+  Renderer* renderer();
+
+ private:
+  void renderInto(const Pose& pose, Observation& obs);
+
+  std::shared_ptr<const Scene> scene_;
+  std::shared_ptr<const CollisionWorld> collision_;
+  SimulatorConfig config_;
+  std::unique_ptr<Renderer> renderer_;
+  Observation obs_;
+};
+
+}  // namespace navbench::sim
