@@ -10,6 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 set(CMAKE_CXX_FLAGS_RELEASE "-O2 -DNDEBUG")
 
+# ccache, when present, shares compilations between build dirs and rebuilds.
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
 option(NAVBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 # Third-party libraries, all from Debian packages (scripts/install-deps.sh).

@@ -6,5 +6,26 @@
 
 namespace navbench::app {
 
+/// `navbench table RUN_DIR...`: the paper-layout table of runs (cmd_table.cpp).
+void registerTableCommand(CLI::App& app);
+/// `navbench eval ...`: one agent through an episode dataset (cmd_eval.cpp).
+void registerEvalCommand(CLI::App& app);
+/// `navbench reproduce --preset quick|paper ...`: the main job (cmd_reproduce.cpp).
+void registerReproduceCommand(CLI::App& app);
+/// `navbench bench eval ...`: evaluator speed (cmd_reproduce.cpp); `bench` is the group.
+void registerBenchEvalCommand(CLI::App& bench);
+/// `navbench render ...`: one RGB(-D) frame from a pose (cmd_render.cpp).
+void registerRenderCommand(CLI::App& app);
+/// `navbench bench sim ...`: simulator steps per second (cmd_bench_sim.cpp).
+void registerBenchSimCommand(CLI::App& bench);
+/// `navbench episodes generate|stats|validate`: episode datasets (cmd_episodes.cpp).
+void registerEpisodesCommand(CLI::App& app);
+/// `navbench scenes generate|topdown`: built-in scene sets, top-down maps (cmd_scenes.cpp).
+void registerScenesCommands(CLI::App& app);
+/// `navbench geodesic ...`: walking distance and path between two points (cmd_geodesic.cpp).
+void registerGeodesicCommand(CLI::App& app);
+/// `navbench bench geodesic ...`: geodesic speed and error vs the exact reference (cmd_geodesic.cpp).
+void registerBenchGeodesicCommand(CLI::App& bench);
+
 
 }  // namespace navbench::app

@@ -12,6 +12,16 @@ int main(int argc, char** argv) {
 
   CLI::App* bench = app.add_subcommand("bench", "speed benchmarks printing machine-readable figures");
   bench->require_subcommand(1);
+  navbench::app::registerTableCommand(app);
+  navbench::app::registerEvalCommand(app);
+  navbench::app::registerReproduceCommand(app);
+  navbench::app::registerBenchEvalCommand(*bench);
+  navbench::app::registerRenderCommand(app);
+  navbench::app::registerBenchSimCommand(*bench);
+  navbench::app::registerEpisodesCommand(app);
+  navbench::app::registerScenesCommands(app);
+  navbench::app::registerGeodesicCommand(app);
+  navbench::app::registerBenchGeodesicCommand(*bench);
 
   try {
     app.parse(argc, argv);

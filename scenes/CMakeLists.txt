@@ -2,6 +2,11 @@
 add_library(navbench_scenes
   MeshLoader.cpp
   MeshBuilder.cpp
+  Textures.cpp
+  HomeGenerator.cpp
+  MeshExporter.cpp
+  SceneSet.cpp
+  TopDown.cpp
 )
 target_link_libraries(navbench_scenes
   PUBLIC navbench_sim

@@ -1,5 +1,7 @@
 #include "scenes/MeshBuilder.h"
 
+#include <Eigen/Geometry>  // cross()
+
 namespace navbench::scenes {
 
 void addQuad(sim::Mesh& mesh, const Eigen::Vector3f& a, const Eigen::Vector3f& b,

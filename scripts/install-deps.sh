@@ -4,7 +4,7 @@
 set -euo pipefail
 
 packages=(
-  build-essential cmake pkg-config git ninja-build
+  build-essential cmake pkg-config git ninja-build ccache
   libgtest-dev libgmock-dev
   libbullet-dev
   libopencv-dev

@@ -4,6 +4,10 @@ add_library(navbench_sim
   Scene.cpp
   Observation.cpp
   ImageIO.cpp
+  EglContext.cpp
+  Renderer.cpp
+  CollisionWorld.cpp
+  Simulator.cpp
 )
 target_include_directories(navbench_sim PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(navbench_sim

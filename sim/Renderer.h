@@ -21,6 +21,9 @@ struct CameraSpec {
   float hfov_deg = 120.0f;
   float near_m = 0.01f;  ///< near clip plane, meters
   float far_m = 100.0f;  ///< far clip plane, meters; beyond it depth is 0
+  /// Skip triangles seen from behind (faster on llvmpipe). Turn off for
+  /// scanned meshes whose winding is inconsistent.
+  bool cull_back_faces = true;
 };
 
 /// Per-frame figures of the last render.
@@ -45,7 +48,8 @@ class Renderer {
   /// and roll 0) into `rgb` (CV_8UC3 RGB) and `depth` (CV_32FC1 meters along
   /// the optical axis, 0 where nothing is hit). The Mats are (re)allocated only
   /// when their size/type differs, so reusing them allocates nothing. Either
-  /// may be skipped by passing nullptr.
+  /// may be skipped by passing nullptr. Throws navbench::Error for a
+  /// non-finite eye or yaw.
   void render(const Eigen::Vector3f& eye, float yaw, cv::Mat* rgb, cv::Mat* depth);
 
   const RenderStats& lastStats() const;

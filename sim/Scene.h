@@ -49,7 +49,7 @@ struct Mesh {
   int material = -1;                        ///< index into Scene::materials, -1 = white
   std::vector<Eigen::Vector3f> positions;   ///< meters, world frame
   std::vector<Eigen::Vector3f> normals;     ///< unit, may be empty
-  std::vector<Eigen::Vector2f> uvs;         ///< texture coordinates, may be empty
+  std::vector<Eigen::Vector2f> uvs;         ///< texture coords, v = 0 at the bottom row of the image (OpenGL/assimp convention), may be empty
   std::vector<Eigen::Vector3f> colors;      ///< per-vertex tint (baked light), 0..1, may be empty
   std::vector<uint32_t> indices;            ///< three per triangle
 

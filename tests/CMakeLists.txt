@@ -1,19 +1,55 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# navbench_add_test(NAME src... LIBS lib...) builds one gtest binary and
+# navbench_add_test(NAME [CLI] src... LIBS lib...) builds one gtest binary and
 # registers each of its tests with CTest. Tests find fixtures via
-# NAVBENCH_TEST_DATA (tests/data) and the CLI via NAVBENCH_CLI.
+# NAVBENCH_TEST_DATA (tests/data) and the CLI via NAVBENCH_CLI; only tests
+# marked CLI depend on the navbench executable being built first.
 function(navbench_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "CLI" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE navbench_warnings ${ARG_LIBS} GTest::gtest_main Threads::Threads)
   target_compile_definitions(${name} PRIVATE
     NAVBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NAVBENCH_CLI="$<TARGET_FILE:navbench>")
-  add_dependencies(${name} navbench)
+  if(ARG_CLI)
+    add_dependencies(${name} navbench)
+  endif()
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
 navbench_add_test(test_pose sim/test_pose.cpp LIBS navbench_sim)
+navbench_add_test(test_collision_world sim/test_collision_world.cpp LIBS navbench_sim navbench_scenes)
+navbench_add_test(test_simulator_motion sim/test_simulator_motion.cpp LIBS navbench_sim navbench_scenes)
+navbench_add_test(test_renderer sim/test_renderer.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_mesh_loader scenes/test_mesh_loader.cpp LIBS navbench_scenes)
+navbench_add_test(test_textures scenes/test_textures.cpp LIBS navbench_scenes)
+navbench_add_test(test_home_generator scenes/test_home_generator.cpp LIBS navbench_scenes)
+navbench_add_test(test_mesh_exporter scenes/test_mesh_exporter.cpp LIBS navbench_scenes)
+navbench_add_test(test_scene_set scenes/test_scene_set.cpp LIBS navbench_scenes)
+navbench_add_test(test_top_down scenes/test_top_down.cpp LIBS navbench_scenes)
+navbench_add_test(test_cmd_scenes CLI scenes/test_cmd_scenes.cpp LIBS navbench_scenes)
+navbench_add_test(test_home_views scenes/test_home_views.cpp LIBS navbench_sim navbench_scenes)
+navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navbench_agents)
+navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
+  metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp
+  LIBS navbench_metrics)
+navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp LIBS navbench_metrics)
+navbench_add_test(test_dataset episodes/test_dataset.cpp LIBS navbench_episodes)
+navbench_add_test(test_episode_generator episodes/test_episode_generator.cpp LIBS navbench_episodes navbench_scenes)
+navbench_add_test(test_shortest_path_follower episodes/test_shortest_path_follower.cpp LIBS navbench_episodes navbench_scenes)
+navbench_add_test(test_navigable_space episodes/test_navigable_space.cpp LIBS navbench_episodes navbench_scenes)
+navbench_add_test(test_geodesic episodes/test_geodesic.cpp LIBS navbench_episodes)
+
+# Evaluator tests run on the quick preset over 3 test homes: the
+# eval_quick_data fixture generates it once, through the CLI, into the build tree.
+set(NAVBENCH_EVAL_DATA ${CMAKE_CURRENT_BINARY_DIR}/eval_quick_data)
+add_test(NAME eval_quick_data COMMAND ${CMAKE_COMMAND} -DNAVBENCH=$<TARGET_FILE:navbench>
+  -DOUT=${NAVBENCH_EVAL_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/make_quick_data.cmake)
+set_tests_properties(eval_quick_data PROPERTIES FIXTURES_SETUP eval_quick TIMEOUT 600)
+add_executable(test_eval apps/test_eval.cpp)
+target_link_libraries(test_eval PRIVATE navbench_warnings navbench_eval GTest::gtest_main Threads::Threads)
+target_compile_definitions(test_eval PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
+  NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+add_dependencies(test_eval navbench)
+gtest_discover_tests(test_eval DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)

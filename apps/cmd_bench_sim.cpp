@@ -1,0 +1,279 @@
+// `navbench bench sim --scene FILE [--up y|z] [--width W --height H] [--steps N]
+//  [--threads K] [--seed S] [--json]`: full simulator steps per second
+// (collision + RGB-D render + readback), K simulators on K threads sharing one
+// Scene and one CollisionWorld, each driven by a seeded random walk.
+#include "apps/Commands.h"
+#include "scenes/MeshLoader.h"
+#include "sim/CollisionWorld.h"
+#include "sim/Error.h"
+#include "sim/Simulator.h"
+
+#include <nlohmann/json.hpp>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <cstdlib>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace navbench::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+struct BenchSimOptions {
+  std::string scene;
+  std::string up = "y";
+  int width = 640;
+  int height = 480;
+  int steps = 2000;
+  int threads = 1;
+  uint64_t seed = 1;
+  bool json = false;
+};
+
+constexpr int kWarmupSteps = 20;
+
+/// Uniform in [0, 1) from the engine's raw 64 bits (same on every platform).
+double unit(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
+
+/// A free, open place to start: candidates on a grid over the scene's
+/// footprint at several heights, settled on the floor below; the one with the
+/// most free space around it (mean ray length in 8 directions) wins.
+sim::Pose findStart(const sim::Scene& scene, const sim::CollisionWorld& world) {
+  const sim::Aabb box = scene.bounds();
+  const float cell = std::max(0.5f, std::max(box.size().x(), box.size().z()) / 24.0f);
+  sim::Pose best;
+  float best_space = -1.0f;
+  for (float y = box.min.y() + 2.0f; y <= box.max.y() + 1e-3f; y += 2.0f) {
+    for (float x = box.min.x() + cell * 0.5f; x < box.max.x(); x += cell) {
+      for (float z = box.min.z() + cell * 0.5f; z < box.max.z(); z += cell) {
+        const auto floor = world.floorBelow(Eigen::Vector3f(x, y, z), 2.5f);
+        if (!floor) continue;
+        const Eigen::Vector3f feet(x, *floor, z);
+        if (!world.isFree(feet)) continue;
+        float space = 0.0f;
+        for (int k = 0; k < 8; ++k) {
+          const float a = static_cast<float>(k) * sim::kPi / 4.0f;
+          const Eigen::Vector3f dir(std::cos(a), 0.0f, std::sin(a));
+          space += std::min(world.raycast(feet + Eigen::Vector3f(0, 1.0f, 0), dir, 10.0f), 10.0f);
+        }
+        if (space > best_space) {
+          best_space = space;
+          best.position = feet;
+        }
+      }
+    }
+  }
+  if (best_space < 0.0f) fail("{}: found no free place for the agent to stand", scene.source);
+  return best;
+}
+
+/// Per-thread figures.
+struct WorkerResult {
+  double render_ms_sum = 0.0;
+  double triangles_sum = 0.0;
+  size_t collisions = 0;
+  std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> moves;  // (feet, displacement)
+  std::string backend;
+  std::string error;
+};
+
+/// Mostly forward; after a collision turn one way for a few steps.
+class RandomWalk {
+ public:
+  explicit RandomWalk(uint64_t seed) : rng_(seed) {}
+  sim::Action next(bool collided) {
+    if (collided && turning_ == 0) {
+      turning_ = 2 + static_cast<int>(unit(rng_) * 6.0);  // 30-105 degrees
+      turn_ = unit(rng_) < 0.5 ? sim::Action::TurnLeft : sim::Action::TurnRight;
+    }
+    if (turning_ > 0) {
+      --turning_;
+      return turn_;
+    }
+    const double u = unit(rng_);
+    if (u < 0.8) return sim::Action::MoveForward;
+    return u < 0.9 ? sim::Action::TurnLeft : sim::Action::TurnRight;
+  }
+
+ private:
+  std::mt19937_64 rng_;
+  int turning_ = 0;
+  sim::Action turn_ = sim::Action::TurnLeft;
+};
+
+double peakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
+}
+
+void runBenchSim(const BenchSimOptions& o) {
+  if (o.width <= 0 || o.height <= 0) fail("--width/--height {}x{} must be positive", o.width, o.height);
+  if (o.steps <= 0) fail("--steps {} must be positive", o.steps);
+  if (o.threads <= 0 || o.threads > 256) fail("--threads {} must be in 1..256", o.threads);
+
+  auto scene = std::make_shared<const sim::Scene>(scenes::loadScene(o.scene, scenes::parseUpAxis(o.up)));
+  auto world = std::make_shared<const sim::CollisionWorld>(*scene);
+  const sim::Pose start = findStart(*scene, *world);
+
+  sim::SimulatorConfig config;
+  config.camera.width = o.width;
+  config.camera.height = o.height;
+
+  const int k = o.threads;
+  std::vector<WorkerResult> results(static_cast<size_t>(k));
+  std::atomic<long> done{0};
+  std::mutex mutex;
+  std::condition_variable cv;
+  int ready = 0;
+  bool go = false;
+
+  auto worker = [&](int t) {
+    WorkerResult& r = results[static_cast<size_t>(t)];
+    r.moves.reserve(static_cast<size_t>(o.steps));
+    std::unique_ptr<sim::Simulator> simulator;
+    try {
+      simulator = std::make_unique<sim::Simulator>(scene, world, config);
+      r.backend = simulator->renderer()->backendInfo();
+    } catch (const std::exception& e) {
+      r.error = e.what();
+    }
+    RandomWalk walk(o.seed + static_cast<uint64_t>(t));
+    bool collided = false;
+    if (simulator) {
+      simulator->reset(start);
+      for (int i = 0; i < kWarmupSteps; ++i) collided = simulator->step(walk.next(collided)).collided;
+    }
+    {
+      std::unique_lock<std::mutex> lock(mutex);
+      ++ready;
+      cv.notify_all();
+      cv.wait(lock, [&] { return go; });
+    }
+    if (!simulator) return;
+    for (int i = 0; i < o.steps; ++i) {
+      const sim::Action a = walk.next(collided);
+      if (a == sim::Action::MoveForward) {
+        const sim::Pose& p = simulator->pose();
+        r.moves.emplace_back(p.position, p.forward() * config.forward_step);
+      }
+      const sim::Observation& obs = simulator->step(a);
+      collided = obs.collided;
+      r.collisions += collided ? 1 : 0;
+      const sim::RenderStats& stats = simulator->renderer()->lastStats();
+      r.render_ms_sum += stats.render_ms;
+      r.triangles_sum += static_cast<double>(stats.triangles_drawn);
+      done.fetch_add(1, std::memory_order_relaxed);
+    }
+  };
+
+  std::vector<std::thread> threads;
+  for (int t = 0; t < k; ++t) threads.emplace_back(worker, t);
+  {
+    std::unique_lock<std::mutex> lock(mutex);
+    cv.wait(lock, [&] { return ready == k; });
+    go = true;
+  }
+  cv.notify_all();
+  const auto t0 = Clock::now();
+  const long total = static_cast<long>(o.steps) * k;
+  // Progress on stderr for runs longer than a second or so.
+  auto last_report = t0;
+  while (done.load() < total) {
+    bool failed = false;
+    for (const auto& r : results) failed = failed || !r.error.empty();
+    if (failed) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const auto now = Clock::now();
+    if (now - last_report > std::chrono::seconds(1)) {
+      last_report = now;
+      const double s = std::chrono::duration<double>(now - t0).count();
+      const double rate = static_cast<double>(done.load()) / s;
+      std::fprintf(stderr, "bench sim: %ld/%ld steps, %.0f steps/s, ETA %.0f s\n", done.load(), total,
+                   rate, static_cast<double>(total - done.load()) / std::max(rate, 1e-9));
+    }
+  }
+  for (auto& th : threads) th.join();
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (const auto& r : results) {
+    if (!r.error.empty()) fail("bench sim: cannot create a simulator: {}", r.error);
+  }
+
+  // Collision cost, timed apart from the walk by replaying its forward moves.
+  size_t move_count = 0;
+  const auto c0 = Clock::now();
+  for (const auto& r : results) {
+    for (const auto& [feet, displacement] : r.moves) {
+      world->move(feet, displacement);
+      ++move_count;
+    }
+  }
+  const double collision_us =
+      move_count == 0 ? 0.0
+                      : std::chrono::duration<double, std::micro>(Clock::now() - c0).count() / move_count;
+
+  double render_ms = 0.0, triangles_drawn = 0.0;
+  size_t collisions = 0;
+  for (const auto& r : results) {
+    render_ms += r.render_ms_sum;
+    triangles_drawn += r.triangles_sum;
+    collisions += r.collisions;
+  }
+  render_ms /= static_cast<double>(total);
+  triangles_drawn /= static_cast<double>(total);
+  const char* lp = std::getenv("LP_NUM_THREADS");
+
+  nlohmann::json j = {{"scene", o.scene},
+                      {"steps", total},
+                      {"threads", k},
+                      {"width", o.width},
+                      {"height", o.height},
+                      {"seconds", seconds},
+                      {"steps_per_second", static_cast<double>(total) / seconds},
+                      {"steps_per_second_per_thread", static_cast<double>(total) / seconds / k},
+                      {"render_ms", render_ms},
+                      {"collision_us", collision_us},
+                      {"collisions", collisions},
+                      {"triangles", scene->triangleCount()},
+                      {"triangles_drawn", triangles_drawn},
+                      {"peak_rss_mb", peakRssMb()},
+                      {"backend", results[0].backend},
+                      {"lp_num_threads", lp ? lp : ""},
+                      {"seed", o.seed}};
+  if (o.json) {
+    std::printf("%s\n", j.dump().c_str());
+  } else {
+    std::printf("%s\n", j.dump(2).c_str());
+  }
+}
+
+}  // namespace
+
+void registerBenchSimCommand(CLI::App& bench) {
+  auto opts = std::make_shared<BenchSimOptions>();
+  CLI::App* cmd = bench.add_subcommand(
+      "sim", "simulator steps/s (collision + RGB-D render + readback) on a random walk");
+  cmd->add_option("--scene", opts->scene, "mesh file (.glb, .gltf, .obj, .ply)")->required();
+  cmd->add_option("--up", opts->up, "up axis of the file: y or z")->capture_default_str();
+  cmd->add_option("--width", opts->width, "image width in pixels")->capture_default_str();
+  cmd->add_option("--height", opts->height, "image height in pixels")->capture_default_str();
+  cmd->add_option("--steps", opts->steps, "timed steps per thread")->capture_default_str();
+  cmd->add_option("--threads", opts->threads, "simulators, one per thread")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "random walk seed (thread t uses seed + t)")->capture_default_str();
+  cmd->add_flag("--json", opts->json, "print one JSON object on one line");
+  cmd->callback([opts] { runBenchSim(*opts); });
+}
+
+}  // namespace navbench::app

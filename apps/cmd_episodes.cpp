@@ -1,0 +1,213 @@
+// `navbench episodes generate|stats|validate`: NRNS-protocol episode datasets.
+#include "apps/Commands.h"
+#include "apps/SceneCache.h"
+#include "episodes/Dataset.h"
+#include "episodes/DatasetStats.h"
+#include "episodes/EpisodeGenerator.h"
+#include "scenes/MeshLoader.h"
+#include "sim/Error.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace navbench::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double secondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string formatDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = static_cast<long>(seconds + 0.5);
+  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60);
+  if (s >= 60) return fmt::format("{}m{:02d}s", s / 60, s % 60);
+  return fmt::format("{}s", s);
+}
+
+/// Scene files directly in `dir` (.glb, .gltf, .obj, .ply), sorted by name.
+std::vector<fs::path> sceneFiles(const std::string& dir) {
+  if (!fs::is_directory(dir)) fail("--scenes {}: directory not found", dir);
+  std::vector<fs::path> out;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    std::string ext = entry.path().extension().string();
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    if (ext == ".glb" || ext == ".gltf" || ext == ".obj" || ext == ".ply") out.push_back(entry.path());
+  }
+  std::sort(out.begin(), out.end());
+  if (out.empty()) fail("--scenes {}: no scene files (.glb, .gltf, .obj, .ply) found", dir);
+  return out;
+}
+
+struct GenerateOptions {
+  std::string scenes_dir;
+  std::string preset = "quick";
+  uint64_t seed = 0;
+  std::string out_dir;
+  std::string up = "y";
+  int threads = 0;
+  bool json = false;
+};
+
+void runGenerate(const GenerateOptions& o) {
+  const auto t0 = Clock::now();
+  episodes::GeneratorConfig config;
+  config.quotas = episodes::presetQuotas(o.preset);  // validates the name first
+  config.seed = o.seed;
+  config.threads = o.threads;
+  const scenes::UpAxis up = scenes::parseUpAxis(o.up);
+  const auto files = sceneFiles(o.scenes_dir);
+
+  SceneCache cache(up, config.sim.agent);
+  std::vector<episodes::GeneratorScene> scenes;
+  for (size_t i = 0; i < files.size(); ++i) {
+    const auto res = cache.get(files[i].string());
+    scenes.push_back({files[i].filename().string(), res->scene, res->collision, res->geodesic});
+    std::fprintf(stderr, "navbench: scene %zu/%zu %s ready (%.1f s: navigable %.1f m^2, %zu islands)\n", i + 1,
+                 files.size(), files[i].filename().c_str(), res->load_seconds,
+                 res->space->navigableArea(), res->space->islands().size());
+  }
+  const double prepare_seconds = secondsSince(t0);
+
+  const auto t1 = Clock::now();
+  auto last = Clock::now() - std::chrono::seconds(10);
+  episodes::EpisodeGenerator generator(config);
+  const auto eps = generator.generate(scenes, [&](int done, int total) {
+    const auto now = Clock::now();
+    if (done < total && now - last < std::chrono::seconds(2)) return;
+    last = now;
+    const double elapsed = secondsSince(t1);
+    const double rate = elapsed > 0 ? done / elapsed : 0.0;
+    const double eta = rate > 0 ? (total - done) / rate : -1.0;
+    std::fprintf(stderr, "navbench: episodes %d/%d (%.1f%%), %.2f episodes/s, elapsed %s, ETA %s\n", done,
+                 total, total > 0 ? 100.0 * done / total : 100.0, rate, formatDuration(elapsed).c_str(),
+                 formatDuration(eta).c_str());
+  });
+  const double generate_seconds = secondsSince(t1);
+  episodes::writeDataset(o.out_dir, eps);
+
+  // Provenance beside the split files; no clock values, so the same seed and
+  // scenes give a byte-identical directory.
+  nlohmann::ordered_json manifest;
+  manifest["generator"] = "navbench episodes generate";
+  manifest["protocol"] = "NRNS generate_test_instances.py";
+  manifest["preset"] = o.preset;
+  manifest["seed"] = o.seed;
+  manifest["up"] = o.up;
+  nlohmann::ordered_json scene_list = nlohmann::ordered_json::array();
+  for (const auto& s : scenes) scene_list.push_back(s.scene_id);
+  manifest["scenes"] = scene_list;
+  nlohmann::ordered_json splits = nlohmann::ordered_json::array();
+  int missing = 0;
+  for (const auto& split : episodes::kAllSplits) {
+    int n = 0;
+    for (const auto& e : eps) n += e.split() == split ? 1 : 0;
+    const int k = split.index();
+    missing += generator.shortfall()[k];
+    splits.push_back({{"path_type", episodes::pathTypeName(split.path_type)},
+                      {"difficulty", episodes::difficultyName(split.difficulty)},
+                      {"file", fs::relative(episodes::splitPath(o.out_dir, split), o.out_dir).string()},
+                      {"wanted", config.quotas[k]},
+                      {"episodes", n},
+                      {"shortfall", generator.shortfall()[k]}});
+  }
+  manifest["splits"] = splits;
+  manifest["episodes"] = eps.size();
+  std::ofstream(fs::path(o.out_dir) / "generation.json") << manifest.dump(2) << "\n";
+
+  if (missing > 0) {
+    std::fprintf(stderr, "navbench: warning: %d episodes of the %s preset could not be placed in these scenes\n",
+                 missing, o.preset.c_str());
+  }
+  if (o.json) {
+    nlohmann::ordered_json j = manifest;
+    j["out"] = o.out_dir;
+    j["prepare_seconds"] = prepare_seconds;
+    j["generate_seconds"] = generate_seconds;
+    j["episodes_per_second"] = generate_seconds > 0 ? eps.size() / generate_seconds : 0.0;
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("wrote %zu episodes (%s preset, seed %llu, %zu scenes) to %s in %s (scene preparation %s)\n",
+                eps.size(), o.preset.c_str(), static_cast<unsigned long long>(o.seed), scenes.size(),
+                o.out_dir.c_str(), formatDuration(generate_seconds + prepare_seconds).c_str(),
+                formatDuration(prepare_seconds).c_str());
+  }
+}
+
+void runStats(const std::string& dir, bool json) {
+  const auto eps = episodes::readDataset(dir);
+  const auto stats = episodes::computeStats(eps);
+  std::printf("%s\n", json ? episodes::statsToJson(stats).c_str() : episodes::formatStats(stats).c_str());
+}
+
+void runValidate(const std::string& dir, const std::string& scenes_dir, const std::string& up_text) {
+  const scenes::UpAxis up = scenes::parseUpAxis(up_text);
+  SceneCache cache(up, sim::AgentShape{});
+  size_t total = 0;
+  std::map<std::string, int> scene_count;
+  for (const auto& [split, file] : episodes::listSplitFiles(dir)) {
+    const auto eps = episodes::readSplitFile(file, split);
+    // Group by scene so each scene's map is used for all its episodes at once.
+    std::map<std::string, std::vector<episodes::Episode>> by_scene;
+    for (const auto& e : eps) by_scene[episodes::resolveScenePath(e, scenes_dir, file)].push_back(e);
+    for (const auto& [path, list] : by_scene) {
+      const auto res = cache.get(path);
+      episodes::validateNavigable(list, *res->space, file);
+      scene_count[path] += static_cast<int>(list.size());
+    }
+    total += eps.size();
+  }
+  if (total == 0 && episodes::listSplitFiles(dir).empty()) episodes::readDataset(dir);  // names the problem
+  std::printf("ok: %zu episodes in %zu scenes: every scene found, every start and goal navigable\n", total,
+              scene_count.size());
+}
+
+}  // namespace
+
+void registerEpisodesCommand(CLI::App& app) {
+  CLI::App* group = app.add_subcommand("episodes", "image-goal episode datasets (NRNS protocol and layout)");
+  group->require_subcommand(1);
+
+  auto gen = std::make_shared<GenerateOptions>();
+  CLI::App* g = group->add_subcommand("generate", "generate episodes over the scenes of a directory");
+  g->add_option("--scenes", gen->scenes_dir, "directory of scene files (.glb/.gltf/.obj/.ply)")->required();
+  g->add_option("--preset", gen->preset, "paper (1000 per split, straight-hard 806) or quick (10 per split)")
+      ->required();
+  g->add_option("--seed", gen->seed, "random seed (same seed and scenes -> same files)");
+  g->add_option("--out", gen->out_dir, "output dataset directory")->required();
+  g->add_option("--up", gen->up, "up axis of the scene files: y or z");
+  g->add_option("--threads", gen->threads, "scenes generated in parallel (0 = all cores; result is identical)");
+  g->add_flag("--json", gen->json, "print a machine-readable summary");
+  g->callback([gen]() { runGenerate(*gen); });
+
+  auto stats_dir = std::make_shared<std::string>();
+  auto stats_json = std::make_shared<bool>(false);
+  CLI::App* s = group->add_subcommand("stats", "counts and distance/ratio histograms per split");
+  s->add_option("dir", *stats_dir, "dataset directory (DIR/straight/test_easy.json.gz ...)")->required();
+  s->add_flag("--json", *stats_json, "machine-readable output");
+  s->callback([stats_dir, stats_json]() { runStats(*stats_dir, *stats_json); });
+
+  struct ValidateOptions {
+    std::string dir, scenes_dir, up = "y";
+  };
+  auto val = std::make_shared<ValidateOptions>();
+  CLI::App* v = group->add_subcommand("validate", "check a dataset against its scenes (found, navigable)");
+  v->add_option("dir", val->dir, "dataset directory")->required();
+  v->add_option("--scenes", val->scenes_dir, "directory the scene ids resolve against")->required();
+  v->add_option("--up", val->up, "up axis of the scene files: y or z");
+  v->callback([val]() { runValidate(val->dir, val->scenes_dir, val->up); });
+}
+
+}  // namespace navbench::app

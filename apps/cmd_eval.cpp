@@ -1,0 +1,48 @@
+// `navbench eval --agent NAME [--agent-config FILE] --episodes DIR --scenes DIR
+//  --out RUN_DIR [--threads K] [--limit N] [--resume]`: runs one agent through
+// an episode dataset under the NRNS protocol into a run directory.
+#include "apps/Commands.h"
+#include "apps/EvalRun.h"
+#include "metrics/Summary.h"
+#include "metrics/Table.h"
+#include "sim/Error.h"
+
+#include <cstdio>
+#include <memory>
+
+namespace navbench::app {
+
+void registerEvalCommand(CLI::App& app) {
+  auto opts = std::make_shared<EvalRunOptions>();
+  auto progress = std::make_shared<std::string>("auto");
+  auto json = std::make_shared<bool>(false);
+  opts->threads = defaultThreads();
+  CLI::App* cmd = app.add_subcommand("eval", "run an agent through an episode dataset into a run directory");
+  cmd->add_option("--agent", opts->agent, "registered agent name (random, oracle, ...)")->required();
+  cmd->add_option("--agent-config", opts->agent_config, "YAML file of agent options");
+  cmd->add_option("--episodes", opts->episodes_dir, "episode dataset dir (NRNS layout)")->required();
+  cmd->add_option("--scenes", opts->scenes_dir, "directory the episodes' scene ids resolve in")->required();
+  cmd->add_option("--out", opts->out, "run directory (must be new or empty unless --resume)")->required();
+  cmd->add_option("--threads", opts->threads, "worker threads, each with its own simulator")
+      ->capture_default_str();
+  cmd->add_option("--limit", opts->limit, "at most N episodes per split (0 = all)")->capture_default_str();
+  cmd->add_flag("--resume", opts->resume, "continue RUN_DIR, skipping finished episodes");
+  cmd->add_option("--width", opts->width, "render width in pixels (NRNS: 640)")->capture_default_str();
+  cmd->add_option("--height", opts->height, "render height in pixels (NRNS: 480)")->capture_default_str();
+  cmd->add_option("--up", opts->up, "up axis of the scene files: y or z")->capture_default_str();
+  cmd->add_option("--progress", *progress, "auto (live on a terminal), live, log or quiet")
+      ->capture_default_str();
+  cmd->add_flag("--json", *json, "print summary.json instead of the table");
+  cmd->callback([opts, progress, json] {
+    opts->progress = parseProgressStyle(*progress);
+    const EvalRunOutcome outcome = runEvalToDirectory(*opts);
+    if (*json) {
+      std::printf("%s\n", metrics::summaryJson(outcome.records).dump(2).c_str());
+    } else {
+      std::printf("%s", metrics::formatTable(outcome.table, metrics::TableFormat::Markdown).c_str());
+    }
+    std::fflush(stdout);
+  });
+}
+
+}  // namespace navbench::app

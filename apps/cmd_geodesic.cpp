@@ -1,0 +1,251 @@
+// `navbench geodesic --scene FILE [--up y|z] --from X,Y,Z --to X,Y,Z [--json]`:
+// the shortest walking distance (and path) between two points.
+// `navbench bench geodesic --scene FILE [--up y|z] [--queries N] --json`:
+// preparation time, queries per second and error against the exact
+// visibility-graph reference.
+#include "apps/Commands.h"
+#include "episodes/Geodesic.h"
+#include "episodes/NavigableSpace.h"
+#include "episodes/VisibilityGraph.h"
+#include "scenes/MeshLoader.h"
+#include "sim/Error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace navbench::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double secondsSince(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct SceneOptions {
+  std::string scene;
+  std::string up = "y";
+  float resolution = 0.05f;
+  bool cache = false;
+};
+
+void addSceneOptions(CLI::App* cmd, SceneOptions& o) {
+  cmd->add_option("--scene", o.scene, "mesh file (.glb, .gltf, .obj, .ply)")->required();
+  cmd->add_option("--up", o.up, "up axis of the file: y or z")->capture_default_str();
+  cmd->add_option("--resolution", o.resolution, "navigable grid cell size, meters")->capture_default_str();
+  cmd->add_flag("--cache", o.cache, "read/write the navigable map beside the scene (FILE.navmap)");
+}
+
+struct Prepared {
+  sim::Scene scene;
+  std::shared_ptr<const episodes::NavigableSpace> space;
+  std::unique_ptr<episodes::Geodesic> geodesic;
+  double navigable_seconds = 0.0;
+};
+
+Prepared prepare(const SceneOptions& o) {
+  if (!std::isfinite(o.resolution) || o.resolution <= 0.0f)
+    fail("--resolution: must be a positive number of meters, got {}", o.resolution);
+  Prepared p;
+  p.scene = scenes::loadScene(o.scene, scenes::parseUpAxis(o.up));
+  episodes::NavigableConfig config;
+  config.resolution = o.resolution;
+  const auto t0 = Clock::now();
+  p.space = o.cache ? episodes::NavigableSpace::loadOrBuild(p.scene, o.scene + ".navmap", config)
+                    : episodes::NavigableSpace::build(p.scene, config);
+  p.navigable_seconds = secondsSince(t0);
+  p.geodesic = std::make_unique<episodes::Geodesic>(p.space);
+  return p;
+}
+
+double parseNumber(const std::string& text, const std::string& what) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v)) fail("{}: '{}' is not a finite number", what, text);
+  return v;
+}
+
+Eigen::Vector3f parsePoint(const std::string& text, const std::string& what) {
+  std::vector<std::string> parts;
+  size_t start = 0;
+  while (true) {
+    const size_t comma = text.find(',', start);
+    parts.push_back(text.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (parts.size() != 3) fail("{}: '{}' is not three comma-separated numbers X,Y,Z", what, text);
+  return Eigen::Vector3f(static_cast<float>(parseNumber(parts[0], what)), static_cast<float>(parseNumber(parts[1], what)),
+                         static_cast<float>(parseNumber(parts[2], what)));
+}
+
+nlohmann::json point(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
+
+// ---- navbench geodesic ----
+
+struct GeodesicOptions {
+  SceneOptions scene;
+  std::string from, to;
+  bool json = false;
+};
+
+void runGeodesic(const GeodesicOptions& o) {
+  const Eigen::Vector3f from = parsePoint(o.from, "--from");
+  const Eigen::Vector3f to = parsePoint(o.to, "--to");
+  const Prepared p = prepare(o.scene);
+  const episodes::GeodesicPath path = p.geodesic->path(from, to);
+  const float euclidean = (to - from).norm();
+  if (o.json) {
+    nlohmann::json j;
+    j["scene"] = o.scene.scene;
+    j["from"] = point(from);
+    j["to"] = point(to);
+    j["from_navigable"] = p.space->isNavigable(from);
+    j["to_navigable"] = p.space->isNavigable(to);
+    j["reachable"] = path.reachable();
+    j["distance"] = path.reachable() ? nlohmann::json(path.distance) : nlohmann::json(nullptr);
+    j["euclidean"] = euclidean;
+    j["path"] = nlohmann::json::array();
+    for (const auto& q : path.points) j["path"].push_back(point(q));
+    j["resolution"] = o.scene.resolution;
+    j["prepare_seconds"] = p.navigable_seconds + p.geodesic->prepareSeconds();
+    std::cout << j.dump() << "\n";
+  } else if (path.reachable()) {
+    std::printf("%.4f\n", path.distance);
+  } else {
+    std::printf("inf\n");
+  }
+}
+
+// ---- navbench bench geodesic ----
+
+struct BenchOptions {
+  SceneOptions scene;
+  int queries = 1000;
+  uint64_t seed = 1;
+  float min_island_radius = 1.0f;
+  bool json = false;
+};
+
+double quantile(const std::vector<double>& sorted, double q) {
+  if (sorted.empty()) return 0.0;
+  return sorted[static_cast<size_t>(std::round(q * static_cast<double>(sorted.size() - 1)))];
+}
+
+void runBenchGeodesic(const BenchOptions& o) {
+  if (o.queries < 1) fail("--queries: must be at least 1, got {}", o.queries);
+  const Prepared p = prepare(o.scene);
+  const double prepare_seconds = p.navigable_seconds + p.geodesic->prepareSeconds();
+  std::fprintf(stderr, "bench geodesic: %s prepared in %.2f s (navigable %.2f s, roadmap %.2f s, %zu milestones)\n",
+               o.scene.scene.c_str(), prepare_seconds, p.navigable_seconds, p.geodesic->prepareSeconds(),
+               p.geodesic->roadmapVertices());
+
+  // Query pairs on one island each (both ends reachable), islands of radius
+  // >= min_island_radius as episode generation uses.
+  std::mt19937_64 rng(o.seed);
+  std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> pairs;
+  for (int i = 0; i < o.queries; ++i) {
+    const Eigen::Vector3f a = p.space->sample(rng, o.min_island_radius);
+    pairs.push_back({a, p.space->sampleOnIsland(rng, p.space->islandOf(a))});
+  }
+
+  std::vector<float> geo(pairs.size()), ref(pairs.size());
+  const auto tq = Clock::now();
+  auto last_report = tq;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    geo[i] = p.geodesic->distance(pairs[i].first, pairs[i].second);
+    if (secondsSince(last_report) > 2.0) {
+      last_report = Clock::now();
+      const double rate = static_cast<double>(i + 1) / secondsSince(tq);
+      std::fprintf(stderr, "bench geodesic: %zu/%zu queries, %.0f/s, ETA %.0f s\n", i + 1, pairs.size(), rate,
+                   static_cast<double>(pairs.size() - i - 1) / rate);
+    }
+  }
+  const double query_seconds = secondsSince(tq);
+
+  const auto tr = Clock::now();
+  episodes::VisibilityGraph exact(p.space, p.geodesic->config().max_snap_distance);
+  for (size_t i = 0; i < pairs.size(); ++i) ref[i] = exact.distance(pairs[i].first, pairs[i].second);
+  const double reference_seconds = secondsSince(tr);
+
+  std::vector<double> errors;
+  int below_straight = 0, below_exact = 0, unreachable = 0, over_1pct = 0;
+  double sum = 0.0;
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (!std::isfinite(geo[i]) || !std::isfinite(ref[i])) {
+      ++unreachable;
+      continue;
+    }
+    const float straight = (pairs[i].first - pairs[i].second).norm();
+    if (geo[i] < straight - 1e-4f) ++below_straight;
+    if (geo[i] < ref[i] - 1e-4f) ++below_exact;
+    const double e = ref[i] > 1e-6f ? static_cast<double>(geo[i]) / ref[i] - 1.0 : 0.0;
+    if (e > 0.01) ++over_1pct;
+    sum += e;
+    errors.push_back(e);
+  }
+  std::sort(errors.begin(), errors.end());
+
+  nlohmann::json j;
+  j["scene"] = o.scene.scene;
+  j["triangles"] = p.scene.triangleCount();
+  j["resolution"] = o.scene.resolution;
+  j["levels"] = p.space->levels().size();
+  j["islands"] = p.space->islands().size();
+  j["navigable_area_m2"] = p.space->navigableArea();
+  j["roadmap_vertices"] = p.geodesic->roadmapVertices();
+  j["roadmap_edges"] = p.geodesic->roadmapEdges();
+  j["prepare_seconds"] = prepare_seconds;
+  j["navigable_seconds"] = p.navigable_seconds;
+  j["roadmap_seconds"] = p.geodesic->prepareSeconds();
+  j["queries"] = pairs.size();
+  j["queries_per_second"] = static_cast<double>(pairs.size()) / query_seconds;
+  j["ms_per_query"] = 1e3 * query_seconds / static_cast<double>(pairs.size());
+  j["reference_ms_per_query"] = 1e3 * reference_seconds / static_cast<double>(pairs.size());
+  j["error_vs_exact_median"] = quantile(errors, 0.5);
+  j["error_vs_exact_p99"] = quantile(errors, 0.99);
+  j["error_vs_exact_max"] = errors.empty() ? 0.0 : errors.back();
+  j["error_vs_exact_mean"] = errors.empty() ? 0.0 : sum / static_cast<double>(errors.size());
+  j["fraction_over_1pct"] = errors.empty() ? 0.0 : static_cast<double>(over_1pct) / static_cast<double>(errors.size());
+  j["shorter_than_straight_line"] = below_straight;
+  j["shorter_than_exact"] = below_exact;
+  j["unreachable"] = unreachable;
+  if (o.json) {
+    std::cout << j.dump() << "\n";
+  } else {
+    std::cout << j.dump(2) << "\n";
+  }
+}
+
+}  // namespace
+
+void registerGeodesicCommand(CLI::App& app) {
+  auto opts = std::make_shared<GeodesicOptions>();
+  CLI::App* cmd = app.add_subcommand("geodesic", "shortest walking distance between two points (+ path with --json)");
+  addSceneOptions(cmd, opts->scene);
+  cmd->add_option("--from", opts->from, "start, meters: X,Y,Z (feet on the floor)")->required();
+  cmd->add_option("--to", opts->to, "goal, meters: X,Y,Z")->required();
+  cmd->add_flag("--json", opts->json, "print JSON with the path");
+  cmd->callback([opts] { runGeodesic(*opts); });
+}
+
+void registerBenchGeodesicCommand(CLI::App& bench) {
+  auto opts = std::make_shared<BenchOptions>();
+  CLI::App* cmd = bench.add_subcommand("geodesic", "geodesic preparation time, queries/s and error vs the exact reference");
+  addSceneOptions(cmd, opts->scene);
+  cmd->add_option("--queries", opts->queries, "number of random query pairs")->capture_default_str();
+  cmd->add_option("--seed", opts->seed, "seed of the query pairs")->capture_default_str();
+  cmd->add_option("--min-island-radius", opts->min_island_radius, "only islands at least this big, meters")
+      ->capture_default_str();
+  cmd->add_flag("--json", opts->json, "print one JSON line");
+  cmd->callback([opts] { runBenchGeodesic(*opts); });
+}
+
+}  // namespace navbench::app

@@ -1,0 +1,199 @@
+// `navbench reproduce --preset quick|paper --out RUN_DIR [--resume] [--threads K]`:
+// the main job. Generates what is missing (test homes, the preset's episodes),
+// evaluates every registered agent into RUN_DIR/<agent>/ (each a complete
+// eval run directory), writes RUN_DIR/table.{md,csv,tex} and prints the table.
+//
+// `navbench bench eval --agent NAME --preset quick --threads K [--json]`:
+// evaluator speed on the preset, scenes preloaded, nothing written.
+#include "apps/BenchmarkData.h"
+#include "apps/Commands.h"
+#include "apps/EvalRun.h"
+#include "apps/RunDirectory.h"
+#include "episodes/EpisodeGenerator.h"
+#include "metrics/PaperResults.h"
+#include "metrics/Table.h"
+#include "sim/Error.h"
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <mutex>
+
+namespace fs = std::filesystem;
+
+namespace navbench::app {
+
+namespace {
+
+struct ReproduceOptions {
+  std::string preset = "quick";
+  std::string out;
+  std::string data;  // default RUN_DIR/data
+  bool resume = false;
+  int threads = 1;
+  int scene_count = -1;
+  uint64_t seed = 0;
+  int width = 640;
+  int height = 480;
+  std::string progress = "auto";
+};
+
+void reproduce(const ReproduceOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.out.empty()) fail("--out RUN_DIR is required");
+  episodes::presetQuotas(o.preset);  // an unknown preset fails before anything is written
+  const Progress::Style style = parseProgressStyle(o.progress);
+  const fs::path out(o.out);
+  std::error_code ec;
+  if (!o.resume && fs::exists(out, ec) && !fs::is_empty(out, ec)) {
+    fail("'{}' already holds results; pass --resume to continue it or choose another --out", out.string());
+  }
+  fs::create_directories(out, ec);
+  if (ec) fail("cannot create '{}': {}", out.string(), ec.message());
+
+  auto cache = std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
+  BenchmarkDataRequest dreq;
+  dreq.data_dir = o.data.empty() ? (out / "data").string() : o.data;
+  dreq.preset = o.preset;
+  dreq.scene_count = o.scene_count;
+  dreq.seed = o.seed;
+  dreq.threads = o.threads;
+  dreq.quiet = style == Progress::Style::Quiet;
+  const BenchmarkData data = prepareBenchmarkData(dreq, cache);
+
+  std::vector<metrics::EpisodeResult> all;
+  for (const std::string& agent : agents::AgentRegistry::builtin().names()) {
+    EvalRunOptions e;
+    e.agent = agent;
+    e.episodes_dir = data.episodes_dir;
+    e.scenes_dir = data.scenes_dir;
+    e.out = (out / agent).string();
+    e.threads = o.threads;
+    e.resume = o.resume;
+    e.width = o.width;
+    e.height = o.height;
+    e.progress = style;
+    e.cache = cache;
+    const EvalRunOutcome r = runEvalToDirectory(e);
+    all.insert(all.end(), r.records.begin(), r.records.end());
+  }
+  const auto rows = metrics::aggregate(all);
+  writeFileAtomic(out / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
+  writeFileAtomic(out / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
+  writeFileAtomic(out / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
+  auto withPaper = rows;
+  for (auto& r : metrics::paperTableRows(1)) withPaper.push_back(r);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  std::printf("%s", metrics::formatTable(withPaper, metrics::TableFormat::Markdown).c_str());
+  std::printf("\nnavbench reproduce --preset %s: %zu episode records, %.1f s; run dirs under %s\n",
+              o.preset.c_str(), all.size(), seconds, out.string().c_str());
+  std::fflush(stdout);
+}
+
+struct BenchEvalOptions {
+  std::string agent = "oracle";
+  std::string preset = "quick";
+  std::string data = "data";
+  int threads = 1;
+  int scene_count = -1;
+  uint64_t seed = 0;
+  int width = 640;
+  int height = 480;
+  int limit = 0;
+  bool json = false;
+};
+
+void benchEval(const BenchEvalOptions& o) {
+  const agents::AgentSpec spec = agents::AgentRegistry::builtin().resolve(o.agent);
+  auto cache = std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
+  BenchmarkDataRequest dreq;
+  dreq.data_dir = o.data;
+  dreq.preset = o.preset;
+  dreq.scene_count = o.scene_count;
+  dreq.seed = o.seed;
+  dreq.threads = o.threads;
+  dreq.quiet = o.json;
+  const BenchmarkData data = prepareBenchmarkData(dreq, cache);
+  EvalRequest req;
+  req.episodes = loadEvalEpisodes(data.episodes_dir, data.scenes_dir, o.limit);
+  req.threads = o.threads;
+  req.sim.camera.width = o.width;
+  req.sim.camera.height = o.height;
+  req.cache = cache;
+  req.preload_scenes = true;
+  std::mutex m;
+  size_t successes = 0;
+  req.on_result = [&](const metrics::EpisodeResult& r) {
+    std::lock_guard<std::mutex> lock(m);
+    successes += r.success ? 1 : 0;
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  const EvalStats s = runEvaluation(spec, req);
+  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::ordered_json j;
+  j["agent"] = spec.name();
+  j["preset"] = o.preset;
+  j["threads"] = o.threads;
+  j["width"] = o.width;
+  j["height"] = o.height;
+  j["episodes"] = s.episodes;
+  j["steps"] = s.steps;
+  j["wall_seconds"] = s.wall_seconds;
+  j["episodes_per_second"] = s.wall_seconds > 0 ? s.episodes / s.wall_seconds : 0.0;
+  j["steps_per_second"] = s.wall_seconds > 0 ? s.steps / s.wall_seconds : 0.0;
+  j["success_rate"] = s.episodes ? static_cast<double>(successes) / s.episodes : 0.0;
+  j["scene_load_seconds"] = s.scene_load_seconds;
+  j["total_seconds"] = total;
+  j["renderer"] = s.renderer;
+  if (o.json) {
+    std::printf("%s\n", j.dump(2).c_str());
+  } else {
+    std::printf("bench eval %s: %zu episodes, %lld steps in %.2f s: %.2f episodes/s, %.0f steps/s (%d threads, %dx%d, %s)\n",
+                spec.name().c_str(), s.episodes, s.steps, s.wall_seconds, j["episodes_per_second"].get<double>(),
+                j["steps_per_second"].get<double>(), o.threads, o.width, o.height, s.renderer.c_str());
+  }
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+void registerReproduceCommand(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  o->threads = defaultThreads();
+  CLI::App* cmd = app.add_subcommand("reproduce", "the main job: data, every baseline, the paper-layout table");
+  cmd->add_option("--preset", o->preset, "quick (10 episodes per split) or paper (NRNS-sized)")
+      ->capture_default_str();
+  cmd->add_option("--out", o->out, "RUN_DIR; each agent goes to RUN_DIR/<agent>/")->required();
+  cmd->add_flag("--resume", o->resume, "continue an interrupted reproduce");
+  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+  cmd->add_option("--data", o->data, "where scenes and episodes are generated/reused (default RUN_DIR/data)");
+  cmd->add_option("--scene-count", o->scene_count, "homes of the test set to use (-1 = all 14)")
+      ->capture_default_str();
+  cmd->add_option("--seed", o->seed, "episode generation seed")->capture_default_str();
+  cmd->add_option("--width", o->width, "render width (NRNS: 640)")->capture_default_str();
+  cmd->add_option("--height", o->height, "render height (NRNS: 480)")->capture_default_str();
+  cmd->add_option("--progress", o->progress, "auto, live, log or quiet")->capture_default_str();
+  cmd->callback([o] { reproduce(*o); });
+}
+
+void registerBenchEvalCommand(CLI::App& bench) {
+  auto o = std::make_shared<BenchEvalOptions>();
+  o->threads = 1;
+  CLI::App* cmd = bench.add_subcommand("eval", "evaluator speed: episodes/s and steps/s on a preset");
+  cmd->add_option("--agent", o->agent, "registered agent")->capture_default_str();
+  cmd->add_option("--preset", o->preset, "quick or paper")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+  cmd->add_option("--data", o->data, "where preset data is generated/reused")->capture_default_str();
+  cmd->add_option("--scene-count", o->scene_count, "homes of the test set (-1 = all 14)")->capture_default_str();
+  cmd->add_option("--seed", o->seed, "episode generation seed")->capture_default_str();
+  cmd->add_option("--width", o->width, "render width")->capture_default_str();
+  cmd->add_option("--height", o->height, "render height")->capture_default_str();
+  cmd->add_option("--limit", o->limit, "at most N episodes per split (0 = all)")->capture_default_str();
+  cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->callback([o] { benchEval(*o); });
+}
+
+}  // namespace navbench::app

@@ -1,0 +1,172 @@
+#include "metrics/EpisodeResult.h"
+
+#include "sim/Error.h"
+
+#include <cmath>
+
+namespace navbench::metrics {
+
+namespace {
+
+constexpr std::string_view kPathTypeNames[] = {"straight", "curved"};
+constexpr std::string_view kDifficultyNames[] = {"easy", "medium", "hard"};
+constexpr std::string_view kTerminationNames[] = {"success", "stopped_far", "timeout",
+                                                  "agent_error", "invalid_episode"};
+
+template <typename Enum, std::size_t N>
+Enum parseName(std::string_view name, const std::string_view (&names)[N], const char* what) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (names[i] == name) return static_cast<Enum>(i);
+  }
+  std::string known;
+  for (std::size_t i = 0; i < N; ++i) known += (i ? ", " : "") + std::string(names[i]);
+  fail("unknown {} '{}' (expected one of: {})", what, name, known);
+}
+
+// JSON cannot hold NaN/inf: NaN -> null, +-inf -> "inf"/"-inf".
+nlohmann::ordered_json number(double value) {
+  if (std::isnan(value)) return nullptr;
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  return value;
+}
+
+const nlohmann::json& field(const nlohmann::json& json, const char* name) {
+  const auto it = json.find(name);
+  if (it == json.end()) fail("missing field '{}'", name);
+  return *it;
+}
+
+std::string stringField(const nlohmann::json& json, const char* name) {
+  const auto& value = field(json, name);
+  if (value.is_string()) return value.get<std::string>();
+  // NRNS episode ids are integers; accept them and keep the decimal text.
+  if (value.is_number_integer()) return value.dump();
+  fail("field '{}' must be a string, got {}", name, value.dump());
+}
+
+double doubleField(const nlohmann::json& json, const char* name) {
+  const auto& value = field(json, name);
+  if (value.is_number()) return value.get<double>();
+  if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
+  if (value == "inf") return std::numeric_limits<double>::infinity();
+  if (value == "-inf") return -std::numeric_limits<double>::infinity();
+  fail("field '{}' must be a number, null, \"inf\" or \"-inf\", got {}", name, value.dump());
+}
+
+double finiteField(const nlohmann::json& json, const char* name) {
+  const double value = doubleField(json, name);
+  if (!std::isfinite(value)) fail("field '{}' must be a finite number, got {}", name, value);
+  return value;
+}
+
+bool boolField(const nlohmann::json& json, const char* name) {
+  const auto& value = field(json, name);
+  if (!value.is_boolean()) fail("field '{}' must be true or false, got {}", name, value.dump());
+  return value.get<bool>();
+}
+
+int countField(const nlohmann::json& json, const char* name) {
+  const auto& value = field(json, name);
+  if (!value.is_number_integer() || value.get<long long>() < 0 ||
+      value.get<long long>() > std::numeric_limits<int>::max()) {
+    fail("field '{}' must be a non-negative integer, got {}", name, value.dump());
+  }
+  return value.get<int>();
+}
+
+bool sameDouble(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+}  // namespace
+
+std::string_view pathTypeName(PathType type) { return kPathTypeNames[static_cast<int>(type)]; }
+std::string_view difficultyName(Difficulty d) { return kDifficultyNames[static_cast<int>(d)]; }
+std::string_view terminationName(Termination t) { return kTerminationNames[static_cast<int>(t)]; }
+
+PathType parsePathType(std::string_view name) {
+  return parseName<PathType>(name, kPathTypeNames, "path type");
+}
+Difficulty parseDifficulty(std::string_view name) {
+  return parseName<Difficulty>(name, kDifficultyNames, "difficulty");
+}
+Termination parseTermination(std::string_view name) {
+  return parseName<Termination>(name, kTerminationNames, "termination");
+}
+
+std::string episodeKey(std::string_view agent, PathType path_type, Difficulty difficulty,
+                       std::string_view scene_id, std::string_view episode_id) {
+  return fmt::format("{}|{}|{}|{}|{}", agent, pathTypeName(path_type), difficultyName(difficulty),
+                     scene_id, episode_id);
+}
+
+std::string EpisodeResult::key() const {
+  return episodeKey(agent, path_type, difficulty, scene_id, episode_id);
+}
+
+nlohmann::ordered_json toJson(const EpisodeResult& r) {
+  nlohmann::ordered_json j;
+  j["episode_id"] = r.episode_id;
+  j["scene_id"] = r.scene_id;
+  j["path_type"] = pathTypeName(r.path_type);
+  j["difficulty"] = difficultyName(r.difficulty);
+  j["agent"] = r.agent;
+  j["success"] = r.success;
+  j["spl"] = number(r.spl);
+  j["termination"] = terminationName(r.termination);
+  j["message"] = r.message;
+  j["length_shortest"] = number(r.length_shortest);
+  j["path_length"] = number(r.path_length);
+  j["final_distance_to_goal"] = number(r.final_distance_to_goal);
+  j["final_geodesic_to_goal"] = number(r.final_geodesic_to_goal);
+  j["stop_called"] = r.stop_called;
+  j["steps"] = r.steps;
+  j["collisions"] = r.collisions;
+  j["wall_seconds"] = number(r.wall_seconds);
+  return j;
+}
+
+EpisodeResult episodeResultFromJson(const nlohmann::json& j) {
+  if (!j.is_object()) fail("a record must be a JSON object, got {}", j.type_name());
+  EpisodeResult r;
+  r.episode_id = stringField(j, "episode_id");
+  r.scene_id = stringField(j, "scene_id");
+  r.agent = stringField(j, "agent");
+  if (r.agent.empty()) fail("field 'agent' must not be empty");
+  r.path_type = parsePathType(stringField(j, "path_type"));
+  r.difficulty = parseDifficulty(stringField(j, "difficulty"));
+  r.termination = parseTermination(stringField(j, "termination"));
+  r.success = boolField(j, "success");
+  r.spl = finiteField(j, "spl");
+  r.message = j.contains("message") ? stringField(j, "message") : std::string();
+  // length_shortest may be bad exactly when the episode is invalid.
+  r.length_shortest = doubleField(j, "length_shortest");
+  r.path_length = doubleField(j, "path_length");
+  r.final_distance_to_goal = doubleField(j, "final_distance_to_goal");
+  r.final_geodesic_to_goal = doubleField(j, "final_geodesic_to_goal");
+  r.stop_called = boolField(j, "stop_called");
+  r.steps = countField(j, "steps");
+  r.collisions = countField(j, "collisions");
+  r.wall_seconds = doubleField(j, "wall_seconds");
+
+  if (r.spl < 0.0 || r.spl > 1.0) fail("field 'spl' must be in [0, 1], got {}", r.spl);
+  if (r.success != (r.termination == Termination::Success)) {
+    fail("field 'success' is {} but termination is '{}'", r.success,
+         terminationName(r.termination));
+  }
+  if (!r.success && r.spl != 0.0) fail("field 'spl' is {} for a failed episode (must be 0)", r.spl);
+  if (r.success && !r.stop_called) fail("field 'success' is true but 'stop_called' is false");
+  return r;
+}
+
+bool sameRecord(const EpisodeResult& a, const EpisodeResult& b) {
+  return a.episode_id == b.episode_id && a.scene_id == b.scene_id && a.path_type == b.path_type &&
+         a.difficulty == b.difficulty && a.agent == b.agent && a.success == b.success &&
+         sameDouble(a.spl, b.spl) && a.termination == b.termination && a.message == b.message &&
+         sameDouble(a.length_shortest, b.length_shortest) &&
+         sameDouble(a.path_length, b.path_length) &&
+         sameDouble(a.final_distance_to_goal, b.final_distance_to_goal) &&
+         sameDouble(a.final_geodesic_to_goal, b.final_geodesic_to_goal) &&
+         a.stop_called == b.stop_called && a.steps == b.steps && a.collisions == b.collisions &&
+         sameDouble(a.wall_seconds, b.wall_seconds);
+}
+
+}  // namespace navbench::metrics

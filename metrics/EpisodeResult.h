@@ -1,0 +1,100 @@
+#pragma once
+// EpisodeResult: the record of one finished episode, one line of
+// RUN_DIR/episodes.jsonl. The evaluator fills the identity and measured
+// fields, scores them with metrics::scoreEpisode (Spl.h) and appends the
+// record with metrics::RunLog.
+#include <nlohmann/json.hpp>
+
+#include <limits>
+#include <string>
+#include <string_view>
+
+namespace navbench::metrics {
+
+/// NRNS path type of an episode: straight iff geodesic/euclidean < 1.2 and the
+/// start-to-goal heading difference <= 35 degrees, otherwise curved.
+enum class PathType { Straight, Curved };
+
+/// NRNS difficulty by geodesic distance: easy [1.5, 3), medium [3, 5), hard [5, 10] m.
+enum class Difficulty { Easy, Medium, Hard };
+
+/// How an episode ended (see Spl.h for the precedence rules).
+enum class Termination {
+  Success,         ///< STOP called within kSuccessRadius of the goal.
+  StoppedFar,      ///< STOP called farther than kSuccessRadius from the goal.
+  Timeout,         ///< the action budget ran out without STOP.
+  AgentError,      ///< the agent threw; counted as a failure.
+  InvalidEpisode,  ///< the episode itself is unusable (e.g. length_shortest <= 0); excluded from means.
+};
+
+inline constexpr PathType kPathTypes[] = {PathType::Straight, PathType::Curved};
+inline constexpr Difficulty kDifficulties[] = {Difficulty::Easy, Difficulty::Medium, Difficulty::Hard};
+
+/// Lower-case names used in files and on the CLI: "straight", "curved".
+std::string_view pathTypeName(PathType type);
+/// "easy", "medium", "hard".
+std::string_view difficultyName(Difficulty difficulty);
+/// "success", "stopped_far", "timeout", "agent_error", "invalid_episode".
+std::string_view terminationName(Termination termination);
+
+/// Inverse of pathTypeName; throws navbench::Error naming the value.
+PathType parsePathType(std::string_view name);
+/// Inverse of difficultyName; throws navbench::Error naming the value.
+Difficulty parseDifficulty(std::string_view name);
+/// Inverse of terminationName; throws navbench::Error naming the value.
+Termination parseTermination(std::string_view name);
+
+/// Identity of one episode run by one agent: the resume and de-duplication
+/// key of a run log, "agent|path_type|difficulty|scene_id|episode_id".
+std::string episodeKey(std::string_view agent, PathType path_type, Difficulty difficulty,
+                       std::string_view scene_id, std::string_view episode_id);
+
+/// One finished episode. Distances in meters, times in seconds.
+/// Non-finite doubles are written to JSON as null (NaN: "not measured") or
+/// the strings "inf"/"-inf", and read back the same way.
+struct EpisodeResult {
+  // Identity.
+  std::string episode_id;  ///< as in the episode file (numbers written as decimal strings)
+  std::string scene_id;    ///< as in the episode file
+  PathType path_type = PathType::Straight;
+  Difficulty difficulty = Difficulty::Easy;
+  std::string agent;       ///< registered agent name; one table row per agent
+
+  // Scores (filled by scoreEpisode).
+  bool success = false;
+  double spl = 0.0;  ///< in [0, 1]; 0 unless success
+  Termination termination = Termination::Timeout;
+  std::string message;  ///< human-readable detail (error text, why invalid); may be empty
+
+  // Measurements.
+  double length_shortest = 0.0;  ///< l: the episode's geodesic start-goal distance
+  double path_length = 0.0;      ///< p: sum of per-step displacements actually walked
+  /// 3-D Euclidean distance from the final agent position to the goal; NaN if unknown.
+  double final_distance_to_goal = std::numeric_limits<double>::quiet_NaN();
+  /// Geodesic distance from the final position to the goal; +inf when
+  /// unreachable, NaN when not computed.
+  double final_geodesic_to_goal = std::numeric_limits<double>::quiet_NaN();
+  bool stop_called = false;
+  int steps = 0;       ///< actions taken, STOP included
+  int collisions = 0;  ///< steps whose forward motion collided
+  double wall_seconds = 0.0;  ///< wall time of the episode (not part of any score)
+
+  /// episodeKey() of this record.
+  std::string key() const;
+  /// True for every termination but InvalidEpisode: the record counts in means.
+  bool countsInMetrics() const { return termination != Termination::InvalidEpisode; }
+};
+
+/// Serializes with a fixed field order (one JSONL line per record).
+nlohmann::ordered_json toJson(const EpisodeResult& result);
+
+/// Parses and validates a record: every field present with the right type,
+/// known enum names, spl in [0, 1], spl == 0 unless success, success iff
+/// termination == success, non-negative counts. Unknown extra fields are
+/// ignored (forward compatibility). Throws navbench::Error naming the field.
+EpisodeResult episodeResultFromJson(const nlohmann::json& json);
+
+/// True if every field is equal (NaN equal to NaN); for tests and resume checks.
+bool sameRecord(const EpisodeResult& a, const EpisodeResult& b);
+
+}  // namespace navbench::metrics

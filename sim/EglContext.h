@@ -1,0 +1,42 @@
+#pragma once
+// Private to the renderer: a headless EGL + OpenGL 3.3 core context with no
+// surface (rendering goes to an FBO). The EGL display is shared by every
+// context in the process and reference-counted; each EglContext is its own GL
+// context, current on the thread that created it.
+//
+// Platform choice, in order:
+//  1. NAVBENCH_EGL_DEVICE=<index>: that EGL device (EGL_EXT_device_enumeration).
+//  2. The first hardware EGL device (e.g. an NVIDIA GPU), skipping software
+//     ones (EGL_MESA_device_software).
+//  3. Mesa's surfaceless platform (llvmpipe on CPU machines).
+//  4. eglGetDisplay(EGL_DEFAULT_DISPLAY) as a last resort.
+#include <string>
+
+namespace navbench::sim {
+
+/// llvmpipe's rasterizer thread count navbench sets when the user has not set
+/// LP_NUM_THREADS: one per online core (at most 16), see EglContext.cpp.
+std::string defaultLpNumThreads();
+
+class EglContext {
+ public:
+  /// Opens (or reuses) the display and makes a new context current on the
+  /// calling thread. Throws navbench::Error naming what failed.
+  EglContext();
+  ~EglContext();
+  EglContext(const EglContext&) = delete;
+  EglContext& operator=(const EglContext&) = delete;
+
+  /// Makes this context current on the calling thread if it is not already.
+  void makeCurrent();
+
+  /// E.g. "EGL surfaceless / llvmpipe (LLVM 15.0.6, 256 bits)"; valid after
+  /// construction (queries GL_RENDERER once).
+  const std::string& backendInfo() const { return info_; }
+
+ private:
+  void* context_ = nullptr;  // EGLContext
+  std::string info_;
+};
+
+}  // namespace navbench::sim

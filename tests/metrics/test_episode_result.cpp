@@ -1,0 +1,99 @@
+// EpisodeResult JSON: round trip (non-finite values included) and validation
+// errors that name the field.
+#include "metrics/EpisodeResult.h"
+#include "sim/Error.h"
+#include "tests/metrics/MetricsFixtures.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace navbench::metrics;
+using navbench::testing::record;
+
+namespace {
+std::string errorOf(const nlohmann::json& j) {
+  try {
+    episodeResultFromJson(j);
+  } catch (const navbench::Error& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(EpisodeResult, JsonRoundTripKeepsEveryField) {
+  EpisodeResult r = record("oracle", PathType::Curved, Difficulty::Medium, "42", true, 0.75);
+  r.message = "note with \"quotes\" and\nnewline";
+  r.final_geodesic_to_goal = std::numeric_limits<double>::infinity();
+  const std::string line = toJson(r).dump();
+  EXPECT_EQ(line.find('\n'), std::string::npos);  // one record, one line
+  const EpisodeResult back = episodeResultFromJson(nlohmann::json::parse(line));
+  EXPECT_TRUE(sameRecord(back, r));
+  EXPECT_TRUE(std::isinf(back.final_geodesic_to_goal));
+
+  r.final_geodesic_to_goal = std::nan("");
+  const nlohmann::json j = nlohmann::json::parse(toJson(r).dump());
+  EXPECT_TRUE(j["final_geodesic_to_goal"].is_null());
+  EXPECT_TRUE(std::isnan(episodeResultFromJson(j).final_geodesic_to_goal));
+}
+
+TEST(EpisodeResult, FieldOrderAndNamesAreStable) {
+  const auto j = toJson(record("random", PathType::Straight, Difficulty::Easy, "1", false, 0.0));
+  std::vector<std::string> keys;
+  for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
+  const std::vector<std::string> expected{
+      "episode_id", "scene_id", "path_type", "difficulty", "agent", "success", "spl",
+      "termination", "message", "length_shortest", "path_length", "final_distance_to_goal",
+      "final_geodesic_to_goal", "stop_called", "steps", "collisions", "wall_seconds"};
+  EXPECT_EQ(keys, expected);
+  EXPECT_EQ(j["termination"], "timeout");
+  EXPECT_EQ(j["path_type"], "straight");
+}
+
+TEST(EpisodeResult, EnumNames) {
+  EXPECT_EQ(terminationName(Termination::StoppedFar), "stopped_far");
+  EXPECT_EQ(terminationName(Termination::InvalidEpisode), "invalid_episode");
+  EXPECT_EQ(parseTermination("agent_error"), Termination::AgentError);
+  EXPECT_EQ(parseDifficulty("hard"), Difficulty::Hard);
+  EXPECT_EQ(parsePathType("curved"), PathType::Curved);
+  EXPECT_THROW(parsePathType("Curved"), navbench::Error);
+  EXPECT_EQ(episodeKey("a", PathType::Curved, Difficulty::Easy, "s", "3"), "a|curved|easy|s|3");
+}
+
+TEST(EpisodeResult, IntegerEpisodeIdsAreAccepted) {
+  auto j = nlohmann::json::parse(
+      toJson(record("a", PathType::Straight, Difficulty::Easy, "x", true, 1.0)).dump());
+  j["episode_id"] = 17;
+  EXPECT_EQ(episodeResultFromJson(j).episode_id, "17");
+}
+
+TEST(EpisodeResult, ValidationNamesTheField) {
+  const auto good = nlohmann::json::parse(
+      toJson(record("a", PathType::Straight, Difficulty::Easy, "1", true, 0.5)).dump());
+  auto j = good;
+  j.erase("spl");
+  EXPECT_NE(errorOf(j).find("missing field 'spl'"), std::string::npos) << errorOf(j);
+  j = good;
+  j["steps"] = -3;
+  EXPECT_NE(errorOf(j).find("'steps'"), std::string::npos) << errorOf(j);
+  j = good;
+  j["success"] = "yes";
+  EXPECT_NE(errorOf(j).find("'success'"), std::string::npos) << errorOf(j);
+  j = good;
+  j["termination"] = "crashed";
+  EXPECT_NE(errorOf(j).find("'crashed'"), std::string::npos) << errorOf(j);
+  j = good;
+  j["spl"] = 1.5;
+  EXPECT_NE(errorOf(j).find("[0, 1]"), std::string::npos) << errorOf(j);
+  j = good;
+  j["termination"] = "timeout";  // success true but termination timeout
+  EXPECT_NE(errorOf(j).find("termination"), std::string::npos) << errorOf(j);
+  j = good;
+  j["success"] = false;
+  j["termination"] = "stopped_far";  // spl 0.5 on a failure
+  EXPECT_NE(errorOf(j).find("failed episode"), std::string::npos) << errorOf(j);
+  EXPECT_NE(errorOf(nlohmann::json::array()).find("JSON object"), std::string::npos);
+  EXPECT_EQ(errorOf(good), "");
+}
