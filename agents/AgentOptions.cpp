@@ -35,7 +35,9 @@ double AgentOptions::getDouble(const std::string& key, double fallback) {
     }
     if (!std::isfinite(value)) fail("{}: option '{}' must be finite, got '{}'", source_, key, n.Scalar());
   }
-  resolved_[key] = value;
+  // Shortest round-trip text: 0.1 stays "0.1" in config.yaml (yaml-cpp would
+  // write 17 digits).
+  resolved_[key] = fmt::format("{}", value);
   return value;
 }
 

@@ -20,6 +20,7 @@ add_library(navbench_eval STATIC
   BenchmarkData.cpp
   Evaluator.cpp
   EvalRun.cpp
+  MapOverlay.cpp
   Progress.cpp
   RunDirectory.cpp
   SceneCache.cpp

@@ -8,7 +8,6 @@
 #include "metrics/Table.h"
 #include "sim/Error.h"
 
-#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -51,8 +50,9 @@ std::string datasetFingerprint(const std::vector<EvalEpisode>& eps) {
   return fmt::format("{:016x}", h);
 }
 
-/// A float setting as a short decimal (0.1f prints as 0.1, not 0.100000001).
-double tidy(float v) { return std::round(static_cast<double>(v) * 1e6) / 1e6; }
+/// A number as its shortest round-trip decimal (0.1f prints as 0.1, not
+/// 0.100000001): yaml-cpp would print 17 digits.
+std::string tidy(float v) { return fmt::format("{}", v); }
 
 YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec,
                           const EvalRequest& req, const std::vector<EvalEpisode>& eps) {
@@ -68,7 +68,7 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   c["limit_per_split"] = o.limit;
   YAML::Node p(YAML::NodeType::Map);
   p["max_steps"] = req.max_steps;
-  p["success_radius_m"] = metrics::kSuccessRadius;
+  p["success_radius_m"] = fmt::format("{}", metrics::kSuccessRadius);
   p["forward_step_m"] = tidy(req.sim.forward_step);
   p["turn_deg"] = tidy(req.sim.turn_deg);
   p["agent_height_m"] = tidy(req.sim.agent.height);

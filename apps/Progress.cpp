@@ -64,8 +64,9 @@ std::string Progress::lineLocked(double elapsed) const {
   const double eps = elapsed > 0 ? done_here_ / elapsed : 0.0;
   const double sps = elapsed > 0 ? steps_ / elapsed : 0.0;
   const double eta = eps > 0 ? (total_ > done_ ? (total_ - done_) / eps : 0.0) : -1.0;
-  const double rate = counted_ ? 100.0 * successes_ / counted_ : 0.0;
-  return fmt::format("{}: {}/{} episodes, success {:.1f}%, {:.0f} steps/s, {:.2f} episodes/s, elapsed {}, ETA {}",
+  // The running success rate covers this session's episodes only.
+  const std::string rate = counted_ ? fmt::format("{:.1f}%", 100.0 * successes_ / counted_) : "-";
+  return fmt::format("{}: {}/{} episodes, success {}, {:.0f} steps/s, {:.2f} episodes/s, elapsed {}, ETA {}",
                      label_, done_, total_, rate, sps, eps, formatDuration(elapsed), formatDuration(eta));
 }
 

@@ -70,8 +70,11 @@ std::string firstDifference(const YAML::Node& a, const YAML::Node& b) {
 /// One-line YAML of a node (for error messages); "(absent)" for none.
 std::string flowText(const YAML::Node& node) {
   if (!node) return "(absent)";
+  YAML::Node copy = YAML::Clone(node);
+  copy.SetStyle(YAML::EmitterStyle::Flow);
   YAML::Emitter out;
-  out << YAML::Flow << node;
+  out.SetDoublePrecision(15);
+  out << copy;
   return out.c_str();
 }
 
@@ -119,6 +122,8 @@ std::string utcNow() {
 
 std::string yamlText(const YAML::Node& node) {
   YAML::Emitter out;
+  // 15 digits: 0.1 prints as 0.1 and still round-trips every option we write.
+  out.SetDoublePrecision(15);
   out << node;
   return std::string(out.c_str()) + "\n";
 }

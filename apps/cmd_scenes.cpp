@@ -1,5 +1,7 @@
 // `navbench scenes generate` and `navbench scenes topdown`.
 #include "apps/Commands.h"
+#include "apps/MapOverlay.h"
+#include "episodes/NavigableSpace.h"
 #include "scenes/MeshLoader.h"
 #include "scenes/SceneSet.h"
 #include "scenes/TopDown.h"
@@ -64,6 +66,7 @@ struct TopDownArgs {
   std::string up = "y";
   std::string out;
   float resolution = 0.02f;
+  bool navigable = true;  ///< overlay navigable area and islands
 };
 
 void runTopDown(const TopDownArgs& a) {
@@ -73,6 +76,12 @@ void runTopDown(const TopDownArgs& a) {
   scenes::TopDownOptions opt;
   opt.meters_per_pixel = a.resolution;
   scenes::TopDownMap map = scenes::renderTopDown(scene, opt);
+  if (a.navigable) {
+    const auto space = episodes::NavigableSpace::build(scene);
+    const int islands = overlayNavigable(map, *space);
+    std::fprintf(stderr, "navigable: %.1f m^2 on %zu level(s), %d island(s) on this floor (largest green)\n",
+                 space->navigableArea(), space->levels().size(), islands);
+  }
   // A generated home's sidecar adds room names and free standing positions.
   const fs::path side = fs::path(a.scene).replace_extension(".json");
   std::error_code ec;
@@ -114,6 +123,7 @@ void registerScenesCommands(CLI::App& app) {
   t->add_option("--up", td->up, "up axis of the file: y or z (default y)");
   t->add_option("--out", td->out, "output PNG")->required();
   t->add_option("--resolution", td->resolution, "meters per pixel (default 0.02)");
+  t->add_flag("!--no-navigable", td->navigable, "do not overlay the navigable area and its islands");
   t->callback([td] { runTopDown(*td); });
 }
 

@@ -35,10 +35,10 @@ navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp
   LIBS navbench_metrics)
 navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp LIBS navbench_metrics)
-navbench_add_test(test_dataset episodes/test_dataset.cpp LIBS navbench_episodes)
+navbench_add_test(test_dataset CLI episodes/test_dataset.cpp LIBS navbench_episodes)
 navbench_add_test(test_episode_generator episodes/test_episode_generator.cpp LIBS navbench_episodes navbench_scenes)
 navbench_add_test(test_shortest_path_follower episodes/test_shortest_path_follower.cpp LIBS navbench_episodes navbench_scenes)
-navbench_add_test(test_navigable_space episodes/test_navigable_space.cpp LIBS navbench_episodes navbench_scenes)
+navbench_add_test(test_navigable_space CLI episodes/test_navigable_space.cpp LIBS navbench_episodes navbench_scenes)
 navbench_add_test(test_geodesic episodes/test_geodesic.cpp LIBS navbench_episodes)
 
 # Evaluator tests run on the quick preset over 3 test homes: the

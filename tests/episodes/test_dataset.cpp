@@ -3,6 +3,7 @@
 // the episode and the field.
 #include "episodes/Dataset.h"
 #include "episodes/DatasetStats.h"
+#include "episodes/NavigableSpace.h"
 #include "sim/Error.h"
 
 #include <gtest/gtest.h>
@@ -11,6 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+
+#include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace navbench;
@@ -313,4 +317,100 @@ TEST(DatasetStats, CountsAndHistogramsMatchHandComputedValues) {
   const std::string text = formatStats(stats);
   EXPECT_NE(text.find("straight/easy"), std::string::npos);
   EXPECT_NE(statsToJson(stats).find("\"total\": 3"), std::string::npos);
+}
+
+TEST(Dataset, StartOrGoalOffTheNavigableSpaceNamesEpisodeAndField) {
+  // A 2 x 2 m navigable square at y = 0 (x, z in [0, 2]).
+  const std::vector<uint8_t> mask(40 * 40, 1);
+  const auto space = NavigableSpace::fromMask(mask, 40, 40, 0.0f, 0.0f, 0.05f);
+  Episode e = makeEpisode(0, kAllSplits[0]);
+  e.start.position = {1.0, 0.0, 1.0};
+  e.goal.position = {1.5, 0.0, 0.5};
+  EXPECT_NO_THROW(validateNavigable({e}, *space, "f.json.gz"));
+  auto expectBad = [&](const Episode& bad, const std::string& field) {
+    try {
+      validateNavigable({e, bad}, *space, "f.json.gz");
+      FAIL() << "accepted " << field;
+    } catch (const navbench::Error& err) {
+      const std::string msg = err.what();
+      EXPECT_NE(msg.find("f.json.gz"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("'" + bad.episode_id + "'"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("'" + field + "'"), std::string::npos) << msg;
+      EXPECT_NE(msg.find("not navigable"), std::string::npos) << msg;
+    }
+  };
+  Episode off = e;
+  off.episode_id = "far_goal";
+  off.goal.position = {5.0, 0.0, 5.0};
+  expectBad(off, "goals[0].position");
+  off = e;
+  off.episode_id = "floating_start";
+  off.start.position = {1.0, 2.0, 1.0};  // above the floor
+  expectBad(off, "start_position");
+  // Within the tolerance (0.1 m) of the square still passes: agents pressed
+  // against a wall stand slightly off the map.
+  off = e;
+  off.start.position = {2.05, 0.0, 1.0};
+  EXPECT_NO_THROW(validateNavigable({off}, *space, "f.json.gz"));
+}
+
+namespace {
+
+int runCli(const std::string& args, std::string* output = nullptr) {
+  const std::string cmd = std::string(NAVBENCH_CLI) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  if (!p) return -1;
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof(buf), p)) out.append(buf, n);
+  const int status = pclose(p);
+  if (output) *output = out;
+  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+}
+
+}  // namespace
+
+TEST(EpisodesCli, GenerateIsDeterministicAndStatsAndValidateRead) {
+  const fs::path dir = tempDir("cli");
+  const std::string scenes = (dir / "scenes").string();
+  ASSERT_EQ(runCli("scenes generate --set test --count 2 --out " + scenes), 0);
+  std::string out;
+  for (const char* name : {"a", "b"}) {
+    ASSERT_EQ(runCli("episodes generate --scenes " + scenes + " --preset quick --seed 3 --out " +
+                         (dir / name).string(), &out), 0) << out;
+  }
+  EXPECT_NE(out.find("episodes 60/60"), std::string::npos) << out;  // progress on stderr
+  for (const Split& s : kAllSplits) {
+    EXPECT_EQ(readBytes(splitPath((dir / "a").string(), s)), readBytes(splitPath((dir / "b").string(), s)));
+  }
+  EXPECT_EQ(readBytes(dir / "a" / "generation.json"), readBytes(dir / "b" / "generation.json"));
+  EXPECT_EQ(readDataset((dir / "a").string()).size(), 60u);
+
+  ASSERT_EQ(runCli("episodes stats --json " + (dir / "a").string(), &out), 0) << out;
+  EXPECT_NE(out.find("\"total\": 60"), std::string::npos) << out;
+  ASSERT_EQ(runCli("episodes stats " + (dir / "a").string(), &out), 0) << out;
+  EXPECT_NE(out.find("straight/hard"), std::string::npos) << out;
+
+  ASSERT_EQ(runCli("episodes validate " + (dir / "a").string() + " --scenes " + scenes, &out), 0) << out;
+  EXPECT_NE(out.find("ok: 60 episodes"), std::string::npos) << out;
+  fs::remove(fs::path(scenes) / "test_01.glb");
+  EXPECT_NE(runCli("episodes validate " + (dir / "a").string() + " --scenes " + scenes, &out), 0);
+  EXPECT_NE(out.find("test_01.glb"), std::string::npos) << out;
+  EXPECT_NE(out.find("not found"), std::string::npos) << out;
+  fs::remove_all(dir);
+}
+
+TEST(EpisodesCli, BadInputExitsNonZeroWithAMessage) {
+  std::string out;
+  EXPECT_NE(runCli("episodes stats /nonexistent/episodes", &out), 0);
+  EXPECT_NE(out.find("/nonexistent/episodes"), std::string::npos) << out;
+  EXPECT_NE(runCli("episodes generate --scenes /nonexistent --preset quick --out /tmp/x", &out), 0);
+  EXPECT_NE(out.find("/nonexistent"), std::string::npos) << out;
+  const fs::path dir = tempDir("cli_bad");
+  EXPECT_NE(runCli("episodes generate --scenes " + dir.string() + " --preset huge --out /tmp/x", &out), 0);
+  EXPECT_NE(out.find("huge"), std::string::npos) << out;
+  EXPECT_NE(runCli("episodes generate --scenes " + dir.string() + " --preset quick --out /tmp/x", &out), 0);
+  EXPECT_NE(out.find("no scene files"), std::string::npos) << out;
+  EXPECT_NE(runCli("episodes stats --bogus-flag " + dir.string(), &out), 0);
+  fs::remove_all(dir);
 }
