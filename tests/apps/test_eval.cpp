@@ -138,6 +138,16 @@ std::vector<std::string> evalArgs(const std::string& agent, const fs::path& out,
           "--progress", "log"};
 }
 
+/// Removes this process's temporary run directories at exit.
+class TempCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(fs::temp_directory_path() / ("navbench_eval_test_" + std::to_string(::getpid())), ec);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new TempCleanup);
+
 }  // namespace
 
 TEST(EvalQuick, OracleIsTheUpperBound) {
