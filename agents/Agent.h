@@ -14,6 +14,14 @@
 
 namespace navbench::agents {
 
+/// Which camera sensors an agent reads. The evaluator renders only these, so
+/// agents that ignore images (random, oracle) run at collision speed.
+struct Sensors {
+  bool rgb = true;
+  bool depth = true;
+  bool any() const { return rgb || depth; }
+};
+
 /// What an agent sees at each step. The Mats are views of the simulator's
 /// buffers (no copy); they are valid only during the act() call.
 struct StepObservation {

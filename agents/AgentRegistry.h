@@ -23,6 +23,8 @@ struct AgentInfo {
   bool privileged = false;
   /// Builds an agent, reading its options from `options`.
   std::function<std::unique_ptr<Agent>(AgentOptions& options)> create;
+  /// Sensors the agent reads (goal image included); unused ones are not rendered.
+  Sensors sensors;
 };
 
 /// A chosen agent with validated, resolved options: builds as many identical
@@ -32,6 +34,7 @@ class AgentSpec {
   AgentSpec(AgentInfo info, YAML::Node resolved);
   const std::string& name() const { return info_.name; }
   bool privileged() const { return info_.privileged; }
+  const Sensors& sensors() const { return info_.sensors; }
   /// The options with every default filled in (written to config.yaml).
   const YAML::Node& options() const { return resolved_; }
   /// A fresh agent instance configured with options().

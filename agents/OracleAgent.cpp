@@ -46,6 +46,7 @@ AgentInfo describeOracleAgent() {
   info.name = "oracle";
   info.summary = "privileged shortest-path follower, STOP within 1 m (upper bound)";
   info.privileged = true;
+  info.sensors = {false, false};  // follows ground truth, never looks
   info.create = [](AgentOptions& o) -> std::unique_ptr<Agent> {
     const double radius = o.getDouble("stop_radius", 1.0);
     if (radius <= 0.0) fail("{}: option 'stop_radius' must be > 0 (meters), got {}", o.source(), radius);

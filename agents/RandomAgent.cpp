@@ -37,6 +37,7 @@ AgentInfo describeRandomAgent() {
   AgentInfo info;
   info.name = "random";
   info.summary = "uniform over forward/left/right, never stops (lower bound)";
+  info.sensors = {false, false};  // blind: nothing to render
   info.create = [](AgentOptions& o) -> std::unique_ptr<Agent> {
     // `seed` varies the per-episode streams between otherwise equal runs.
     const int64_t seed = o.getInt("seed", 0);

@@ -24,6 +24,7 @@ add_library(navbench_eval STATIC
   Progress.cpp
   RunDirectory.cpp
   SceneCache.cpp
+  TrajectoryPicture.cpp
 )
 target_link_libraries(navbench_eval
   PUBLIC navbench_agents navbench_episodes navbench_metrics navbench_scenes navbench_sim

@@ -158,6 +158,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   }
   const size_t total = todo.size() + outcome.skipped;
   req.episodes = std::move(todo);
+  if (o.trajectories) req.trajectories_dir = (dir.path() / "trajectories").string();
 
   Progress progress(spec.name(), total, outcome.skipped, o.progress);
   req.on_result = [&](const metrics::EpisodeResult& r) {

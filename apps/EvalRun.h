@@ -28,6 +28,9 @@ struct EvalRunOptions {
   std::string up = "y";       ///< scene files' up axis
   Progress::Style progress = Progress::Style::Auto;
   bool fsync_each = true;     ///< fsync every record (see metrics::RunLog)
+  /// Write RUN_DIR/trajectories/<path_type>_<difficulty>/<episode_id>.png for
+  /// every episode this session runs (see EvalRequest::trajectories_dir).
+  bool trajectories = false;
   /// Scenes shared with other runs of this process (null = load afresh).
   std::shared_ptr<SceneCache> cache;
 };

@@ -1,15 +1,18 @@
 #include "apps/Evaluator.h"
 
 #include "apps/SceneCache.h"
+#include "apps/TrajectoryPicture.h"
 #include "episodes/ShortestPathFollower.h"
 #include "metrics/Spl.h"
 #include "sim/Error.h"
+#include "sim/ImageIO.h"
 
 #include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
+#include <filesystem>
 #include <mutex>
 #include <numeric>
 #include <thread>
@@ -71,8 +74,9 @@ class EpisodePrivileged final : public agents::PrivilegedInfo {
 /// One worker thread's state: its agent, and a simulator for the scene it is on.
 class Worker {
  public:
-  Worker(const agents::AgentSpec& spec, const EvalRequest& request, SceneCache& cache)
-      : spec_(spec), request_(request), cache_(cache), agent_(spec.create()) {}
+  Worker(const agents::AgentSpec& spec, const EvalRequest& request, SceneCache& cache,
+         TrajectoryMapCache& maps)
+      : spec_(spec), request_(request), cache_(cache), maps_(maps), agent_(spec.create()) {}
 
   metrics::EpisodeResult run(const EvalEpisode& item, long long& steps_out) {
     const episodes::Episode& ep = item.episode;
@@ -114,6 +118,9 @@ class Worker {
     int steps = 0;
     int collisions = 0;
     double path = 0.0;
+    // Positions are only kept when pictures were asked for.
+    std::vector<Eigen::Vector3f>* walked = request_.trajectories_dir.empty() ? nullptr : &walked_;
+    if (walked) walked->assign(1, sim_->pose().position);
     try {
       agents::EpisodeStart es;
       es.goal.rgb = goalObs.rgb;
@@ -135,6 +142,7 @@ class Worker {
         obs = &sim_->step(action);
         path += obs->moved;
         collisions += obs->collided ? 1 : 0;
+        if (walked) walked->push_back(sim_->pose().position);
       }
     } catch (const std::exception& e) {
       end.agent_error = true;
@@ -152,6 +160,7 @@ class Worker {
     r.collisions = collisions;
     r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     steps_out += steps;
+    if (walked) writeTrajectory(ep, res, *walked, r);
     return r;
   }
 
@@ -165,17 +174,37 @@ class Worker {
                                          ep.scene_id, ep.episode_id, ep.length_shortest, std::move(why));
   }
 
+  /// The episode's picture (outside its wall time); throws navbench::Error
+  /// when it cannot be written.
+  void writeTrajectory(const episodes::Episode& ep, const SceneResources& res,
+                       const std::vector<Eigen::Vector3f>& walked, const metrics::EpisodeResult& r) {
+    const std::shared_ptr<const scenes::TopDownMap> base = maps_.get(res);
+    const sim::Pose start = ep.start.toPose();
+    const std::vector<Eigen::Vector3f> shortest =
+        res.geodesic->path(start.position, ep.goal.toPose().position).points;
+    const std::string file = trajectoryPicturePath(request_.trajectories_dir, ep);
+    std::error_code ec;
+    std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);
+    if (ec) fail("cannot create '{}': {}", std::filesystem::path(file).parent_path().string(), ec.message());
+    sim::writePng(file, drawTrajectoryPicture(*base, ep, walked, shortest, r));
+  }
+
   void switchScene(const std::string& path) {
     if (resources_ && resources_->path == path) return;
     // Drop the old simulator (and its EGL context) before making the new one.
     sim_.reset();
     resources_ = cache_.get(path);
-    sim_ = std::make_unique<sim::Simulator>(resources_->scene, resources_->collision, request_.sim);
+    sim::SimulatorConfig config = request_.sim;
+    config.rgb = config.rgb && spec_.sensors().rgb;
+    config.depth = config.depth && spec_.sensors().depth;
+    sim_ = std::make_unique<sim::Simulator>(resources_->scene, resources_->collision, config);
   }
 
   const agents::AgentSpec& spec_;
   const EvalRequest& request_;
   SceneCache& cache_;
+  TrajectoryMapCache& maps_;
+  std::vector<Eigen::Vector3f> walked_;  ///< reused between episodes
   std::unique_ptr<agents::Agent> agent_;
   std::shared_ptr<const SceneResources> resources_;
   std::unique_ptr<sim::Simulator> sim_;
@@ -225,6 +254,7 @@ EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& reque
   std::mutex errorMutex;
   std::exception_ptr firstError;
   std::string renderer;
+  TrajectoryMapCache maps;  // rendered only when pictures are asked for
 
   const int k = std::max(1, std::min<int>(request.threads, std::max<size_t>(1, order.size())));
   if (request.preload_scenes) {
@@ -251,7 +281,7 @@ EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& reque
   const auto t0 = Clock::now();
   auto work = [&](int index) {
     try {
-      Worker worker(agent, request, cache);
+      Worker worker(agent, request, cache, maps);
       while (!stop) {
         const size_t i = next.fetch_add(1);
         if (i >= order.size()) break;

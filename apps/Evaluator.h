@@ -49,6 +49,10 @@ struct EvalRequest {
   /// Scenes already loaded by an earlier run in this process (reproduce runs
   /// several agents on the same scenes); null = a fresh cache.
   std::shared_ptr<SceneCache> cache;
+  /// When not empty: a top-down trajectory picture of every episode run (not
+  /// of invalid ones) is written to DIR/<path_type>_<difficulty>/<episode_id>.png
+  /// (apps/TrajectoryPicture.h). Empty = off, at no cost.
+  std::string trajectories_dir;
   /// Called from worker threads (serialise inside) as each episode finishes,
   /// in completion order. Exceptions thrown here stop the run and are
   /// rethrown by run().

@@ -1,5 +1,5 @@
 // `navbench eval --agent NAME [--agent-config FILE] --episodes DIR --scenes DIR
-//  --out RUN_DIR [--threads K] [--limit N] [--resume]`: runs one agent through
+//  --out RUN_DIR [--threads K] [--limit N] [--resume] [--trajectories]`: runs one agent through
 // an episode dataset under the NRNS protocol into a run directory.
 #include "apps/Commands.h"
 #include "apps/EvalRun.h"
@@ -27,6 +27,8 @@ void registerEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--limit", opts->limit, "at most N episodes per split (0 = all)")->capture_default_str();
   cmd->add_flag("--resume", opts->resume, "continue RUN_DIR, skipping finished episodes");
+  cmd->add_flag("--trajectories", opts->trajectories,
+                "write a top-down picture of each episode run to RUN_DIR/trajectories/<split>/<id>.png");
   cmd->add_option("--width", opts->width, "render width in pixels (NRNS: 640)")->capture_default_str();
   cmd->add_option("--height", opts->height, "render height in pixels (NRNS: 480)")->capture_default_str();
   cmd->add_option("--up", opts->up, "up axis of the scene files: y or z")->capture_default_str();

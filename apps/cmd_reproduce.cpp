@@ -1,4 +1,5 @@
-// `navbench reproduce --preset quick|paper --out RUN_DIR [--resume] [--threads K]`:
+// `navbench reproduce --preset quick|paper --out RUN_DIR [--resume] [--threads K]
+//  [--trajectories]`:
 // the main job. Generates what is missing (test homes, the preset's episodes),
 // evaluates every registered agent into RUN_DIR/<agent>/ (each a complete
 // eval run directory), writes RUN_DIR/table.{md,csv,tex} and prints the table.
@@ -33,6 +34,7 @@ struct ReproduceOptions {
   std::string out;
   std::string data;  // default RUN_DIR/data
   bool resume = false;
+  bool trajectories = false;  // each agent's eval writes trajectory pictures
   int threads = 1;
   int scene_count = -1;
   uint64_t seed = 0;
@@ -73,6 +75,7 @@ void reproduce(const ReproduceOptions& o) {
     e.out = (out / agent).string();
     e.threads = o.threads;
     e.resume = o.resume;
+    e.trajectories = o.trajectories;
     e.width = o.width;
     e.height = o.height;
     e.progress = style;
@@ -168,6 +171,7 @@ void registerReproduceCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--out", o->out, "RUN_DIR; each agent goes to RUN_DIR/<agent>/")->required();
   cmd->add_flag("--resume", o->resume, "continue an interrupted reproduce");
+  cmd->add_flag("--trajectories", o->trajectories, "trajectory pictures in RUN_DIR/<agent>/trajectories/");
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   cmd->add_option("--data", o->data, "where scenes and episodes are generated/reused (default RUN_DIR/data)");
   cmd->add_option("--scene-count", o->scene_count, "homes of the test set to use (-1 = all 14)")

@@ -7,6 +7,7 @@
 #include <GL/glcorearb.h>
 
 #include <Eigen/Geometry>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
 #include <array>
@@ -14,17 +15,21 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <unordered_map>
 #include <vector>
 
 // How it is fast on llvmpipe, where triangles (not pixels) dominate at small
 // sizes:
-//  - meshes are cut at upload into spatial chunks of at most kChunkTriangles
-//    (generated homes already come one mesh per room and material), each with
-//    its own VAO/VBO/EBO and bounds, so frustum culling drops what the camera
-//    cannot see; back faces are culled by GL;
-//  - base colour is baked into the vertex colour, so a draw changes only the
-//    texture binding and the VAO; chunks are drawn front to back so the early
-//    depth test rejects hidden fragments;
+//  - every texture is a layer of one texture array (resized to a common
+//    size) and the layer is a vertex attribute, so materials need no state
+//    change: all meshes are merged and cut at upload into spatial chunks of at
+//    most kChunkTriangles, each with its own VAO/VBO/EBO and bounds. On
+//    llvmpipe a draw call costs tens of microseconds, so few large chunks beat
+//    one draw per (room, material): 71 draws -> 8 took a generated home from
+//    1.5 to ~0.5 ms per 128x128 frame. Frustum culling drops chunks the
+//    camera cannot see; back faces are culled by GL;
+//  - base colour is baked into the vertex colour; chunks are drawn front to
+//    back so the early depth test rejects hidden fragments;
 //  - the fragment shader writes linear depth (clip w = distance along the
 //    optical axis) to an R32F attachment, so both RGB and depth are read with
 //    one glReadPixels each, straight into the caller's Mats, with no CPU pass;
@@ -37,22 +42,27 @@
 namespace navbench::sim {
 namespace {
 
-constexpr size_t kChunkTriangles = 256;  // split meshes above this (a sweep on nav_test.obj: 64-1024 within noise)
+constexpr size_t kChunkTriangles = 256;  // split chunks above this (sweep: see the note above)
+constexpr int kMaxLayerSize = 2048;      // texture array layers are at most this many pixels a side
+constexpr size_t kMaxTextureBytes = size_t(512) << 20;  // layers shrink until the array fits
 constexpr float kChunkMinExtent = 1.0f;   // meters; do not split smaller boxes
 
 const char* const kVertexShader = R"(#version 330 core
 layout(location = 0) in vec3 a_position;
 layout(location = 1) in vec2 a_uv;
 layout(location = 2) in vec3 a_color;
+layout(location = 3) in float a_layer;
 uniform mat4 u_view_proj;
 out vec2 v_uv;
 out vec3 v_color;
+flat out float v_layer;
 out float v_depth;
 void main() {
   gl_Position = u_view_proj * vec4(a_position, 1.0);
   // Scene uvs have v up (OpenGL/assimp convention); textures are stored top row first.
   v_uv = vec2(a_uv.x, 1.0 - a_uv.y);
   v_color = a_color;
+  v_layer = a_layer;
   v_depth = gl_Position.w;  // distance along the optical axis, meters
 }
 )";
@@ -60,21 +70,30 @@ void main() {
 const char* const kFragmentShader = R"(#version 330 core
 in vec2 v_uv;
 in vec3 v_color;
+flat in float v_layer;
 in float v_depth;
-uniform sampler2D u_texture;
+uniform sampler2DArray u_textures;
 layout(location = 0) out vec4 out_color;
 layout(location = 1) out float out_depth;
 void main() {
-  out_color = vec4(texture(u_texture, v_uv).rgb * v_color, 1.0);
+  out_color = vec4(texture(u_textures, vec3(v_uv, v_layer)).rgb * v_color, 1.0);
   out_depth = v_depth;
 }
 )";
 
-/// Interleaved vertex as uploaded: 24 bytes.
+/// Interleaved vertex as uploaded: 28 bytes.
 struct GpuVertex {
   float position[3];
   float uv[2];
   uint8_t color[4];
+  float layer;  // texture array layer, 0 = white
+};
+
+/// One triangle of the scene: mesh index and triangle index in that mesh.
+struct TriRef {
+  uint32_t mesh;
+  uint32_t tri;
+  bool operator<(const TriRef& o) const { return mesh < o.mesh || (mesh == o.mesh && tri < o.tri); }
 };
 
 /// A drawable piece of a mesh.
@@ -82,7 +101,6 @@ struct Chunk {
   GLuint vao = 0, vbo = 0, ebo = 0;
   GLsizei index_count = 0;
   GLenum index_type = GL_UNSIGNED_INT;
-  GLuint texture = 0;
   Aabb bounds;
   size_t triangles = 0;
 };
@@ -156,8 +174,7 @@ struct Renderer::Impl {
   GLuint program = 0;
   GLint view_proj_location = -1;
   GLuint fbo = 0, color_rb = 0, depth_value_rb = 0, depth_rb = 0;
-  GLuint white_texture = 0;
-  std::vector<GLuint> textures;  // per Scene::textures
+  GLuint texture_array = 0;  // layer 0 white, layer i+1 = Scene::textures[i]
   std::vector<Chunk> chunks;
   std::vector<std::pair<float, uint32_t>> visible;  // reused per frame
   Eigen::Matrix4f projection;
@@ -167,7 +184,7 @@ struct Renderer::Impl {
     program = linkProgram();
     glUseProgram(program);
     view_proj_location = glGetUniformLocation(program, "u_view_proj");
-    glUniform1i(glGetUniformLocation(program, "u_texture"), 0);
+    glUniform1i(glGetUniformLocation(program, "u_textures"), 0);
     makeFramebuffer();
     uploadTextures(scene);
     uploadMeshes(scene);
@@ -229,59 +246,69 @@ struct Renderer::Impl {
     }
   }
 
-  GLuint uploadTexture(const cv::Mat& rgb) {
-    const cv::Mat img = rgb.isContinuous() ? rgb : rgb.clone();
-    GLuint t = 0;
-    glGenTextures(1, &t);
-    glBindTexture(GL_TEXTURE_2D, t);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, img.cols, img.rows, 0, GL_RGB, GL_UNSIGNED_BYTE,
-                 img.data);
-    if (camera.mipmaps) glGenerateMipmap(GL_TEXTURE_2D);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER,
-                    camera.mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_REPEAT);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_REPEAT);
-    return t;
-  }
-
   void uploadTextures(const Scene& scene) {
-    const cv::Mat white(1, 1, CV_8UC3, cv::Scalar(255, 255, 255));
-    white_texture = uploadTexture(white);
-    for (const Texture& tex : scene.textures) textures.push_back(uploadTexture(tex.rgb));
+    int size = 1;
+    for (const Texture& tex : scene.textures) size = std::max({size, tex.rgb.cols, tex.rgb.rows});
+    size = std::min(size, kMaxLayerSize);
+    const size_t layers = scene.textures.size() + 1;
+    while (size > 64 && static_cast<size_t>(size) * size * 3 * layers > kMaxTextureBytes) size /= 2;
+    glGenTextures(1, &texture_array);
+    glBindTexture(GL_TEXTURE_2D_ARRAY, texture_array);
+    glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+    glTexImage3D(GL_TEXTURE_2D_ARRAY, 0, GL_RGB8, size, size, static_cast<GLsizei>(layers), 0, GL_RGB,
+                 GL_UNSIGNED_BYTE, nullptr);
+    cv::Mat layer(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
+    for (size_t i = 0; i < layers; ++i) {
+      if (i > 0) {
+        const cv::Mat& src = scene.textures[i - 1].rgb;
+        if (src.cols == size && src.rows == size) {
+          src.copyTo(layer);
+        } else {
+          cv::resize(src, layer, cv::Size(size, size), 0, 0, src.cols > size ? cv::INTER_AREA : cv::INTER_LINEAR);
+        }
+      }
+      glTexSubImage3D(GL_TEXTURE_2D_ARRAY, 0, 0, 0, static_cast<GLint>(i), size, size, 1, GL_RGB,
+                      GL_UNSIGNED_BYTE, layer.data);
+    }
+    if (camera.mipmaps) glGenerateMipmap(GL_TEXTURE_2D_ARRAY);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MIN_FILTER,
+                    camera.mipmaps ? GL_LINEAR_MIPMAP_LINEAR : GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_S, GL_REPEAT);
+    glTexParameteri(GL_TEXTURE_2D_ARRAY, GL_TEXTURE_WRAP_T, GL_REPEAT);
   }
 
   void uploadMeshes(const Scene& scene) {
-    std::vector<uint32_t> tris;
+    std::vector<TriRef> tris;
     std::vector<Eigen::Vector3f> centroids;
-    for (const Mesh& mesh : scene.meshes) {
-      const size_t n = mesh.triangleCount();
-      if (n == 0) continue;
-      tris.resize(n);
-      centroids.resize(n);
-      for (size_t t = 0; t < n; ++t) {
-        tris[t] = static_cast<uint32_t>(t);
+    tris.reserve(scene.triangleCount());
+    centroids.reserve(scene.triangleCount());
+    for (uint32_t m = 0; m < scene.meshes.size(); ++m) {
+      const Mesh& mesh = scene.meshes[m];
+      for (uint32_t t = 0; t < mesh.triangleCount(); ++t) {
         const uint32_t* i = &mesh.indices[3 * t];
-        centroids[t] = (mesh.positions[i[0]] + mesh.positions[i[1]] + mesh.positions[i[2]]) / 3.0f;
+        tris.push_back({m, t});
+        centroids.push_back((mesh.positions[i[0]] + mesh.positions[i[1]] + mesh.positions[i[2]]) / 3.0f);
       }
-      split(scene, mesh, centroids, tris.begin(), tris.end());
     }
+    std::vector<uint32_t> order(tris.size());
+    for (uint32_t k = 0; k < order.size(); ++k) order[k] = k;
+    split(scene, tris, centroids, order.begin(), order.end());
   }
 
   using TriIt = std::vector<uint32_t>::iterator;
 
   // Recursively halves a triangle set at the centroid median of its longest
   // axis until a piece is small in triangles or in extent.
-  void split(const Scene& scene, const Mesh& mesh, const std::vector<Eigen::Vector3f>& centroids,
-             TriIt begin, TriIt end) {
+  void split(const Scene& scene, const std::vector<TriRef>& tris,
+             const std::vector<Eigen::Vector3f>& centroids, TriIt begin, TriIt end) {
     const size_t n = static_cast<size_t>(end - begin);
     Aabb box;
     for (TriIt t = begin; t != end; ++t) box.extend(centroids[*t]);
     int axis = 0;
     box.size().maxCoeff(&axis);
     if (n <= kChunkTriangles || box.size()[axis] < kChunkMinExtent) {
-      emitChunk(scene, mesh, begin, end);
+      emitChunk(scene, tris, begin, end);
       return;
     }
     TriIt mid = begin + static_cast<long>(n / 2);
@@ -289,30 +316,35 @@ struct Renderer::Impl {
       const float ca = centroids[a][axis], cb = centroids[b][axis];
       return ca < cb || (ca == cb && a < b);
     });
-    split(scene, mesh, centroids, begin, mid);
-    split(scene, mesh, centroids, mid, end);
+    split(scene, tris, centroids, begin, mid);
+    split(scene, tris, centroids, mid, end);
   }
 
-  void emitChunk(const Scene& scene, const Mesh& mesh, TriIt begin, TriIt end) {
-    Eigen::Vector3f base = Eigen::Vector3f::Ones();
-    GLuint texture = white_texture;
-    if (mesh.material >= 0) {
-      const Material& mat = scene.materials[static_cast<size_t>(mesh.material)];
-      base = mat.base_color;
-      if (mat.texture >= 0) texture = textures[static_cast<size_t>(mat.texture)];
-    }
+  void emitChunk(const Scene& scene, const std::vector<TriRef>& tris, TriIt begin, TriIt end) {
     // Compact the vertices this chunk uses (sorted triangle order keeps it deterministic).
-    std::sort(begin, end);
-    std::vector<uint32_t> remap(mesh.positions.size(), UINT32_MAX);
+    std::vector<TriRef> refs;
+    refs.reserve(static_cast<size_t>(end - begin));
+    for (TriIt t = begin; t != end; ++t) refs.push_back(tris[*t]);
+    std::sort(refs.begin(), refs.end());
+    std::unordered_map<uint64_t, uint32_t> remap;
     std::vector<GpuVertex> vertices;
     std::vector<uint32_t> indices;
-    indices.reserve(static_cast<size_t>(end - begin) * 3);
+    indices.reserve(refs.size() * 3);
     Chunk chunk;
-    for (TriIt t = begin; t != end; ++t) {
+    for (const TriRef& ref : refs) {
+      const Mesh& mesh = scene.meshes[ref.mesh];
+      Eigen::Vector3f base = Eigen::Vector3f::Ones();
+      float layer = 0.0f;
+      if (mesh.material >= 0) {
+        const Material& mat = scene.materials[static_cast<size_t>(mesh.material)];
+        base = mat.base_color;
+        if (mat.texture >= 0) layer = static_cast<float>(mat.texture + 1);
+      }
       for (int k = 0; k < 3; ++k) {
-        const uint32_t src = mesh.indices[3 * *t + static_cast<uint32_t>(k)];
-        if (remap[src] == UINT32_MAX) {
-          remap[src] = static_cast<uint32_t>(vertices.size());
+        const uint32_t src = mesh.indices[3 * ref.tri + static_cast<uint32_t>(k)];
+        const uint64_t key = (static_cast<uint64_t>(ref.mesh) << 32) | src;
+        auto [it, inserted] = remap.emplace(key, static_cast<uint32_t>(vertices.size()));
+        if (inserted) {
           GpuVertex v{};
           const Eigen::Vector3f& p = mesh.positions[src];
           std::copy(p.data(), p.data() + 3, v.position);
@@ -326,15 +358,15 @@ struct Renderer::Impl {
           v.color[1] = toByte(c.y());
           v.color[2] = toByte(c.z());
           v.color[3] = 255;
+          v.layer = layer;
           vertices.push_back(v);
           chunk.bounds.extend(p);
         }
-        indices.push_back(remap[src]);
+        indices.push_back(it->second);
       }
     }
     chunk.triangles = static_cast<size_t>(end - begin);
     chunk.index_count = static_cast<GLsizei>(indices.size());
-    chunk.texture = texture;
 
     glGenVertexArrays(1, &chunk.vao);
     glBindVertexArray(chunk.vao);
@@ -351,6 +383,9 @@ struct Renderer::Impl {
     glEnableVertexAttribArray(2);
     glVertexAttribPointer(2, 3, GL_UNSIGNED_BYTE, GL_TRUE, sizeof(GpuVertex),
                           reinterpret_cast<void*>(offsetof(GpuVertex, color)));
+    glEnableVertexAttribArray(3);
+    glVertexAttribPointer(3, 1, GL_FLOAT, GL_FALSE, sizeof(GpuVertex),
+                          reinterpret_cast<void*>(offsetof(GpuVertex, layer)));
     glGenBuffers(1, &chunk.ebo);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, chunk.ebo);
     if (vertices.size() <= 65536) {
@@ -400,13 +435,8 @@ struct Renderer::Impl {
     std::sort(visible.begin(), visible.end());
 
     size_t triangles = 0;
-    GLuint bound_texture = 0;
     for (const auto& entry : visible) {
       const Chunk& c = chunks[entry.second];
-      if (c.texture != bound_texture) {
-        glBindTexture(GL_TEXTURE_2D, c.texture);
-        bound_texture = c.texture;
-      }
       glBindVertexArray(c.vao);
       glDrawElements(GL_TRIANGLES, c.index_count, c.index_type, nullptr);
       triangles += c.triangles;

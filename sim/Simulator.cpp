@@ -8,7 +8,7 @@ Simulator::Simulator(std::shared_ptr<const Scene> scene,
                      std::shared_ptr<const CollisionWorld> collision, SimulatorConfig config)
     : scene_(std::move(scene)), collision_(std::move(collision)), config_(config) {
   NAVBENCH_ASSERT(scene_ && collision_);
-  if (config_.render) renderer_ = std::make_unique<Renderer>(*scene_, config_.camera);
+  if (config_.render && (config_.rgb || config_.depth)) renderer_ = std::make_unique<Renderer>(*scene_, config_.camera);
 }
 
 Simulator::~Simulator() = default;
@@ -59,7 +59,8 @@ Observation Simulator::renderAt(const Pose& pose) {
 void Simulator::renderInto(const Pose& pose, Observation& obs) {
   if (!renderer_) return;
   const Eigen::Vector3f eye = pose.position + Eigen::Vector3f(0.0f, config_.camera_height, 0.0f);
-  renderer_->render(eye, pose.yaw, &obs.rgb, &obs.depth);
+  renderer_->render(eye, pose.yaw, config_.rgb ? &obs.rgb : nullptr,
+                    config_.depth ? &obs.depth : nullptr);
 }
 
 const Pose& Simulator::pose() const { return obs_.pose; }

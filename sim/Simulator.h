@@ -17,7 +17,9 @@ struct SimulatorConfig {
   float camera_height = 1.25f;       ///< meters above the feet
   float forward_step = 0.25f;        ///< meters per MOVE_FORWARD
   float turn_deg = 15.0f;            ///< degrees per TURN_LEFT / TURN_RIGHT
-  bool render = true;                ///< false: motion only, empty rgb/depth
+  bool render = true;                ///< false: motion only, no EGL context, empty rgb/depth
+  bool rgb = true;                   ///< render the RGB sensor (when render is true)
+  bool depth = true;                 ///< render the depth sensor (when render is true)
 };
 
 class Simulator {
@@ -41,7 +43,7 @@ class Simulator {
   const SimulatorConfig& config() const;
   const Scene& scene() const;
   const CollisionWorld& collision() const;
-  /// Null when config.render is false.
+  /// Null when config.render is false or no sensor is enabled.
   Renderer* renderer();
 
  private:

@@ -53,3 +53,9 @@ target_compile_definitions(test_eval PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbenc
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_eval navbench)
 gtest_discover_tests(test_eval DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
+add_executable(test_trajectories apps/test_trajectories.cpp)
+target_link_libraries(test_trajectories PRIVATE navbench_warnings navbench_eval GTest::gtest_main Threads::Threads)
+target_compile_definitions(test_trajectories PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
+  NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+add_dependencies(test_trajectories navbench)
+gtest_discover_tests(test_trajectories DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)

@@ -7,6 +7,7 @@
 #include "sim/Error.h"
 #include "sim/ImageIO.h"
 #include "sim/Renderer.h"
+#include "sim/Simulator.h"
 #include "tests/support/TestScenes.h"
 
 #include <gtest/gtest.h>
@@ -375,4 +376,33 @@ TEST(Renderer, BadInputThrows) {
 }
 
 }  // namespace
+}  // namespace navbench::sim
+
+namespace navbench::sim {
+
+// Agents declare the sensors they read; the simulator renders only those.
+TEST(SimulatorSensors, RendersOnlyEnabledSensors) {
+  auto scene = testing::share(testing::boxRoom(-2, -3, 2, 3));
+  auto collision = std::make_shared<const CollisionWorld>(*scene);
+  Pose pose;  // centre of the room, facing the north wall 3 m away
+  SimulatorConfig depth_only;
+  depth_only.camera.width = 32;
+  depth_only.camera.height = 24;
+  depth_only.rgb = false;
+  Simulator sim(scene, collision, depth_only);
+  const Observation& obs = sim.reset(pose);
+  EXPECT_TRUE(obs.rgb.empty());
+  ASSERT_FALSE(obs.depth.empty());
+  EXPECT_NEAR(obs.depth.at<float>(12, 16), 3.0f, 0.05f);
+
+  SimulatorConfig blind = depth_only;
+  blind.depth = false;
+  Simulator blind_sim(scene, collision, blind);
+  EXPECT_EQ(blind_sim.renderer(), nullptr);  // no EGL context at all
+  const Observation& b = blind_sim.reset(pose);
+  EXPECT_TRUE(b.rgb.empty() && b.depth.empty());
+  blind_sim.step(Action::MoveForward);
+  EXPECT_NEAR(blind_sim.pose().position.z(), -0.25f, 1e-4f);  // motion still simulated
+}
+
 }  // namespace navbench::sim
