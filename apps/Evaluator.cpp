@@ -195,8 +195,8 @@ class Worker {
     sim_.reset();
     resources_ = cache_.get(path);
     sim::SimulatorConfig config = request_.sim;
-    config.rgb = config.rgb && spec_.sensors().rgb;
-    config.depth = config.depth && spec_.sensors().depth;
+    config.rgb = config.rgb && (spec_.sensors().rgb || request_.render_all_sensors);
+    config.depth = config.depth && (spec_.sensors().depth || request_.render_all_sensors);
     sim_ = std::make_unique<sim::Simulator>(resources_->scene, resources_->collision, config);
   }
 

@@ -46,6 +46,9 @@ struct EvalRequest {
   /// Load every scene before the clock starts (benchmarks): wall_seconds
   /// then covers episodes only.
   bool preload_scenes = false;
+  /// Render RGB and depth every step even when the agent declares it reads
+  /// neither (benchmarks of the visual pipeline); results are unchanged.
+  bool render_all_sensors = false;
   /// Scenes already loaded by an earlier run in this process (reproduce runs
   /// several agents on the same scenes); null = a fresh cache.
   std::shared_ptr<SceneCache> cache;

@@ -107,6 +107,7 @@ struct BenchEvalOptions {
   int height = 480;
   int limit = 0;
   bool json = false;
+  bool render = false;  ///< render RGB-D every step even for blind agents
 };
 
 void benchEval(const BenchEvalOptions& o) {
@@ -127,6 +128,7 @@ void benchEval(const BenchEvalOptions& o) {
   req.sim.camera.height = o.height;
   req.cache = cache;
   req.preload_scenes = true;
+  req.render_all_sensors = o.render;
   std::mutex m;
   size_t successes = 0;
   req.on_result = [&](const metrics::EpisodeResult& r) {
@@ -150,6 +152,7 @@ void benchEval(const BenchEvalOptions& o) {
   j["success_rate"] = s.episodes ? static_cast<double>(successes) / s.episodes : 0.0;
   j["scene_load_seconds"] = s.scene_load_seconds;
   j["total_seconds"] = total;
+  j["rendering"] = o.render || spec.sensors().any();
   j["renderer"] = s.renderer;
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
@@ -197,6 +200,8 @@ void registerBenchEvalCommand(CLI::App& bench) {
   cmd->add_option("--height", o->height, "render height")->capture_default_str();
   cmd->add_option("--limit", o->limit, "at most N episodes per split (0 = all)")->capture_default_str();
   cmd->add_flag("--json", o->json, "print one JSON object");
+  cmd->add_flag("--render", o->render,
+                "render RGB-D every step even when the agent reads no sensor (visual-agent cost)");
   cmd->callback([o] { benchEval(*o); });
 }
 
