@@ -142,7 +142,7 @@ TEST(AgentRegistry, FileWithNestedAgentOptions) {
 
 TEST(AgentRegistry, DuplicateNameRejected) {
   AgentRegistry r;
-  AgentInfo a{"x", "", false, [](AgentOptions&) -> std::unique_ptr<Agent> { return nullptr; }};
+  AgentInfo a{"x", "", false, [](AgentOptions&) -> std::unique_ptr<Agent> { return nullptr; }, {}};
   r.add(a);
   EXPECT_THROW(r.add(a), navbench::Error);
 }

@@ -10,6 +10,8 @@
 #include "metrics/Spl.h"
 #include "sim/Error.h"
 
+#include "tests/apps/EvalTestData.h"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -33,23 +35,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kData = NAVBENCH_EVAL_DATA;
-const fs::path kScenes = kData / "scenes";
+const fs::path kData = navbench::testing::kEvalData;
+const fs::path kScenes = navbench::testing::kEvalScenes;
 
-fs::path episodesDir() {
-  for (const auto& e : fs::directory_iterator(kData / "episodes")) {
-    if (e.path().filename().string().rfind("quick-", 0) == 0 && fs::exists(e.path() / "COMPLETE")) return e.path();
-  }
-  ADD_FAILURE() << "no quick dataset under " << kData << " (run the eval_quick_data fixture)";
-  return {};
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("navbench_eval_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
+fs::path episodesDir() { return navbench::testing::evalEpisodesDir(); }
+fs::path freshDir(const std::string& name) { return navbench::testing::freshTestDir("eval_test", name); }
 
 std::string readFile(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -279,7 +269,7 @@ TEST(EvalQuick, AgentThatThrowsIsRecordedAndTheRunGoesOn) {
     int steps_ = 0;
   };
   agents::AgentInfo info{"flaky", "test agent", false,
-                         [](agents::AgentOptions&) -> std::unique_ptr<agents::Agent> { return std::make_unique<Flaky>(); }};
+                         [](agents::AgentOptions&) -> std::unique_ptr<agents::Agent> { return std::make_unique<Flaky>(); }, {}};
   const agents::AgentSpec spec(info, YAML::Node(YAML::NodeType::Map));
   app::EvalRequest req;
   req.episodes = app::loadEvalEpisodes(episodesDir().string(), kScenes.string(), 1);

@@ -8,6 +8,8 @@
 #include "scenes/TopDown.h"
 #include "sim/ImageIO.h"
 
+#include "tests/apps/EvalTestData.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -23,23 +25,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const fs::path kData = NAVBENCH_EVAL_DATA;
-const fs::path kScenes = kData / "scenes";
+const fs::path kData = navbench::testing::kEvalData;
+const fs::path kScenes = navbench::testing::kEvalScenes;
 
-fs::path episodesDir() {
-  for (const auto& e : fs::directory_iterator(kData / "episodes")) {
-    if (e.path().filename().string().rfind("quick-", 0) == 0 && fs::exists(e.path() / "COMPLETE")) return e.path();
-  }
-  ADD_FAILURE() << "no quick dataset under " << kData << " (run the eval_quick_data fixture)";
-  return {};
-}
-
-fs::path freshDir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("navbench_traj_test_" + std::to_string(::getpid())) / name;
-  fs::remove_all(d);
-  fs::create_directories(d.parent_path());
-  return d;
-}
+fs::path episodesDir() { return navbench::testing::evalEpisodesDir(); }
+fs::path freshDir(const std::string& name) { return navbench::testing::freshTestDir("traj_test", name); }
 
 cv::Vec3b rgb(const cv::Scalar& s) {
   return {static_cast<uint8_t>(s[0]), static_cast<uint8_t>(s[1]), static_cast<uint8_t>(s[2])};
