@@ -48,6 +48,15 @@ std::string latexEscape(const std::string& text) {
   return out;
 }
 
+// A row with no number at all in a block (a published method the paper only
+// reports for curved paths) is left out of that block rather than shown as dashes.
+bool blockEmpty(const TableRow& row, PathType p) {
+  for (Column c : kColumns) {
+    if (!std::isnan(row.at(p, c).success)) return false;
+  }
+  return true;
+}
+
 std::string markdown(const std::vector<TableRow>& rows) {
   std::string out = "| Path | Agent |";
   for (const char* title : kColumnTitles) out += fmt::format(" {0} Succ | {0} SPL |", title);
@@ -56,6 +65,7 @@ std::string markdown(const std::vector<TableRow>& rows) {
   out += "\n";
   for (PathType p : kPathTypes) {
     for (const TableRow& row : rows) {
+      if (blockEmpty(row, p)) continue;
       out += fmt::format("| {} | {} |", kBlockTitles[static_cast<int>(p)], markdownEscape(row.agent));
       for (Column c : kColumns) {
         const Cell& cell = row.at(p, c);
@@ -98,6 +108,7 @@ std::string latex(const std::vector<TableRow>& rows) {
     out += fmt::format("\\multicolumn{{9}}{{|l|}}{{\\textbf{{{}}}}} \\\\\n\\hline\n",
                        kBlockTitles[static_cast<int>(p)]);
     for (const TableRow& row : rows) {
+      if (blockEmpty(row, p)) continue;
       out += latexEscape(row.agent);
       for (Column c : kColumns) {
         const Cell& cell = row.at(p, c);

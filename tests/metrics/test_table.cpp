@@ -115,8 +115,7 @@ TEST(Table, MarkdownExact) {
       "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
       "| Straight | a | 50.0 | 50.0 | 66.7 | 25.0 | 0.0 | 0.0 | 38.9 | 25.0 |\n"
       "| Straight | b | 25.0 | 12.3 | - | - | - | - | - | - |\n"
-      "| Curved | a | 100.0 | 80.0 | - | - | - | - | - | - |\n"
-      "| Curved | b | - | - | - | - | - | - | - | - |\n";
+      "| Curved | a | 100.0 | 80.0 | - | - | - | - | - | - |\n";  // b has no curved records: no row
   EXPECT_EQ(formatTable(aggregate(fixture()), TableFormat::Markdown), expected);
 }
 
@@ -149,7 +148,6 @@ TEST(Table, LatexExact) {
       "\\multicolumn{9}{|l|}{\\textbf{Curved}} \\\\\n"
       "\\hline\n"
       "a & 100.0 & 80.0 & - & - & - & - & - & - \\\\\n"
-      "b & - & - & - & - & - & - & - & - \\\\\n"
       "\\hline\n"
       "\\end{tabular}\n";
   EXPECT_EQ(formatTable(aggregate(fixture()), TableFormat::Latex), expected);
