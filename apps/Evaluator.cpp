@@ -278,6 +278,7 @@ EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& reque
     for (auto& t : loaders) t.join();
     for (const std::string& p : paths) cache.get(p);
   }
+  sim::Renderer::planThreads(k, request.sim.camera);
   const auto t0 = Clock::now();
   auto work = [&](int index) {
     try {

@@ -131,6 +131,7 @@ void runBenchSim(const BenchSimOptions& o) {
   sim::SimulatorConfig config;
   config.camera.width = o.width;
   config.camera.height = o.height;
+  sim::Renderer::planThreads(o.threads, config.camera);
 
   const int k = o.threads;
   std::vector<WorkerResult> results(static_cast<size_t>(k));

@@ -17,16 +17,32 @@
 
 namespace navbench::sim {
 
-// LP_NUM_THREADS, measured with `navbench bench sim` on nav_test.obj on the
-// 2-core CPU machine (interleaved A/B runs; the machine was shared, so the
-// figures are noisy): one thread, 128x128: 0 -> 1,213-1,279 steps/s, 2 ->
-// 1,439-2,160; 640x480: 0 -> 89-91, 2 -> 351-367; two simulators on two
-// threads were no worse with 2. One rasterizer thread per core wins or ties
-// everywhere measured, so that is the default; set LP_NUM_THREADS to override
-// (0 rasterizes on the calling thread, which may suit many simulators).
-std::string defaultLpNumThreads() {
-  const unsigned cores = std::thread::hardware_concurrency();
-  return std::to_string(std::clamp(cores, 1u, 16u));
+// LP_NUM_THREADS (llvmpipe rasterizer threads, read when a display opens),
+// measured with `navbench bench sim` on generated home test_03 (1,024
+// triangles) on the quiet 2-core CPU machine, steps/s:
+//   one simulator,  128x128:  0 -> 2,890-3,030   1 -> 1,950   2 -> 2,140-2,630
+//   one simulator,  640x480:  0 ->   250-280     1 ->   212   2 ->   320-360
+//   two simulators, 128x128:  0 -> 5,175 (two displays)         2 -> 3,920
+//   two simulators, 640x480:  0 ->   489 (two displays)         2 ->   382
+// So each simulator gets its share of the cores, cores / simulators
+// rasterizer threads, except that small frames (<= 256x256) and shares of
+// one core or less rasterize on the calling thread (0: no hand-off, which
+// costs more than it gains there). planRendererThreads() applies this before
+// the first display opens; the user's own LP_NUM_THREADS always wins.
+std::string lpNumThreadsFor(int simulators, long pixels) {
+  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
+  const unsigned share = cores / static_cast<unsigned>(std::max(1, simulators));
+  const bool small = pixels > 0 && pixels <= 256L * 256L;
+  return std::to_string(share <= 1 || small ? 0u : std::min(share, 16u));
+}
+
+namespace {
+// Whether LP_NUM_THREADS came from the user (then navbench never touches it).
+const bool kUserLpNumThreads = std::getenv("LP_NUM_THREADS") != nullptr;
+}  // namespace
+
+void planRendererThreads(int simulators, long pixels) {
+  if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(simulators, pixels).c_str(), 1);
 }
 
 namespace {
@@ -68,8 +84,8 @@ Fn eglProc(const char* name) {
   return reinterpret_cast<Fn>(eglGetProcAddress(name));
 }
 
-/// The process-wide EGL display, opened by the first context and terminated
-/// when the last one goes.
+/// A process-wide EGL display, opened by the first context on it and
+/// terminated when the last one goes.
 struct SharedDisplay {
   std::mutex mutex;
   EGLDisplay display = EGL_NO_DISPLAY;
@@ -78,10 +94,18 @@ struct SharedDisplay {
   int refs = 0;
   std::string platform;
 
-  static SharedDisplay& get() {
-    static SharedDisplay d;
-    return d;
+  /// Slot 0 is the display chosen below. Slot 1 exists only on Mesa's
+  /// software renderer: the software EGL device, a second display with its
+  /// own llvmpipe screen. llvmpipe serialises rasterization per screen, so
+  /// two simulators on one display run no faster than one; spreading
+  /// contexts over both displays lets two threads render in parallel.
+  static SharedDisplay& get(int slot) {
+    static SharedDisplay d[2];
+    d[1].alternate = true;
+    return d[slot];
   }
+  bool alternate = false;
+  bool unavailable = false;  // slot 1: no software device to open
 
   // Tries to initialize `dpy`; on success keeps it.
   bool tryInit(EGLDisplay dpy, const std::string& name, std::string& log) {
@@ -100,8 +124,9 @@ struct SharedDisplay {
   }
 
   void open() {
-    // Only when the user has not chosen: llvmpipe reads it at eglInitialize.
-    setenv("LP_NUM_THREADS", defaultLpNumThreads().c_str(), 0);
+    // One simulator unless planRendererThreads() said otherwise; never
+    // overrides a value already set (by the user or by the plan).
+    if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(1, 0).c_str(), 0);
 
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     auto getPlatformDisplay =
@@ -109,6 +134,10 @@ struct SharedDisplay {
     auto queryDevices = eglProc<PFNEGLQUERYDEVICESEXTPROC>("eglQueryDevicesEXT");
     auto queryDeviceString = eglProc<PFNEGLQUERYDEVICESTRINGEXTPROC>("eglQueryDeviceStringEXT");
     std::string log;
+    if (alternate) {
+      openSoftwareDevice(getPlatformDisplay, queryDevices, queryDeviceString);
+      return;
+    }
 
     std::vector<EGLDeviceEXT> devices;
     const bool device_platform = getPlatformDisplay && queryDevices &&
@@ -153,6 +182,26 @@ struct SharedDisplay {
     }
     if (tryInit(eglGetDisplay(EGL_DEFAULT_DISPLAY), "EGL default display", log)) return;
     fail("no usable EGL display (is Mesa's libegl-mesa0 or an NVIDIA driver installed?){}", log);
+  }
+
+  void openSoftwareDevice(PFNEGLGETPLATFORMDISPLAYEXTPROC getPlatformDisplay,
+                          PFNEGLQUERYDEVICESEXTPROC queryDevices,
+                          PFNEGLQUERYDEVICESTRINGEXTPROC queryDeviceString) {
+    EGLint n = 0;
+    std::vector<EGLDeviceEXT> devices;
+    if (getPlatformDisplay && queryDevices && queryDeviceString &&
+        queryDevices(0, nullptr, &n) == EGL_TRUE && n > 0) {
+      devices.resize(static_cast<size_t>(n));
+      queryDevices(n, devices.data(), &n);
+      devices.resize(static_cast<size_t>(n));
+    }
+    std::string log;
+    for (size_t i = 0; i < devices.size(); ++i) {
+      if (!hasExtension(queryDeviceString(devices[i], EGL_EXTENSIONS), "EGL_MESA_device_software")) continue;
+      EGLDisplay dpy = getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr);
+      if (tryInit(dpy, "EGL software device", log)) return;
+    }
+    fail("no second software EGL display{}", log);
   }
 
   void chooseConfig() {
@@ -203,9 +252,38 @@ struct SharedDisplay {
 
 }  // namespace
 
+namespace {
+
+// Picks the display for a new context: slot 1 only when slot 0 is Mesa's
+// surfaceless llvmpipe, already in use, and busier than slot 1.
+int chooseSlot() {
+  static std::mutex mutex;
+  std::lock_guard<std::mutex> lock(mutex);
+  SharedDisplay& primary = SharedDisplay::get(0);
+  SharedDisplay& second = SharedDisplay::get(1);
+  std::lock_guard<std::mutex> l0(primary.mutex);
+  if (primary.refs == 0 || primary.platform != "EGL surfaceless") return 0;
+  std::lock_guard<std::mutex> l1(second.mutex);
+  if (second.unavailable || second.refs >= primary.refs) return 0;
+  return 1;
+}
+
+}  // namespace
+
 EglContext::EglContext() {
-  SharedDisplay& shared = SharedDisplay::get();
-  shared.acquire();
+  slot_ = chooseSlot();
+  if (slot_ == 1) {
+    try {
+      SharedDisplay::get(1).acquire();
+    } catch (const Error&) {
+      SharedDisplay::get(1).unavailable = true;  // fall back to the primary display
+      slot_ = 0;
+      SharedDisplay::get(0).acquire();
+    }
+  } else {
+    SharedDisplay::get(0).acquire();
+  }
+  SharedDisplay& shared = SharedDisplay::get(slot_);
   try {
     // The bound API is per thread.
     if (eglBindAPI(EGL_OPENGL_API) != EGL_TRUE) {
@@ -236,7 +314,7 @@ EglContext::EglContext() {
 }
 
 EglContext::~EglContext() {
-  SharedDisplay& shared = SharedDisplay::get();
+  SharedDisplay& shared = SharedDisplay::get(slot_);
   if (eglGetCurrentContext() == static_cast<EGLContext>(context_)) {
     eglMakeCurrent(shared.display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   }
@@ -246,7 +324,7 @@ EglContext::~EglContext() {
 
 void EglContext::makeCurrent() {
   if (eglGetCurrentContext() == static_cast<EGLContext>(context_)) return;
-  SharedDisplay& shared = SharedDisplay::get();
+  SharedDisplay& shared = SharedDisplay::get(slot_);
   if (eglMakeCurrent(shared.display, EGL_NO_SURFACE, EGL_NO_SURFACE,
                      static_cast<EGLContext>(context_)) != EGL_TRUE) {
     // Most likely the context is current on another thread: a usage bug.

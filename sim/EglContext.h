@@ -1,8 +1,9 @@
 #pragma once
 // Private to the renderer: a headless EGL + OpenGL 3.3 core context with no
-// surface (rendering goes to an FBO). The EGL display is shared by every
-// context in the process and reference-counted; each EglContext is its own GL
-// context, current on the thread that created it.
+// surface (rendering goes to an FBO). EGL displays are shared by the
+// contexts in the process and reference-counted (on llvmpipe contexts are
+// spread over two displays so two threads rasterize in parallel); each
+// EglContext is its own GL context, current on the thread that created it.
 //
 // Platform choice, in order:
 //  1. NAVBENCH_EGL_DEVICE=<index>: that EGL device (EGL_EXT_device_enumeration).
@@ -14,9 +15,12 @@
 
 namespace navbench::sim {
 
-/// llvmpipe's rasterizer thread count navbench sets when the user has not set
-/// LP_NUM_THREADS: one per online core (at most 16), see EglContext.cpp.
-std::string defaultLpNumThreads();
+/// llvmpipe's rasterizer thread count for `simulators` renderers of
+/// `pixels` per frame (0 = unknown) sharing the machine's cores (see the
+/// figures in EglContext.cpp).
+std::string lpNumThreadsFor(int simulators, long pixels);
+/// Sets LP_NUM_THREADS to lpNumThreadsFor() unless the user set it.
+void planRendererThreads(int simulators, long pixels);
 
 class EglContext {
  public:
@@ -36,6 +40,7 @@ class EglContext {
 
  private:
   void* context_ = nullptr;  // EGLContext
+  int slot_ = 0;             // which shared display (see EglContext.cpp)
   std::string info_;
 };
 

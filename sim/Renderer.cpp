@@ -37,7 +37,7 @@
 //    bottom-up rows come out top row first without a CPU flip.
 //
 // LP_NUM_THREADS (llvmpipe rasterizer threads; navbench sets it only when the
-// user has not): see defaultLpNumThreads() in EglContext.cpp for the figures.
+// user has not): see lpNumThreadsFor() in EglContext.cpp for the figures.
 
 namespace navbench::sim {
 namespace {
@@ -486,6 +486,10 @@ Renderer::Renderer(const Scene& scene, CameraSpec camera) {
 }
 
 Renderer::~Renderer() = default;  // destroying the context frees its GL objects
+
+void Renderer::planThreads(int simulators, const CameraSpec& camera) {
+  planRendererThreads(simulators, static_cast<long>(camera.width) * camera.height);
+}
 
 const CameraSpec& Renderer::camera() const { return impl_->camera; }
 
