@@ -101,7 +101,8 @@ struct SharedDisplay {
   /// contexts over both displays lets two threads render in parallel.
   static SharedDisplay& get(int slot) {
     static SharedDisplay d[2];
-    d[1].alternate = true;
+    static const bool marked = (d[1].alternate = true);  // once, thread-safe
+    (void)marked;
     return d[slot];
   }
   bool alternate = false;
@@ -276,7 +277,11 @@ EglContext::EglContext() {
     try {
       SharedDisplay::get(1).acquire();
     } catch (const Error&) {
-      SharedDisplay::get(1).unavailable = true;  // fall back to the primary display
+      SharedDisplay& second = SharedDisplay::get(1);
+      {
+        std::lock_guard<std::mutex> lock(second.mutex);
+        second.unavailable = true;  // fall back to the primary display
+      }
       slot_ = 0;
       SharedDisplay::get(0).acquire();
     }
