@@ -97,7 +97,7 @@ TEST(MeshLoader, HabitatSimpleRoomIsZUp) {
   EXPECT_NEAR(b.size().x(), 10.5f, 0.5f);
 }
 
-TEST(MeshLoader, RecastGameLevelIsYUp) {
+TEST(MeshLoader, ExternalGameLevelIsYUp) {
   const std::string path = std::string(NAVBENCH_TEST_DATA) + "/external/nav_test.obj";
   const sim::Scene s = scenes::loadScene(path);
   EXPECT_EQ(s.triangleCount(), 1612u);
