@@ -6,6 +6,8 @@
 #include "episodes/NavigableSpace.h"
 #include "sim/Error.h"
 
+#include "tests/support/RunCli.h"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -357,15 +359,9 @@ TEST(Dataset, StartOrGoalOffTheNavigableSpaceNamesEpisodeAndField) {
 namespace {
 
 int runCli(const std::string& args, std::string* output = nullptr) {
-  const std::string cmd = std::string(NAVBENCH_CLI) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return -1;
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof(buf), p)) out.append(buf, n);
-  const int status = pclose(p);
-  if (output) *output = out;
-  return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  const navbench::testing::CliResult r = navbench::testing::runCli(args);
+  if (output) *output = r.output;
+  return r.code;
 }
 
 }  // namespace

@@ -10,6 +10,8 @@
 #include "sim/Error.h"
 #include "tests/support/TestScenes.h"
 
+#include "tests/support/RunCli.h"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -252,14 +254,8 @@ TEST(NavigableSpace, GeneratedHomeAgreesWithBulletAndGeodesicIsExact) {
 
 /// Runs the CLI, returns (exit code, stdout).
 std::pair<int, std::string> runCli(const std::string& args) {
-  const std::string cmd = std::string(NAVBENCH_CLI) + " " + args + " 2>/dev/null";
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe.get())) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe.release());
-  return {WEXITSTATUS(status), out};
+  const navbench::testing::CliResult r = navbench::testing::runCli(args, /*with_stderr=*/false);
+  return {r.code, r.output};
 }
 
 TEST(NavigableSpace, GeodesicCommand) {

@@ -1,4 +1,6 @@
 // The `navbench scenes` commands, run as a user would.
+#include "tests/support/RunCli.h"
+
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>
 
@@ -10,21 +12,8 @@
 namespace fs = std::filesystem;
 
 namespace {
-struct Result {
-  int code;
-  std::string output;
-};
-Result run(const std::string& args) {
-  const std::string cmd = std::string(NAVBENCH_CLI) + " " + args + " 2>&1";
-  Result r{-1, {}};
-  FILE* p = popen(cmd.c_str(), "r");
-  if (!p) return r;
-  std::array<char, 512> buf{};
-  while (fgets(buf.data(), buf.size(), p)) r.output += buf.data();
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using Result = navbench::testing::CliResult;
+Result run(const std::string& args) { return navbench::testing::runCli(args); }
 fs::path freshDir() {
   fs::path d = fs::temp_directory_path() / ("navbench_cmd_scenes_" + std::to_string(::getpid()));
   fs::remove_all(d);
