@@ -39,6 +39,26 @@ TEST(CmdScenes, GenerateThenTopDown) {
   ASSERT_FALSE(map.empty());
   EXPECT_GT(map.cols, 200);
   EXPECT_GT(map.rows, 200);
+  EXPECT_NE(r.output.find("island"), std::string::npos) << r.output;
+
+  // The navigable area is tinted green (largest island); without the overlay
+  // far fewer pixels are that green.
+  r = run("scenes topdown --no-navigable --scene " + (dir / "test_00.glb").string() + " --out " +
+          (dir / "plain.png").string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const cv::Mat plain = cv::imread((dir / "plain.png").string());
+  ASSERT_EQ(plain.size(), map.size());
+  auto greenShare = [](const cv::Mat& bgr) {
+    int n = 0;
+    for (int y = 0; y < bgr.rows; ++y) {
+      for (int x = 0; x < bgr.cols; ++x) {
+        const cv::Vec3b p = bgr.at<cv::Vec3b>(y, x);  // B, G, R
+        n += (p[1] > p[2] + 30 && p[1] > p[0] + 30) ? 1 : 0;
+      }
+    }
+    return static_cast<double>(n) / static_cast<double>(bgr.total());
+  };
+  EXPECT_GT(greenShare(map), greenShare(plain) + 0.15);
   fs::remove_all(dir);
 }
 
