@@ -194,9 +194,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);
   metrics::writeSummary(dir.path(), outcome.records);
-  dir.writeFile("table.md", metrics::formatTable(outcome.table, metrics::TableFormat::Markdown));
-  dir.writeFile("table.csv", metrics::formatTable(outcome.table, metrics::TableFormat::Csv));
-  dir.writeFile("table.tex", metrics::formatTable(outcome.table, metrics::TableFormat::Latex));
+  writeTables(dir.path(), outcome.table);
   return outcome;
 }
 

@@ -1,5 +1,7 @@
 #include "apps/RunDirectory.h"
 
+#include "metrics/Table.h"
+
 #include "sim/Error.h"
 
 #include <fmt/chrono.h>
@@ -126,6 +128,12 @@ std::string yamlText(const YAML::Node& node) {
   out.SetDoublePrecision(15);
   out << node;
   return std::string(out.c_str()) + "\n";
+}
+
+void writeTables(const fs::path& dir, const std::vector<metrics::TableRow>& rows) {
+  writeFileAtomic(dir / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
+  writeFileAtomic(dir / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
+  writeFileAtomic(dir / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
 }
 
 void writeFileAtomic(const fs::path& path, const std::string& text) {

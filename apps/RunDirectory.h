@@ -7,11 +7,14 @@
 //   table.md/.csv/.tex  the paper's Table 1 layout for this run
 // A run directory is never silently overwritten: a new run needs an empty or
 // missing directory, --resume needs the same config.yaml.
+#include "metrics/Aggregate.h"
+
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace navbench::app {
 
@@ -53,6 +56,9 @@ class RunDirectory {
 /// Writes `text` to `path` atomically (temp file in the same dir + rename).
 /// Throws navbench::Error naming the path.
 void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
+
+/// Writes table.md, table.csv and table.tex of `rows` into `dir`, atomically.
+void writeTables(const std::filesystem::path& dir, const std::vector<metrics::TableRow>& rows);
 
 /// Provenance of this process: navbench version, git revision (asked of git at
 /// run time, falling back to the configure-time revision), library versions,

@@ -84,9 +84,7 @@ void reproduce(const ReproduceOptions& o) {
     all.insert(all.end(), r.records.begin(), r.records.end());
   }
   const auto rows = metrics::aggregate(all);
-  writeFileAtomic(out / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
-  writeFileAtomic(out / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
-  writeFileAtomic(out / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
+  writeTables(out, rows);
   auto withPaper = rows;
   for (auto& r : metrics::paperTableRows(1)) withPaper.push_back(r);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -100,12 +100,11 @@ struct SharedDisplay {
   /// two simulators on one display run no faster than one; spreading
   /// contexts over both displays lets two threads render in parallel.
   static SharedDisplay& get(int slot) {
-    static SharedDisplay d[2];
-    static const bool marked = (d[1].alternate = true);  // once, thread-safe
-    (void)marked;
-    return d[slot];
+    static SharedDisplay primary(false), second(true);
+    return slot == 0 ? primary : second;
   }
-  bool alternate = false;
+  explicit SharedDisplay(bool is_alternate) : alternate(is_alternate) {}
+  const bool alternate;
   bool unavailable = false;  // slot 1: no software device to open
 
   // Tries to initialize `dpy`; on success keeps it.
