@@ -30,23 +30,39 @@ find_package(Boost REQUIRED COMPONENTS system filesystem serialization)
 find_package(nlohmann_json REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(spdlog REQUIRED)
 find_package(fmt REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(Threads REQUIRED)
+# Clipper (polygon offsetting for the exact free space); Debian ships no CMake config.
+find_path(POLYCLIPPING_INCLUDE_DIR polyclipping/clipper.hpp REQUIRED)
+find_library(POLYCLIPPING_LIBRARY polyclipping REQUIRED)
 
 # Warnings for our own code only.
 add_library(navbench_warnings INTERFACE)
 target_compile_options(navbench_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
 
-# Every target includes as "sim/Scene.h", "episodes/Geodesic.h", ...
-include_directories(${PROJECT_SOURCE_DIR})
-
-# One library per top-level dir; apps/ links them into the navbench CLI.
-foreach(dir sim scenes episodes metrics agents apps)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${dir}/CMakeLists.txt)
-    add_subdirectory(${dir})
+# Layering: every library's headers are included as "<dir>/Header.h", but a
+# target sees only the include roots of what it links. Each library gets its
+# own root, ${CMAKE_BINARY_DIR}/include/<dir>, holding one link <dir> -> the
+# source dir; the repo root is on no include path.
+function(navbench_include_root target dir)
+  set(root ${CMAKE_BINARY_DIR}/include/${dir})
+  file(MAKE_DIRECTORY ${root})
+  if(NOT EXISTS ${root}/${dir})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${dir} ${root}/${dir} SYMBOLIC)
   endif()
+  get_target_property(type ${target} TYPE)
+  if(type STREQUAL "INTERFACE_LIBRARY")
+    target_include_directories(${target} INTERFACE ${root})
+  else()
+    target_include_directories(${target} PUBLIC ${root})
+  endif()
+endfunction()
+
+# One library per top-level dir, in dependency order; apps/ links them into
+# the navbench CLI. See the layering table in README.md.
+foreach(dir core sim scenes nav episodes metrics agents eval apps)
+  add_subdirectory(${dir})
 endforeach()
 
 if(NAVBENCH_BUILD_TESTS)

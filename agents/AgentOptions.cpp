@@ -1,6 +1,6 @@
 #include "agents/AgentOptions.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <fmt/ranges.h>
 

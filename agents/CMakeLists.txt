@@ -1,13 +1,17 @@
-# navbench_agents: the Agent interface, its registry and the baselines. Agents
-# see sim observation types only: never the Simulator, never episodes.
-# Every agents/<Name>Agent.cpp is picked up, so adding an agent needs no edit
-# here: one new file plus one line in BuiltinAgents.def.
-file(GLOB navbench_agent_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*Agent.cpp)
+# navbench_agents: the Agent interface, its registry and the non-learned
+# baselines. Agents see sim observation types only: never the Simulator,
+# never episodes. A built-in agent is one <Name>Agent.cpp listed here plus one
+# line in BuiltinAgents.def; an agent with heavy dependencies (libtorch) lives
+# in its own target under agents/<name>/ and registers itself explicitly
+# (see agents/AgentRegistry.h).
 add_library(navbench_agents
   AgentOptions.cpp
   AgentRegistry.cpp
-  ${navbench_agent_sources}
+  RandomAgent.cpp
+  OracleAgent.cpp
 )
+navbench_include_root(navbench_agents agents)
 target_link_libraries(navbench_agents
-  PUBLIC navbench_sim yaml-cpp fmt::fmt
+  PUBLIC navbench_sim
+  PUBLIC yaml-cpp
   PRIVATE navbench_warnings)

@@ -7,7 +7,7 @@
 // earlier, so it only walks further for the same success.
 #include "agents/AgentRegistry.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cmath>
 

@@ -5,7 +5,7 @@
 #include "apps/Commands.h"
 #include "scenes/MeshLoader.h"
 #include "sim/CollisionWorld.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 #include "sim/Simulator.h"
 
 #include <nlohmann/json.hpp>

@@ -1,11 +1,11 @@
 // `navbench episodes generate|stats|validate`: NRNS-protocol episode datasets.
 #include "apps/Commands.h"
-#include "apps/SceneCache.h"
+#include "eval/SceneCache.h"
 #include "episodes/Dataset.h"
 #include "episodes/DatasetStats.h"
 #include "episodes/EpisodeGenerator.h"
 #include "scenes/MeshLoader.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -18,6 +18,8 @@
 #include <map>
 
 namespace navbench::app {
+
+using namespace navbench::eval;  // the evaluator library serves every command
 
 namespace {
 

@@ -2,15 +2,17 @@
 //  --out RUN_DIR [--threads K] [--limit N] [--resume] [--trajectories]`: runs one agent through
 // an episode dataset under the NRNS protocol into a run directory.
 #include "apps/Commands.h"
-#include "apps/EvalRun.h"
+#include "eval/EvalRun.h"
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cstdio>
 #include <memory>
 
 namespace navbench::app {
+
+using namespace navbench::eval;  // the evaluator library serves every command
 
 void registerEvalCommand(CLI::App& app) {
   auto opts = std::make_shared<EvalRunOptions>();

@@ -4,17 +4,19 @@
 // preparation time, queries per second and error against the exact
 // visibility-graph reference.
 #include "apps/Commands.h"
-#include "episodes/Geodesic.h"
-#include "episodes/NavigableSpace.h"
-#include "episodes/VisibilityGraph.h"
+#include "nav/Geodesic.h"
+#include "nav/NavigableSpace.h"
+#include "nav/RasterReference.h"
+#include "nav/VisibilityGraph.h"
 #include "scenes/MeshLoader.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <map>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -45,8 +47,8 @@ void addSceneOptions(CLI::App* cmd, SceneOptions& o) {
 
 struct Prepared {
   sim::Scene scene;
-  std::shared_ptr<const episodes::NavigableSpace> space;
-  std::unique_ptr<episodes::Geodesic> geodesic;
+  std::shared_ptr<const nav::NavigableSpace> space;
+  std::unique_ptr<nav::Geodesic> geodesic;
   double navigable_seconds = 0.0;
 };
 
@@ -55,13 +57,13 @@ Prepared prepare(const SceneOptions& o) {
     fail("--resolution: must be a positive number of meters, got {}", o.resolution);
   Prepared p;
   p.scene = scenes::loadScene(o.scene, scenes::parseUpAxis(o.up));
-  episodes::NavigableConfig config;
+  nav::NavigableConfig config;
   config.resolution = o.resolution;
   const auto t0 = Clock::now();
-  p.space = o.cache ? episodes::NavigableSpace::loadOrBuild(p.scene, o.scene + ".navmap", config)
-                    : episodes::NavigableSpace::build(p.scene, config);
+  p.space = o.cache ? nav::NavigableSpace::loadOrBuild(p.scene, o.scene + ".navmap", config)
+                    : nav::NavigableSpace::build(p.scene, config);
   p.navigable_seconds = secondsSince(t0);
-  p.geodesic = std::make_unique<episodes::Geodesic>(p.space);
+  p.geodesic = std::make_unique<nav::Geodesic>(p.space);
   return p;
 }
 
@@ -100,7 +102,7 @@ void runGeodesic(const GeodesicOptions& o) {
   const Eigen::Vector3f from = parsePoint(o.from, "--from");
   const Eigen::Vector3f to = parsePoint(o.to, "--to");
   const Prepared p = prepare(o.scene);
-  const episodes::GeodesicPath path = p.geodesic->path(from, to);
+  const nav::GeodesicPath path = p.geodesic->path(from, to);
   const float euclidean = (to - from).norm();
   if (o.json) {
     nlohmann::json j;
@@ -131,6 +133,8 @@ struct BenchOptions {
   int queries = 1000;
   uint64_t seed = 1;
   float min_island_radius = 1.0f;
+  int reference_queries = 40;
+  float reference_resolution = 0.01f;
   bool json = false;
 };
 
@@ -171,9 +175,39 @@ void runBenchGeodesic(const BenchOptions& o) {
   const double query_seconds = secondsSince(tq);
 
   const auto tr = Clock::now();
-  episodes::VisibilityGraph exact(p.space, p.geodesic->config().max_snap_distance);
+  nav::VisibilityGraph exact(p.space, p.geodesic->config().max_snap_distance);
   for (size_t i = 0; i < pairs.size(); ++i) ref[i] = exact.distance(pairs[i].first, pairs[i].second);
   const double reference_seconds = secondsSince(tr);
+
+  // The independent reference (1 cm raster of the mesh slice, see
+  // nav/RasterReference.h) on the first --reference-queries pairs.
+  const auto ti = Clock::now();
+  std::map<long, std::unique_ptr<nav::RasterReference>> rasters;
+  std::vector<double> independent;
+  int shorter_than_independent = 0, independent_disagree = 0;
+  const size_t n_ref = std::min<size_t>(pairs.size(), static_cast<size_t>(std::max(0, o.reference_queries)));
+  for (size_t i = 0; i < n_ref; ++i) {
+    const float floor_y = p.space->floorHeight(pairs[i].first);
+    auto& raster = rasters[std::lround(floor_y * 1000.0f)];
+    if (!raster)
+      raster = std::make_unique<nav::RasterReference>(p.scene, p.space->config().agent, floor_y, o.reference_resolution);
+    const float r = raster->distance(pairs[i].first, pairs[i].second);
+    if (std::isfinite(r) != std::isfinite(geo[i])) {
+      ++independent_disagree;
+      continue;
+    }
+    if (!std::isfinite(r) || r < 1e-6f) continue;
+    const double e = static_cast<double>(geo[i]) / r - 1.0;
+    if (e < -0.005) ++shorter_than_independent;
+    independent.push_back(e);
+    std::fprintf(stderr, "bench geodesic: independent reference %zu/%zu\r", i + 1, n_ref);
+  }
+  if (n_ref) std::fprintf(stderr, "\n");
+  const double independent_seconds = secondsSince(ti);
+  std::vector<double> abs_independent;
+  for (double e : independent) abs_independent.push_back(std::fabs(e));
+  std::sort(independent.begin(), independent.end());
+  std::sort(abs_independent.begin(), abs_independent.end());
 
   std::vector<double> errors;
   int below_straight = 0, below_exact = 0, unreachable = 0, over_1pct = 0;
@@ -217,6 +251,15 @@ void runBenchGeodesic(const BenchOptions& o) {
   j["shorter_than_straight_line"] = below_straight;
   j["shorter_than_exact"] = below_exact;
   j["unreachable"] = unreachable;
+  j["independent_queries"] = independent.size();
+  j["independent_resolution"] = o.reference_resolution;
+  j["independent_seconds"] = independent_seconds;
+  j["error_vs_independent_median"] = quantile(abs_independent, 0.5);
+  j["error_vs_independent_p99"] = quantile(abs_independent, 0.99);
+  j["error_vs_independent_signed_min"] = independent.empty() ? 0.0 : independent.front();
+  j["error_vs_independent_signed_max"] = independent.empty() ? 0.0 : independent.back();
+  j["shorter_than_independent_by_0.5pct"] = shorter_than_independent;
+  j["reachability_disagrees_with_independent"] = independent_disagree;
   if (o.json) {
     std::cout << j.dump() << "\n";
   } else {
@@ -238,11 +281,16 @@ void registerGeodesicCommand(CLI::App& app) {
 
 void registerBenchGeodesicCommand(CLI::App& bench) {
   auto opts = std::make_shared<BenchOptions>();
-  CLI::App* cmd = bench.add_subcommand("geodesic", "geodesic preparation time, queries/s and error vs the exact reference");
+  CLI::App* cmd = bench.add_subcommand("geodesic", "geodesic preparation time, queries/s and error vs the exact and independent references");
   addSceneOptions(cmd, opts->scene);
   cmd->add_option("--queries", opts->queries, "number of random query pairs")->capture_default_str();
   cmd->add_option("--seed", opts->seed, "seed of the query pairs")->capture_default_str();
   cmd->add_option("--min-island-radius", opts->min_island_radius, "only islands at least this big, meters")
+      ->capture_default_str();
+  cmd->add_option("--reference-queries", opts->reference_queries,
+                  "pairs also checked against the independent raster reference (about 1 s each)")
+      ->capture_default_str();
+  cmd->add_option("--reference-resolution", opts->reference_resolution, "raster reference pixel size, meters")
       ->capture_default_str();
   cmd->add_flag("--json", opts->json, "print one JSON line");
   cmd->callback([opts] { runBenchGeodesic(*opts); });

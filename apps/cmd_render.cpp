@@ -3,7 +3,7 @@
 // one RGB(-D) frame from an arbitrary pose, for people and for goal images.
 #include "apps/Commands.h"
 #include "scenes/MeshLoader.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 #include "sim/ImageIO.h"
 #include "sim/Renderer.h"
 #include "sim/Simulator.h"

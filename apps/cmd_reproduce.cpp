@@ -6,14 +6,14 @@
 //
 // `navbench bench eval --agent NAME --preset quick --threads K [--json]`:
 // evaluator speed on the preset, scenes preloaded, nothing written.
-#include "apps/BenchmarkData.h"
+#include "eval/BenchmarkData.h"
 #include "apps/Commands.h"
-#include "apps/EvalRun.h"
-#include "apps/RunDirectory.h"
+#include "eval/EvalRun.h"
+#include "eval/RunDirectory.h"
 #include "episodes/EpisodeGenerator.h"
 #include "metrics/PaperResults.h"
 #include "metrics/Table.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <nlohmann/json.hpp>
 
@@ -26,6 +26,8 @@
 namespace fs = std::filesystem;
 
 namespace navbench::app {
+
+using namespace navbench::eval;  // the evaluator library serves every command
 
 namespace {
 

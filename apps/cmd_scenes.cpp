@@ -1,11 +1,11 @@
 // `navbench scenes generate` and `navbench scenes topdown`.
 #include "apps/Commands.h"
-#include "apps/MapOverlay.h"
-#include "episodes/NavigableSpace.h"
+#include "eval/MapOverlay.h"
+#include "nav/NavigableSpace.h"
 #include "scenes/MeshLoader.h"
 #include "scenes/SceneSet.h"
 #include "scenes/TopDown.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 #include "sim/ImageIO.h"
 
 #include <nlohmann/json.hpp>
@@ -18,6 +18,8 @@
 #include <memory>
 
 namespace navbench::app {
+
+using namespace navbench::eval;  // the evaluator library serves every command
 namespace fs = std::filesystem;
 
 namespace {
@@ -77,7 +79,7 @@ void runTopDown(const TopDownArgs& a) {
   opt.meters_per_pixel = a.resolution;
   scenes::TopDownMap map = scenes::renderTopDown(scene, opt);
   if (a.navigable) {
-    const auto space = episodes::NavigableSpace::build(scene);
+    const auto space = nav::NavigableSpace::build(scene);
     const int islands = overlayNavigable(map, *space);
     std::fprintf(stderr, "navigable: %.1f m^2 on %zu level(s), %d island(s) on this floor (largest green)\n",
                  space->navigableArea(), space->levels().size(), islands);

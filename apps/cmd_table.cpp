@@ -6,7 +6,7 @@
 #include "metrics/RunLog.h"
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <algorithm>
 #include <cstdio>

@@ -1,6 +1,6 @@
 // navbench: headless benchmark harness for image-goal visual navigation.
 #include "apps/Commands.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cstdio>
 #include <exception>

@@ -1,6 +1,6 @@
 #include "episodes/Dataset.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <nlohmann/json.hpp>
 #include <zlib.h>

@@ -13,9 +13,11 @@
 #include <string>
 #include <vector>
 
-namespace navbench::episodes {
-
+namespace navbench::nav {
 class NavigableSpace;
+}
+
+namespace navbench::episodes {
 
 /// Path of one split's file: DIR/<path_type>/<prefix>_<difficulty>.json.gz.
 std::string splitPath(const std::string& dir, const Split& split, const std::string& prefix = "test");
@@ -71,7 +73,7 @@ std::string resolveScenePath(const Episode& episode, const std::string& scene_di
 /// `tolerance` meters of a navigable point, horizontally, and on its floor
 /// level). Throws navbench::Error naming file, episode id and field
 /// ("start_position" or "goals[0].position") with the offending value.
-void validateNavigable(const std::vector<Episode>& episodes, const NavigableSpace& space,
+void validateNavigable(const std::vector<Episode>& episodes, const nav::NavigableSpace& space,
                        const std::string& file, float tolerance = 0.1f);
 
 }  // namespace navbench::episodes

@@ -1,7 +1,7 @@
 // Dataset checks that need a scene: start and goal must be navigable.
 #include "episodes/Dataset.h"
-#include "episodes/NavigableSpace.h"
-#include "sim/Error.h"
+#include "nav/NavigableSpace.h"
+#include "core/Error.h"
 
 #include <cmath>
 
@@ -9,7 +9,7 @@ namespace navbench::episodes {
 
 namespace {
 
-void checkPoint(const std::array<double, 3>& p, const NavigableSpace& space, const std::string& file,
+void checkPoint(const std::array<double, 3>& p, const nav::NavigableSpace& space, const std::string& file,
                 const Episode& e, const char* field, float tolerance) {
   const Eigen::Vector3f v(static_cast<float>(p[0]), static_cast<float>(p[1]), static_cast<float>(p[2]));
   if (space.isNavigable(v)) return;
@@ -28,7 +28,7 @@ void checkPoint(const std::array<double, 3>& p, const NavigableSpace& space, con
 
 }  // namespace
 
-void validateNavigable(const std::vector<Episode>& episodes, const NavigableSpace& space,
+void validateNavigable(const std::vector<Episode>& episodes, const nav::NavigableSpace& space,
                        const std::string& file, float tolerance) {
   for (const Episode& e : episodes) {
     checkPoint(e.start.position, space, file, e, "start_position", tolerance);

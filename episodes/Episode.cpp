@@ -1,6 +1,6 @@
 #include "episodes/Episode.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cmath>
 

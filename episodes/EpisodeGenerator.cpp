@@ -1,25 +1,20 @@
 #include "episodes/EpisodeGenerator.h"
 
-#include "episodes/ShortestPathFollower.h"
-#include "sim/Error.h"
+#include "core/ParallelFor.h"
+#include "core/SeededRng.h"
+
+#include "nav/ShortestPathFollower.h"
+#include "core/Error.h"
 
 #include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <mutex>
-#include <thread>
 
 namespace navbench::episodes {
 
 namespace {
-
-uint64_t mixSeed(uint64_t x) {
-  x += 0x9E3779B97F4A7C15ull;
-  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
-  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
-  return x ^ (x >> 31);
-}
 
 Episode makeEpisode(const std::string& scene_id, const sim::Pose& start, const sim::Pose& goal,
                     float geodesic, Split split) {
@@ -60,8 +55,8 @@ EpisodeGenerator::EpisodeGenerator(GeneratorConfig config) : config_(std::move(c
 std::optional<PathSample> EpisodeGenerator::samplePath(const GeneratorScene& scene,
                                                        sim::Simulator& sim, std::mt19937_64& rng,
                                                        const std::array<bool, 6>* wanted) const {
-  const Geodesic& geodesic = *scene.geodesic;
-  const NavigableSpace& nav = geodesic.space();
+  const nav::Geodesic& geodesic = *scene.geodesic;
+  const nav::NavigableSpace& nav = geodesic.space();
   const ClassificationRules& rules = config_.rules;
 
   // NRNS's get_next_point: the first goal draw that meets every constraint.
@@ -106,7 +101,7 @@ std::optional<PathSample> EpisodeGenerator::samplePath(const GeneratorScene& sce
   out.target = *target;
 
   // NRNS's get_action_shortest_path: drive the follower through the simulator.
-  ShortestPathFollower follower(geodesic, sim.config().forward_step, sim.config().turn_deg,
+  nav::ShortestPathFollower follower(geodesic, sim.config().forward_step, sim.config().turn_deg,
                                 config_.follower_goal_radius);
   sim.reset(out.start);
   sim::Pose pose = sim.pose();
@@ -118,7 +113,7 @@ std::optional<PathSample> EpisodeGenerator::samplePath(const GeneratorScene& sce
     if (out.steps == config_.easy_start_actions) out.easy_start = pose;
     action = follower.nextAction(pose, *target);
   }
-  if (action != sim::Action::Stop || follower.status() != FollowerStatus::Arrived) return std::nullopt;
+  if (action != sim::Action::Stop || follower.status() != nav::FollowerStatus::Arrived) return std::nullopt;
   out.goal = pose;
   // The goal image is taken where the agent stands: it must be navigable.
   if (!nav.isNavigable(out.goal.position)) return std::nullopt;
@@ -195,7 +190,7 @@ std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene
     st.fruitless = 0;
     // A home without a big enough island cannot host any episode.
     bool has_island = false;
-    for (const Island& island : scenes[s].geodesic->space().islands()) {
+    for (const nav::Island& island : scenes[s].geodesic->space().islands()) {
       has_island |= island.radius >= config_.min_island_radius;
     }
     if (!has_island) {
@@ -232,29 +227,7 @@ std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene
   };
 
   auto runAll = [&](const std::vector<int>& which) {
-    std::atomic<size_t> next{0};
-    auto worker = [&]() {
-      for (size_t i = next.fetch_add(1); i < which.size(); i = next.fetch_add(1)) runScene(which[i]);
-    };
-    int threads = config_.threads > 0 ? config_.threads
-                                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-    threads = std::min<int>(threads, static_cast<int>(which.size()));
-    std::vector<std::thread> pool;
-    std::exception_ptr error;
-    std::mutex error_mutex;
-    for (int t = 0; t < threads; ++t) {
-      pool.emplace_back([&]() {
-        try {
-          worker();
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(error_mutex);
-          if (!error) error = std::current_exception();
-          next.store(which.size());
-        }
-      });
-    }
-    for (auto& t : pool) t.join();
-    if (error) std::rethrow_exception(error);
+    parallelFor(which.size(), config_.threads, [&](size_t i) { runScene(which[i]); });
   };
 
   std::vector<int> all(static_cast<size_t>(n));
@@ -327,8 +300,8 @@ std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene
   return out;
 }
 
-std::string checkProtocol(const Episode& e, const Geodesic& geodesic, const GeneratorConfig& config) {
-  const NavigableSpace& nav = geodesic.space();
+std::string checkProtocol(const Episode& e, const nav::Geodesic& geodesic, const GeneratorConfig& config) {
+  const nav::NavigableSpace& nav = geodesic.space();
   const sim::Pose start = e.start.toPose();
   const sim::Pose goal = e.goal.toPose();
   if (!nav.isNavigable(start.position)) return "start is not navigable";

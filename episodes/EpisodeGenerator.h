@@ -17,8 +17,8 @@
 // comes from per-scene std::mt19937_64 streams derived from the seed, so the
 // same seed and scenes give the same episodes whatever the thread count.
 #include "episodes/Episode.h"
-#include "episodes/Geodesic.h"
-#include "episodes/NavigableSpace.h"
+#include "nav/Geodesic.h"
+#include "nav/NavigableSpace.h"
 #include "sim/CollisionWorld.h"
 #include "sim/Scene.h"
 #include "sim/Simulator.h"
@@ -65,7 +65,7 @@ struct GeneratorScene {
   std::string scene_id;  ///< written to the episodes (e.g. "test_03.glb")
   std::shared_ptr<const sim::Scene> scene;
   std::shared_ptr<const sim::CollisionWorld> collision;
-  std::shared_ptr<const Geodesic> geodesic;  ///< its space() is the scene's navigable space
+  std::shared_ptr<const nav::Geodesic> geodesic;  ///< its space() is the scene's navigable space
 };
 
 /// What one follower run from a sampled start produced (before quotas).
@@ -117,7 +117,7 @@ class EpisodeGenerator {
 /// <= max_height_difference, length_shortest equal to the geodesic (within
 /// 1 cm) and within [1.5, 10], and path type and difficulty as the rules say.
 /// Returns "" when it holds, otherwise what is wrong.
-std::string checkProtocol(const Episode& episode, const Geodesic& geodesic,
+std::string checkProtocol(const Episode& episode, const nav::Geodesic& geodesic,
                           const GeneratorConfig& config = {});
 
 }  // namespace navbench::episodes

@@ -1,6 +1,6 @@
 #include "metrics/Aggregate.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <algorithm>
 #include <cmath>

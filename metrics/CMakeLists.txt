@@ -1,6 +1,5 @@
 # navbench_metrics: Success/SPL, episode records, the run log, aggregation,
-# paper-layout tables. Depends on nothing of ours but sim/Error.h (header-only):
-# no Bullet, GL, OpenCV or navbench_sim.
+# paper-layout tables. Depends on core only: no Bullet, GL, OpenCV or navbench_sim.
 
 # Embed the published results so the binary needs no source tree at run time.
 set(NAVBENCH_PAPER_RESULTS_FILE ${CMAKE_CURRENT_SOURCE_DIR}/data/paper_results.csv)
@@ -18,7 +17,7 @@ add_library(navbench_metrics
   Summary.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/PaperResultsData.cpp
 )
-target_include_directories(navbench_metrics PUBLIC ${PROJECT_SOURCE_DIR})
+navbench_include_root(navbench_metrics metrics)
 target_link_libraries(navbench_metrics
-  PUBLIC nlohmann_json::nlohmann_json fmt::fmt
+  PUBLIC navbench_core nlohmann_json::nlohmann_json
   PRIVATE navbench_warnings Threads::Threads)

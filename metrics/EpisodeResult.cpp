@@ -1,6 +1,6 @@
 #include "metrics/EpisodeResult.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cmath>
 

@@ -1,6 +1,6 @@
 #include "metrics/PaperResults.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <algorithm>
 #include <cerrno>

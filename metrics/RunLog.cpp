@@ -1,6 +1,6 @@
 #include "metrics/RunLog.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cerrno>
 #include <cstring>

@@ -1,6 +1,6 @@
 #include "metrics/Spl.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "metrics/Summary.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,6 +1,6 @@
 #include "metrics/Table.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cmath>
 

@@ -8,6 +8,7 @@ add_library(navbench_scenes
   SceneSet.cpp
   TopDown.cpp
 )
+navbench_include_root(navbench_scenes scenes)
 target_link_libraries(navbench_scenes
   PUBLIC navbench_sim
   PRIVATE navbench_warnings assimp::assimp nlohmann_json::nlohmann_json)

@@ -1,8 +1,8 @@
 #include "scenes/HomeGenerator.h"
 
-#include "scenes/SeededRng.h"
+#include "core/SeededRng.h"
 #include "scenes/Textures.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>

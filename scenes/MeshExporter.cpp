@@ -1,6 +1,6 @@
 #include "scenes/MeshExporter.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <assimp/Exporter.hpp>
 #include <assimp/material.h>

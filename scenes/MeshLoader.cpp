@@ -1,6 +1,6 @@
 #include "scenes/MeshLoader.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <assimp/Importer.hpp>
 #include <assimp/material.h>

@@ -1,8 +1,8 @@
 #include "scenes/SceneSet.h"
 
 #include "scenes/MeshExporter.h"
-#include "scenes/SeededRng.h"
-#include "sim/Error.h"
+#include "core/SeededRng.h"
+#include "core/Error.h"
 
 #include <nlohmann/json.hpp>
 

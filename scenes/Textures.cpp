@@ -1,7 +1,7 @@
 #include "scenes/Textures.h"
 
-#include "scenes/SeededRng.h"
-#include "sim/Error.h"
+#include "core/SeededRng.h"
+#include "core/Error.h"
 
 #include <opencv2/imgproc.hpp>
 

@@ -1,6 +1,6 @@
 #include "scenes/TopDown.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <Eigen/Geometry>
 #include <opencv2/imgproc.hpp>

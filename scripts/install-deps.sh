@@ -13,6 +13,7 @@ packages=(
   libegl-dev libgl-dev libgles-dev libegl1-mesa-dev libgl1-mesa-dri libegl-mesa0
   libompl-dev libboost-system-dev libboost-filesystem-dev libboost-serialization-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libspdlog-dev libfmt-dev
+  libpolyclipping-dev
   zlib1g-dev libpng-dev
   libopenblas0-openmp
 )

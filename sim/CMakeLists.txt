@@ -9,7 +9,8 @@ add_library(navbench_sim
   CollisionWorld.cpp
   Simulator.cpp
 )
-target_include_directories(navbench_sim PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${BULLET_INCLUDE_DIRS})
+navbench_include_root(navbench_sim sim)
+target_include_directories(navbench_sim PRIVATE ${BULLET_INCLUDE_DIRS})
 target_link_libraries(navbench_sim
-  PUBLIC Eigen3::Eigen ${OpenCV_LIBS} fmt::fmt
+  PUBLIC navbench_core Eigen3::Eigen ${OpenCV_LIBS}
   PRIVATE navbench_warnings ${BULLET_LIBRARIES} OpenGL::OpenGL OpenGL::EGL Threads::Threads)

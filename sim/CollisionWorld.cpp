@@ -1,6 +1,6 @@
 #include "sim/CollisionWorld.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <BulletCollision/CollisionShapes/btBvhTriangleMeshShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>

@@ -1,6 +1,6 @@
 #include "sim/EglContext.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <EGL/egl.h>

@@ -1,6 +1,6 @@
 #include "sim/ImageIO.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>

@@ -1,6 +1,6 @@
 #include "sim/Observation.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 namespace navbench::sim {
 

@@ -1,6 +1,6 @@
 #include "sim/Pose.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <cmath>
 

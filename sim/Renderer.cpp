@@ -1,7 +1,7 @@
 #include "sim/Renderer.h"
 
 #include "sim/EglContext.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <GL/glcorearb.h>

@@ -1,6 +1,6 @@
 #include "sim/Scene.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 namespace navbench::sim {
 

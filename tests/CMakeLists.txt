@@ -9,6 +9,7 @@ function(navbench_add_test name)
   cmake_parse_arguments(ARG "CLI" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE navbench_warnings ${ARG_LIBS} GTest::gtest_main Threads::Threads)
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     NAVBENCH_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
     NAVBENCH_CLI="$<TARGET_FILE:navbench>")
@@ -38,23 +39,26 @@ navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.
 navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp LIBS navbench_metrics)
 navbench_add_test(test_dataset CLI episodes/test_dataset.cpp LIBS navbench_episodes)
 navbench_add_test(test_episode_generator episodes/test_episode_generator.cpp LIBS navbench_episodes navbench_scenes)
-navbench_add_test(test_shortest_path_follower episodes/test_shortest_path_follower.cpp LIBS navbench_episodes navbench_scenes)
-navbench_add_test(test_navigable_space CLI episodes/test_navigable_space.cpp LIBS navbench_episodes navbench_scenes)
-navbench_add_test(test_geodesic episodes/test_geodesic.cpp LIBS navbench_episodes)
+navbench_add_test(test_shortest_path_follower nav/test_shortest_path_follower.cpp LIBS navbench_nav navbench_episodes navbench_scenes)
+navbench_add_test(test_navigable_space CLI nav/test_navigable_space.cpp LIBS navbench_nav navbench_episodes navbench_scenes)
+navbench_add_test(test_geodesic nav/test_geodesic.cpp LIBS navbench_nav navbench_episodes)
+navbench_add_test(test_free_space nav/test_free_space.cpp LIBS navbench_nav navbench_scenes)
 
 # Evaluator tests run on the quick preset over 3 test homes: the
 # eval_quick_data fixture generates it once, through the CLI, into the build tree.
 set(NAVBENCH_EVAL_DATA ${CMAKE_CURRENT_BINARY_DIR}/eval_quick_data)
 add_test(NAME eval_quick_data COMMAND ${CMAKE_COMMAND} -DNAVBENCH=$<TARGET_FILE:navbench>
-  -DOUT=${NAVBENCH_EVAL_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/apps/make_quick_data.cmake)
+  -DOUT=${NAVBENCH_EVAL_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/eval/make_quick_data.cmake)
 set_tests_properties(eval_quick_data PROPERTIES FIXTURES_SETUP eval_quick TIMEOUT 600)
-add_executable(test_eval apps/test_eval.cpp)
+add_executable(test_eval eval/test_eval.cpp)
+target_include_directories(test_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_eval PRIVATE navbench_warnings navbench_eval GTest::gtest_main Threads::Threads)
 target_compile_definitions(test_eval PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_eval navbench)
 gtest_discover_tests(test_eval DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
-add_executable(test_trajectories apps/test_trajectories.cpp)
+add_executable(test_trajectories eval/test_trajectories.cpp)
+target_include_directories(test_trajectories PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_trajectories PRIVATE navbench_warnings navbench_eval GTest::gtest_main Threads::Threads)
 target_compile_definitions(test_trajectories PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")

@@ -1,6 +1,6 @@
 #include "agents/AgentRegistry.h"
 
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <gtest/gtest.h>
 

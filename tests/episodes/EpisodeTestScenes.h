@@ -3,10 +3,10 @@
 // mesh, collision world, navigable space and geodesic, built once per test
 // binary (they are immutable and shared).
 #include "episodes/EpisodeGenerator.h"
-#include "episodes/Geodesic.h"
-#include "episodes/NavigableSpace.h"
+#include "nav/Geodesic.h"
+#include "nav/NavigableSpace.h"
 #include "sim/CollisionWorld.h"
-#include "tests/support/TestScenes.h"
+#include "support/TestScenes.h"
 
 #include <memory>
 #include <string>
@@ -22,8 +22,8 @@ inline episodes::GeneratorScene prepareScene(const std::string& id, sim::Scene s
   g.scene_id = id;
   g.scene = share(std::move(scene));
   g.collision = std::make_shared<const sim::CollisionWorld>(*g.scene);
-  auto space = episodes::NavigableSpace::build(nav_scene ? *nav_scene : *g.scene);
-  g.geodesic = std::make_shared<const episodes::Geodesic>(space);
+  auto space = nav::NavigableSpace::build(nav_scene ? *nav_scene : *g.scene);
+  g.geodesic = std::make_shared<const nav::Geodesic>(space);
   return g;
 }
 

@@ -3,10 +3,10 @@
 // the episode and the field.
 #include "episodes/Dataset.h"
 #include "episodes/DatasetStats.h"
-#include "episodes/NavigableSpace.h"
-#include "sim/Error.h"
+#include "nav/NavigableSpace.h"
+#include "core/Error.h"
 
-#include "tests/support/RunCli.h"
+#include "support/RunCli.h"
 
 #include <gtest/gtest.h>
 
@@ -324,7 +324,7 @@ TEST(DatasetStats, CountsAndHistogramsMatchHandComputedValues) {
 TEST(Dataset, StartOrGoalOffTheNavigableSpaceNamesEpisodeAndField) {
   // A 2 x 2 m navigable square at y = 0 (x, z in [0, 2]).
   const std::vector<uint8_t> mask(40 * 40, 1);
-  const auto space = NavigableSpace::fromMask(mask, 40, 40, 0.0f, 0.0f, 0.05f);
+  const auto space = nav::NavigableSpace::fromMask(mask, 40, 40, 0.0f, 0.0f, 0.05f);
   Episode e = makeEpisode(0, kAllSplits[0]);
   e.start.position = {1.0, 0.0, 1.0};
   e.goal.position = {1.5, 0.0, 0.5};

@@ -3,8 +3,8 @@
 // episode meeting the protocol's constraints.
 #include "episodes/Dataset.h"
 #include "episodes/EpisodeGenerator.h"
-#include "sim/Error.h"
-#include "tests/episodes/EpisodeTestScenes.h"
+#include "core/Error.h"
+#include "episodes/EpisodeTestScenes.h"
 
 #include <gtest/gtest.h>
 
@@ -110,7 +110,7 @@ TEST(EpisodeGenerator, QuickPresetFillsEverySplitEvenlyOverScenes) {
 
 TEST(EpisodeGenerator, EveryEpisodeMeetsTheProtocol) {
   const auto& scenes = navbench::testing::generatorScenes();
-  std::map<std::string, const Geodesic*> geodesic;
+  std::map<std::string, const nav::Geodesic*> geodesic;
   for (const auto& s : scenes) geodesic[s.scene_id] = s.geodesic.get();
   int from_easy_start = 0;
   // Pose (position and rotation): when the first ten actions are all turns

@@ -4,7 +4,7 @@
 #include "metrics/Aggregate.h"
 #include "metrics/RunLog.h"
 #include "metrics/Table.h"
-#include "tests/metrics/MetricsFixtures.h"
+#include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
 

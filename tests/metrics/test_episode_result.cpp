@@ -1,8 +1,8 @@
 // EpisodeResult JSON: round trip (non-finite values included) and validation
 // errors that name the field.
 #include "metrics/EpisodeResult.h"
-#include "sim/Error.h"
-#include "tests/metrics/MetricsFixtures.h"
+#include "core/Error.h"
+#include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
 

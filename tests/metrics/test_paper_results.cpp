@@ -2,7 +2,7 @@
 // (8 numbers per row and block), internal consistency, and that the embedded
 // copy is the file in the source tree.
 #include "metrics/PaperResults.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <gtest/gtest.h>
 

@@ -1,8 +1,8 @@
 // RunLog: append/read round trip, a truncated last line detected, cut and
 // redone, corruption reported by file and line, concurrent appends, resume set.
 #include "metrics/RunLog.h"
-#include "sim/Error.h"
-#include "tests/metrics/MetricsFixtures.h"
+#include "core/Error.h"
+#include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 // Success and SPL on hand-computed cases (NRNS protocol: STOP within 1.0 m,
 // inclusive; SPL = S * l / max(l, p)).
 #include "metrics/Spl.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <gtest/gtest.h>
 

@@ -3,8 +3,8 @@
 #include "metrics/Aggregate.h"
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
-#include "sim/Error.h"
-#include "tests/metrics/MetricsFixtures.h"
+#include "core/Error.h"
+#include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // The `navbench scenes` commands, run as a user would.
-#include "tests/support/RunCli.h"
+#include "support/RunCli.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgcodecs.hpp>

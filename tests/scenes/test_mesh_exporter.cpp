@@ -1,7 +1,7 @@
 #include "scenes/HomeGenerator.h"
 #include "scenes/MeshExporter.h"
 #include "scenes/MeshLoader.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <gtest/gtest.h>
 

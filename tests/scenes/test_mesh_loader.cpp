@@ -1,5 +1,5 @@
 #include "scenes/MeshLoader.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <gtest/gtest.h>
 

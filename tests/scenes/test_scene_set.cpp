@@ -1,5 +1,5 @@
 #include "scenes/SceneSet.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 
 #include <gtest/gtest.h>
 

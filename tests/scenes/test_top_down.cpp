@@ -1,6 +1,6 @@
 #include "scenes/TopDown.h"
-#include "sim/Error.h"
-#include "tests/support/TestScenes.h"
+#include "core/Error.h"
+#include "support/TestScenes.h"
 
 #include <gtest/gtest.h>
 

@@ -1,5 +1,5 @@
 // `navbench render` and `navbench bench sim`, run as a user would.
-#include "tests/support/RunCli.h"
+#include "support/RunCli.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>

@@ -4,7 +4,7 @@
 #include "scenes/MeshLoader.h"
 #include "sim/CollisionWorld.h"
 #include "sim/Pose.h"
-#include "tests/support/TestScenes.h"
+#include "support/TestScenes.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-#include "sim/Error.h"
+#include "core/Error.h"
 #include "sim/Pose.h"
 
 #include <gtest/gtest.h>

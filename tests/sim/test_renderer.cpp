@@ -4,11 +4,11 @@
 // an intended change of the renderer's look, run
 //   NAVBENCH_UPDATE_GOLDEN=1 ./test_renderer --gtest_filter='*Golden*'
 // and commit the new PNG.
-#include "sim/Error.h"
+#include "core/Error.h"
 #include "sim/ImageIO.h"
 #include "sim/Renderer.h"
 #include "sim/Simulator.h"
-#include "tests/support/TestScenes.h"
+#include "support/TestScenes.h"
 
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>

@@ -1,9 +1,9 @@
 // Simulator motion (no rendering): actions move and turn the agent the way
 // Habitat's agent does, on scenes with exactly known geometry.
 #include "sim/CollisionWorld.h"
-#include "sim/Error.h"
+#include "core/Error.h"
 #include "sim/Simulator.h"
-#include "tests/support/TestScenes.h"
+#include "support/TestScenes.h"
 
 #include <gtest/gtest.h>
 

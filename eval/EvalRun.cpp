@@ -1,0 +1,195 @@
+#include "eval/EvalRun.h"
+
+#include "eval/RunDirectory.h"
+#include "episodes/Dataset.h"
+#include "metrics/RunLog.h"
+#include "metrics/Spl.h"
+#include "metrics/Summary.h"
+#include "metrics/Table.h"
+#include "core/Error.h"
+#include "core/Hash.h"
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <thread>
+
+namespace fs = std::filesystem;
+
+namespace navbench::eval {
+
+namespace {
+
+std::string absolute(const std::string& p) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(fs::absolute(p), ec);
+  return ec ? fs::absolute(p).string() : a.string();
+}
+
+/// FNV-1a over the episodes' identity and geometry: resume refuses a dataset
+/// that changed under the same directory name.
+std::string datasetFingerprint(const std::vector<EvalEpisode>& eps) {
+  Fnv1a h;
+  auto mix = [&](const std::string& s) { h.add(s); };
+  for (const EvalEpisode& e : eps) {
+    const auto& ep = e.episode;
+    mix(ep.split().name());
+    mix(ep.scene_id);
+    mix(ep.episode_id);
+    mix(fmt::format("{:.17g},{:.17g},{:.17g};{:.17g},{:.17g},{:.17g};{:.17g}", ep.start.position[0],
+                    ep.start.position[1], ep.start.position[2], ep.goal.position[0], ep.goal.position[1],
+                    ep.goal.position[2], ep.length_shortest));
+  }
+  return fmt::format("{:016x}", h.value());
+}
+
+/// A number as its shortest round-trip decimal (0.1f prints as 0.1, not
+/// 0.100000001): yaml-cpp would print 17 digits.
+std::string tidy(float v) { return fmt::format("{}", v); }
+
+YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec,
+                          const EvalRequest& req, const std::vector<EvalEpisode>& eps) {
+  YAML::Node c(YAML::NodeType::Map);
+  c["agent"] = spec.name();
+  c["agent_options"] = YAML::Clone(spec.options());
+  c["privileged"] = spec.privileged();
+  c["episodes"] = absolute(o.episodes_dir);
+  c["episodes_count"] = eps.size();
+  c["episodes_fingerprint"] = datasetFingerprint(eps);
+  c["scenes"] = absolute(o.scenes_dir);
+  c["up"] = o.up;
+  c["limit_per_split"] = o.limit;
+  YAML::Node p(YAML::NodeType::Map);
+  p["max_steps"] = req.max_steps;
+  p["success_radius_m"] = fmt::format("{}", metrics::kSuccessRadius);
+  p["forward_step_m"] = tidy(req.sim.forward_step);
+  p["turn_deg"] = tidy(req.sim.turn_deg);
+  p["agent_height_m"] = tidy(req.sim.agent.height);
+  p["agent_radius_m"] = tidy(req.sim.agent.radius);
+  p["camera_height_m"] = tidy(req.sim.camera_height);
+  p["camera_width"] = req.sim.camera.width;
+  p["camera_height_px"] = req.sim.camera.height;
+  p["camera_hfov_deg"] = tidy(req.sim.camera.hfov_deg);
+  c["protocol"] = p;
+  c["episode_seed"] = "splitmix64(fnv1a64(\"path_type/difficulty/scene_id/episode_id\"))";
+  c["threads"] = req.threads;  // volatile: does not change results
+  return c;
+}
+
+}  // namespace
+
+std::vector<EvalEpisode> loadEvalEpisodes(const std::string& episodes_dir, const std::string& scenes_dir,
+                                          int limit) {
+  if (!fs::is_directory(episodes_dir)) fail("episodes directory '{}' does not exist", episodes_dir);
+  if (!fs::is_directory(scenes_dir)) fail("scenes directory '{}' does not exist", scenes_dir);
+  const std::vector<episodes::Episode> all = episodes::readDataset(episodes_dir);
+  std::vector<EvalEpisode> out;
+  std::map<int, int> perSplit;
+  std::map<std::string, std::string> resolved;  // scene_id -> path
+  for (const episodes::Episode& ep : all) {
+    if (limit > 0 && perSplit[ep.split().index()]++ >= limit) continue;
+    auto it = resolved.find(ep.scene_id);
+    if (it == resolved.end()) {
+      const std::string file = episodes::splitPath(episodes_dir, ep.split());
+      it = resolved.emplace(ep.scene_id, episodes::resolveScenePath(ep, scenes_dir, file)).first;
+    }
+    out.push_back({ep, it->second});
+  }
+  if (out.empty()) fail("episodes directory '{}' holds no episodes", episodes_dir);
+  return out;
+}
+
+Progress::Style parseProgressStyle(const std::string& s) {
+  if (s == "auto") return Progress::Style::Auto;
+  if (s == "live") return Progress::Style::Live;
+  if (s == "log") return Progress::Style::Log;
+  if (s == "quiet") return Progress::Style::Quiet;
+  fail("--progress must be auto, live, log or quiet, got '{}'", s);
+}
+
+int defaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
+
+EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
+  if (o.threads < 1) fail("--threads must be >= 1, got {}", o.threads);
+  if (o.limit < 0) fail("--limit must be >= 0, got {}", o.limit);
+  if (o.width < 1 || o.height < 1) fail("render size must be positive, got {}x{}", o.width, o.height);
+  if (o.out.empty()) fail("--out RUN_DIR is required");
+
+  // Everything that can be wrong with the input is found before RUN_DIR is touched.
+  const agents::AgentSpec spec = agents::AgentRegistry::builtin().resolveFile(o.agent, o.agent_config);
+  EvalRequest req;
+  req.episodes = loadEvalEpisodes(o.episodes_dir, o.scenes_dir, o.limit);
+  req.threads = o.threads;
+  req.cache = o.cache;
+  req.up = scenes::parseUpAxis(o.up);
+  req.sim.camera.width = o.width;
+  req.sim.camera.height = o.height;
+  const YAML::Node config = resolvedConfig(o, spec, req, req.episodes);
+
+  RunDirectory dir(o.out, config, o.resume);
+  metrics::RunLog::Options logOptions;
+  logOptions.fsync_each = o.fsync_each;
+  metrics::RunLog log(dir.path(), o.resume ? metrics::RunLog::Mode::Resume : metrics::RunLog::Mode::Create,
+                      logOptions);
+  const metrics::RunLogContents& existing = log.existing();
+  if (existing.truncated_tail) {
+    std::fprintf(stderr, "navbench: %s: %s; redoing that episode\n", log.file().c_str(),
+                 existing.truncated_tail->c_str());
+  }
+
+  EvalRunOutcome outcome;
+  std::vector<EvalEpisode> todo;
+  for (EvalEpisode& e : req.episodes) {
+    const auto& ep = e.episode;
+    const std::string key = metrics::episodeKey(spec.name(), toMetrics(ep.path_type), toMetrics(ep.difficulty),
+                                                ep.scene_id, ep.episode_id);
+    if (existing.finished(key)) {
+      ++outcome.skipped;
+    } else {
+      todo.push_back(std::move(e));
+    }
+  }
+  const size_t total = todo.size() + outcome.skipped;
+  req.episodes = std::move(todo);
+  if (o.trajectories) req.trajectories_dir = (dir.path() / "trajectories").string();
+
+  Progress progress(spec.name(), total, outcome.skipped, o.progress);
+  req.on_result = [&](const metrics::EpisodeResult& r) {
+    log.append(r);
+    progress.episodeDone(r.success, r.steps);
+  };
+
+  nlohmann::ordered_json extra;
+  extra["agent"] = spec.name();
+  extra["threads"] = o.threads;
+  extra["episodes_total"] = total;
+  extra["episodes_already_done"] = outcome.skipped;
+  extra["episode_seed"] = config["episode_seed"].as<std::string>();
+  if (spec.options()["seed"]) extra["agent_seed"] = spec.options()["seed"].as<int64_t>();
+  // Datasets made by reproduce/bench carry a stamp naming preset and seed.
+  if (std::ifstream stamp(fs::path(o.episodes_dir) / "COMPLETE"); stamp) {
+    std::string line;
+    std::getline(stamp, line);
+    extra["dataset_generation"] = line;
+  }
+  dir.writeProvenance(extra);
+
+  outcome.stats = runEvaluation(spec, req);
+  progress.finish();
+  nlohmann::ordered_json after;
+  after["renderer"] = outcome.stats.renderer;
+  after["episodes_run"] = outcome.stats.episodes;
+  after["steps_run"] = outcome.stats.steps;
+  after["wall_seconds"] = outcome.stats.wall_seconds;
+  after["scene_load_seconds"] = outcome.stats.scene_load_seconds;
+  dir.updateProvenance(after);
+
+  outcome.records = metrics::readRunDir(dir.path()).records;
+  outcome.table = metrics::aggregate(outcome.records);
+  metrics::writeSummary(dir.path(), outcome.records);
+  writeTables(dir.path(), outcome.table);
+  return outcome;
+}
+
+}  // namespace navbench::eval

@@ -1,0 +1,61 @@
+#pragma once
+// One complete `navbench eval` into a run directory (see RunDirectory.h):
+// everything that can be checked is checked before the directory is touched
+// (agent, options, dataset, scenes), so bad input never costs results.
+// Shared by `navbench eval`, `navbench reproduce` and `navbench bench eval`.
+#include "eval/Evaluator.h"
+#include "core/Progress.h"
+#include "metrics/Aggregate.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace navbench::eval {
+
+struct EvalRunOptions {
+  std::string agent;          ///< registered agent name
+  std::string agent_config;   ///< YAML file of agent options, "" = defaults
+  std::string episodes_dir;   ///< NRNS layout: DIR/{straight,curved}/test_*.json.gz
+  std::string scenes_dir;     ///< where scene ids resolve
+  std::string out;            ///< RUN_DIR
+  int threads = 1;
+  int limit = 0;              ///< at most this many episodes per split (0 = all)
+  bool resume = false;
+  int width = 640;            ///< render size (NRNS: 640x480)
+  int height = 480;
+  std::string up = "y";       ///< scene files' up axis
+  Progress::Style progress = Progress::Style::Auto;
+  bool fsync_each = true;     ///< fsync every record (see metrics::RunLog)
+  /// Write RUN_DIR/trajectories/<path_type>_<difficulty>/<episode_id>.png for
+  /// every episode this session runs (see EvalRequest::trajectories_dir).
+  bool trajectories = false;
+  /// Scenes shared with other runs of this process (null = load afresh).
+  std::shared_ptr<SceneCache> cache;
+};
+
+struct EvalRunOutcome {
+  std::vector<metrics::EpisodeResult> records;  ///< every record in the run log
+  std::vector<metrics::TableRow> table;         ///< aggregate of records
+  EvalStats stats;                              ///< this session only
+  size_t skipped = 0;                           ///< already finished (resume)
+};
+
+/// Episodes of `dir` (every split file present), the first `limit` of each
+/// split when limit > 0, with scene paths resolved against `scenes_dir`.
+/// Throws navbench::Error for a missing/invalid dataset or a scene that
+/// cannot be found (naming the file, episode and scene id).
+std::vector<EvalEpisode> loadEvalEpisodes(const std::string& episodes_dir, const std::string& scenes_dir,
+                                          int limit);
+
+/// Parses auto|live|log|quiet; throws navbench::Error otherwise.
+Progress::Style parseProgressStyle(const std::string& text);
+/// Hardware threads (at least 1): the default --threads.
+int defaultThreads();
+
+/// Runs the evaluation into options.out and writes config.yaml,
+/// provenance.json, episodes.jsonl, summary.json, table.{md,csv,tex}.
+EvalRunOutcome runEvalToDirectory(const EvalRunOptions& options);
+
+}  // namespace navbench::eval

@@ -1,0 +1,266 @@
+#include "eval/RunDirectory.h"
+
+#include "metrics/Table.h"
+
+#include "core/Error.h"
+
+#include <fmt/chrono.h>
+#include <fmt/format.h>
+
+#include <array>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+#include <unistd.h>
+
+#ifndef NAVBENCH_GIT_REVISION
+#define NAVBENCH_GIT_REVISION "unknown"
+#endif
+#ifndef NAVBENCH_SOURCE_DIR
+#define NAVBENCH_SOURCE_DIR ""
+#endif
+#ifndef NAVBENCH_LIBRARY_VERSIONS
+#define NAVBENCH_LIBRARY_VERSIONS ""
+#endif
+
+namespace fs = std::filesystem;
+
+namespace navbench::eval {
+
+const char* const RunDirectory::kVolatileKeys[] = {"threads", nullptr};
+
+namespace {
+
+constexpr const char* kConfigFile = "config.yaml";
+constexpr const char* kProvenanceFile = "provenance.json";
+
+std::string readText(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) fail("cannot read '{}'", p.string());
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+bool isVolatile(const std::string& key) {
+  for (const char* const* k = RunDirectory::kVolatileKeys; *k; ++k) {
+    if (key == *k) return true;
+  }
+  return false;
+}
+
+/// First top-level key whose value differs between two config mappings, or "".
+std::string firstDifference(const YAML::Node& a, const YAML::Node& b) {
+  std::vector<std::string> keys;
+  for (const auto& kv : a) keys.push_back(kv.first.as<std::string>());
+  for (const auto& kv : b) keys.push_back(kv.first.as<std::string>());
+  for (const std::string& k : keys) {
+    if (isVolatile(k)) continue;
+    const YAML::Node& ca = a;
+    const YAML::Node& cb = b;
+    const YAML::Node va = ca[k];
+    const YAML::Node vb = cb[k];
+    if (!va || !vb) return k;
+    if (yamlText(va) != yamlText(vb)) return k;
+  }
+  return "";
+}
+
+/// One-line YAML of a node (for error messages); "(absent)" for none.
+std::string flowText(const YAML::Node& node) {
+  if (!node) return "(absent)";
+  YAML::Node copy = YAML::Clone(node);
+  copy.SetStyle(YAML::EmitterStyle::Flow);
+  YAML::Emitter out;
+  out.SetDoublePrecision(15);
+  out << copy;
+  return out.c_str();
+}
+
+/// Output of a shell command (first line, trimmed), "" on failure.
+std::string commandOutput(const std::string& command) {
+  std::FILE* p = ::popen(command.c_str(), "r");
+  if (!p) return "";
+  std::string out;
+  std::array<char, 256> buf{};
+  while (std::fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int rc = ::pclose(p);
+  if (rc != 0) return "";
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+std::string cpuModel() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0) {
+      const auto colon = line.find(':');
+      if (colon != std::string::npos) return line.substr(line.find_first_not_of(' ', colon + 1));
+    }
+  }
+  return "unknown";
+}
+
+nlohmann::ordered_json commandLine() {
+  nlohmann::ordered_json args = nlohmann::ordered_json::array();
+  std::ifstream in("/proc/self/cmdline", std::ios::binary);
+  std::string arg;
+  while (std::getline(in, arg, '\0')) args.push_back(arg);
+  return args;
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  ::gmtime_r(&t, &tm);
+  return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", tm);
+}
+
+}  // namespace
+
+std::string yamlText(const YAML::Node& node) {
+  YAML::Emitter out;
+  // 15 digits: 0.1 prints as 0.1 and still round-trips every option we write.
+  out.SetDoublePrecision(15);
+  out << node;
+  return std::string(out.c_str()) + "\n";
+}
+
+void writeTables(const fs::path& dir, const std::vector<metrics::TableRow>& rows) {
+  writeFileAtomic(dir / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
+  writeFileAtomic(dir / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
+  writeFileAtomic(dir / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
+}
+
+void writeFileAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail("cannot write '{}'", tmp.string());
+    out << text;
+    out.flush();
+    if (!out) fail("cannot write '{}'", tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message());
+}
+
+RunDirectory::RunDirectory(fs::path dir, const YAML::Node& config, bool resume) : dir_(std::move(dir)) {
+  std::error_code ec;
+  const bool exists = fs::exists(dir_, ec);
+  if (exists && !fs::is_directory(dir_, ec)) fail("run directory '{}' exists and is not a directory", dir_.string());
+  const bool nonEmpty = exists && !fs::is_empty(dir_, ec);
+  if (nonEmpty && !resume) {
+    fail("run directory '{}' already holds results; pass --resume to continue it or choose another --out",
+         dir_.string());
+  }
+  const fs::path configPath = dir_ / kConfigFile;
+  if (nonEmpty && resume) {
+    if (!fs::exists(configPath)) {
+      fail("cannot resume '{}': it has no {} (not a navbench run directory?)", dir_.string(), kConfigFile);
+    }
+    YAML::Node old;
+    try {
+      old = YAML::LoadFile(configPath.string());
+    } catch (const YAML::Exception& e) {
+      fail("cannot resume '{}': {} is not valid YAML: {}", dir_.string(), configPath.string(), e.what());
+    }
+    const std::string diff = firstDifference(old, config);
+    if (!diff.empty()) {
+      fail("cannot resume '{}': '{}' in {} differs from this run's (was: {}, now: {}); use a new --out",
+           dir_.string(), diff, configPath.string(), flowText(old[diff]), flowText(config[diff]));
+    }
+    resumed_ = true;
+  }
+  fs::create_directories(dir_, ec);
+  if (ec) fail("cannot create run directory '{}': {}", dir_.string(), ec.message());
+  writeFileAtomic(configPath, yamlText(config));
+}
+
+void RunDirectory::writeProvenance(const nlohmann::ordered_json& extra) const {
+  nlohmann::ordered_json session = processProvenance();
+  for (auto it = extra.begin(); it != extra.end(); ++it) session[it.key()] = it.value();
+  const fs::path path = dir_ / kProvenanceFile;
+  nlohmann::ordered_json doc;
+  if (resumed_ && fs::exists(path)) {
+    try {
+      doc = nlohmann::ordered_json::parse(readText(path));
+    } catch (const nlohmann::json::exception&) {
+      doc = nlohmann::ordered_json();  // unreadable: start afresh, results are elsewhere
+    }
+  }
+  if (doc.is_object()) {
+    doc["resumed_sessions"].push_back(session);
+  } else {
+    doc = session;
+  }
+  writeFileAtomic(path, doc.dump(2) + "\n");
+}
+
+void RunDirectory::updateProvenance(const nlohmann::ordered_json& extra) const {
+  const fs::path path = dir_ / kProvenanceFile;
+  nlohmann::ordered_json doc;
+  try {
+    doc = nlohmann::ordered_json::parse(readText(path));
+  } catch (const std::exception&) {
+    return;  // missing or unreadable provenance is not worth failing a finished run for
+  }
+  nlohmann::ordered_json* session = &doc;
+  if (doc.contains("resumed_sessions") && doc["resumed_sessions"].is_array() && !doc["resumed_sessions"].empty()) {
+    session = &doc["resumed_sessions"].back();
+  }
+  for (auto it = extra.begin(); it != extra.end(); ++it) (*session)[it.key()] = it.value();
+  writeFileAtomic(path, doc.dump(2) + "\n");
+}
+
+void RunDirectory::writeFile(const std::string& name, const std::string& text) const {
+  writeFileAtomic(dir_ / name, text);
+}
+
+nlohmann::ordered_json processProvenance() {
+  nlohmann::ordered_json p;
+  p["navbench_version"] = "0.1.0";
+  std::string revision;
+  std::string dirty;
+  const std::string src = NAVBENCH_SOURCE_DIR;
+  if (!src.empty() && fs::exists(fs::path(src) / ".git")) {
+    revision = commandOutput("git -C '" + src + "' rev-parse HEAD 2>/dev/null");
+    if (!revision.empty()) {
+      // Changed tracked files: a count, as porcelain lines start with a space.
+      dirty = commandOutput("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null | wc -l");
+    }
+  }
+  if (revision.empty()) {
+    p["git_revision"] = NAVBENCH_GIT_REVISION;
+    p["git_revision_source"] = "configure time";
+  } else {
+    p["git_revision"] = revision;
+    p["git_revision_source"] = "git rev-parse at run time";
+    p["git_dirty"] = !dirty.empty() && dirty != "0";
+  }
+  nlohmann::ordered_json libs = nlohmann::ordered_json::object();
+  // "name=version,name=version" from CMake (find_package versions).
+  std::stringstream ss(NAVBENCH_LIBRARY_VERSIONS);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    const auto eq = item.find('=');
+    if (eq != std::string::npos) libs[item.substr(0, eq)] = item.substr(eq + 1);
+  }
+  p["libraries"] = libs;
+  p["compiler"] = fmt::format("{} {}", "gcc-compatible", __VERSION__);
+  std::array<char, 256> host{};
+  ::gethostname(host.data(), host.size() - 1);
+  p["host"] = host.data();
+  p["cpu_model"] = cpuModel();
+  p["cpu_cores"] = std::thread::hardware_concurrency();
+  p["command_line"] = commandLine();
+  p["started_utc"] = utcNow();
+  return p;
+}
+
+}  // namespace navbench::eval

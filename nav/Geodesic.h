@@ -1,0 +1,92 @@
+#pragma once
+// Geodesic (shortest collision-free walking) distance and path between two
+// points of a NavigableSpace, computed with OMPL.
+//
+// Preparation (constructor, once per scene): for every island big enough, an
+// OMPL PRM* roadmap is built on a RealVectorStateSpace(2) whose state validity
+// checker is the island's cells and whose motion validator is an exact
+// line-of-sight test on the grid. Its milestones are the island's convex
+// obstacle corners (so narrow gaps are never missed) plus seeded uniform
+// samples; the roadmap is then frozen into an immutable graph. A query attaches both endpoints to nearby visible milestones, finds
+// the shortest roadmap route (which fixes the way around every obstacle) and
+// pulls that route taut against the obstacle corners, which gives the exact
+// any-angle shortest path of that homotopy class. Result: never shorter than
+// the straight line, and equal to the true shortest path unless two ways
+// around an obstacle are nearly equally long.
+//
+// Thread-safety: a Geodesic is immutable after construction; path() and
+// distance() are const and safe to call from many threads at once (no OMPL
+// object is touched by a query; per-query scratch lives on the caller's stack).
+// Determinism: the same space and config give the same roadmap and the same
+// answers, on every thread count.
+#include "nav/NavigableSpace.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <limits>
+#include <memory>
+#include <vector>
+
+namespace navbench::nav {
+
+/// Result of a geodesic query.
+struct GeodesicPath {
+  /// Walking distance in meters: the 3-D length of `points`. +inf when no
+  /// path exists (different islands or levels, or an endpoint farther than
+  /// max_snap_distance from the navigable space).
+  float distance = std::numeric_limits<float>::infinity();
+  /// Polyline on the floor (meters, world frame), from the query's `from` to
+  /// its `to`. When an endpoint lies off the navigable cells (e.g. an agent
+  /// pressed against a wall) the polyline starts/ends with a short leg to the
+  /// snapped point. Empty when unreachable; one point when from == to.
+  std::vector<Eigen::Vector3f> points;
+
+  bool reachable() const { return distance < std::numeric_limits<float>::infinity(); }
+};
+
+/// Preparation settings.
+struct GeodesicConfig {
+  float roadmap_density = 20.0f;       ///< PRM* random milestones per m^2 of island area (plus one per obstacle corner)
+  int min_roadmap_vertices = 8;        ///< at least this many milestones per island that gets a roadmap
+  int max_roadmap_vertices = 3000;     ///< per island cap on random milestones (corners come on top)
+  int connect_neighbors = 16;          ///< nearest milestones tried when attaching a query endpoint
+  float max_snap_distance = 0.5f;      ///< meters: farther endpoints are unreachable (+inf)
+  uint64_t seed = 1;                   ///< seeds the roadmap sampler (same seed -> same answers)
+};
+
+class Geodesic {
+ public:
+  /// Prepares roadmaps for every island of `space` (see the file comment).
+  explicit Geodesic(std::shared_ptr<const NavigableSpace> space, GeodesicConfig config = {});
+  ~Geodesic();
+  Geodesic(const Geodesic&) = delete;
+  Geodesic& operator=(const Geodesic&) = delete;
+
+  /// Shortest walking path from `from` to `to` (feet positions on the floor,
+  /// meters). Endpoints are snapped to the nearest navigable point on their
+  /// level when they are off the map by at most max_snap_distance. Throws
+  /// navbench::Error when a coordinate is NaN or infinite.
+  GeodesicPath path(const Eigen::Vector3f& from, const Eigen::Vector3f& to) const;
+  /// path(from, to).distance: meters, +inf when unreachable.
+  float distance(const Eigen::Vector3f& from, const Eigen::Vector3f& to) const;
+
+  const NavigableSpace& space() const { return *space_; }
+  std::shared_ptr<const NavigableSpace> sharedSpace() const { return space_; }
+  const GeodesicConfig& config() const { return config_; }
+  /// Wall time the constructor took, seconds.
+  double prepareSeconds() const { return prepare_seconds_; }
+  /// Milestones over all roadmaps.
+  size_t roadmapVertices() const;
+  /// Roadmap edges over all roadmaps.
+  size_t roadmapEdges() const;
+
+ private:
+  struct Impl;
+  std::shared_ptr<const NavigableSpace> space_;
+  GeodesicConfig config_;
+  double prepare_seconds_ = 0.0;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace navbench::nav
