@@ -26,6 +26,7 @@ navbench_add_test(test_renderer sim/test_renderer.cpp LIBS navbench_sim navbench
 navbench_add_test(test_mesh_loader scenes/test_mesh_loader.cpp LIBS navbench_scenes)
 navbench_add_test(test_textures scenes/test_textures.cpp LIBS navbench_scenes)
 navbench_add_test(test_home_generator scenes/test_home_generator.cpp LIBS navbench_scenes)
+navbench_add_test(test_home_golden scenes/test_home_golden.cpp LIBS navbench_scenes)
 navbench_add_test(test_mesh_exporter scenes/test_mesh_exporter.cpp LIBS navbench_scenes)
 navbench_add_test(test_scene_set scenes/test_scene_set.cpp LIBS navbench_scenes)
 navbench_add_test(test_top_down scenes/test_top_down.cpp LIBS navbench_scenes)
