@@ -4,6 +4,16 @@ add_library(navbench_scenes
   MeshBuilder.cpp
   Textures.cpp
   HomeGenerator.cpp
+  FloorPlan.cpp
+  HomeMaterials.cpp
+  RoomSides.cpp
+  RoomMeshes.cpp
+  RoomShell.cpp
+  RoomGrid.cpp
+  FurniturePieces.cpp
+  FurniturePlacement.cpp
+  WallDecorations.cpp
+  BakedLight.cpp
   MeshExporter.cpp
   SceneSet.cpp
   TopDown.cpp
