@@ -4,13 +4,23 @@
 // action per observation (RGB, depth, collided flag). Agents never see pose,
 // GPS or compass. A privileged agent (the oracle) says so via privileged() and
 // then receives a PrivilegedInfo through which it may ask geodesic questions.
+//
+// Model and state (as MuJoCo's mjModel/mjData): an AgentModel is the const
+// part (weights, configuration), loaded once per process and shared by every
+// worker thread; an Agent is one episode's mutable state, made by the model
+// and cheap to make again (after an agent error the evaluator makes a fresh
+// one; the model is never reloaded). The evaluator runs B episodes per worker
+// in lockstep and asks the model for all B actions at once (actBatch), so a
+// learned model can run one batched forward pass.
 #include "sim/Observation.h"
 #include "sim/Pose.h"
 
 #include <opencv2/core.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 namespace navbench::agents {
 
@@ -68,8 +78,8 @@ struct EpisodeStart {
   PrivilegedInfo* privileged = nullptr;
 };
 
-/// A navigation policy. One instance runs one episode at a time on one
-/// thread; the evaluator creates one instance per worker thread.
+/// One episode's state of a policy. One instance runs one episode at a time
+/// on one thread; the evaluator keeps one per episode slot.
 class Agent {
  public:
   virtual ~Agent() = default;
@@ -81,6 +91,22 @@ class Agent {
   /// True for agents that use ground truth (PrivilegedInfo); such agents are
   /// upper bounds, not fair entries.
   virtual bool privileged() const { return false; }
+};
+
+/// The const, shared part of a policy. Every const method may be called from
+/// many worker threads at once.
+class AgentModel {
+ public:
+  virtual ~AgentModel() = default;
+  /// A fresh per-episode state using this model (no loading: cheap).
+  virtual std::unique_ptr<Agent> newAgent() const = 0;
+  /// One action per agent: actions[i] for agents[i] (made by this model's
+  /// newAgent()) seeing observations[i]; the three vectors have one size.
+  /// An agent that fails gets a non-empty errors[i] (its action is then
+  /// ignored). The default asks each agent's act() in turn; a learned model
+  /// overrides it to batch. A throw fails every agent of the batch.
+  virtual void actBatch(const std::vector<Agent*>& agents, const std::vector<StepObservation>& observations,
+                        std::vector<sim::Action>& actions, std::vector<std::string>& errors) const;
 };
 
 }  // namespace navbench::agents

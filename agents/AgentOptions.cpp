@@ -3,30 +3,46 @@
 #include "core/Error.h"
 
 #include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
 
 #include <cmath>
+#include <filesystem>
 #include <vector>
 
 namespace navbench::agents {
 
-AgentOptions::AgentOptions(YAML::Node node, std::string source)
-    : given_(node), resolved_(YAML::NodeType::Map), source_(std::move(source)) {
-  if (given_ && !given_.IsNull() && !given_.IsMap()) {
+struct AgentOptions::Impl {
+  YAML::Node given;
+  YAML::Node resolved{YAML::NodeType::Map};
+
+  YAML::Node lookup(const std::string& key) const {
+    if (!given || !given.IsMap()) return YAML::Node();
+    // operator[] on a const node does not insert the key.
+    const YAML::Node& constGiven = given;
+    return constGiven[key];
+  }
+};
+
+AgentOptions::AgentOptions(const std::string& yaml, std::string source, std::string base_dir)
+    : impl_(std::make_unique<Impl>()), source_(std::move(source)), base_dir_(std::move(base_dir)) {
+  try {
+    impl_->given = YAML::Load(yaml);
+  } catch (const YAML::Exception& e) {
+    fail("{}: agent options are not valid YAML: {}", source_, e.what());
+  }
+  if (impl_->given && !impl_->given.IsNull() && !impl_->given.IsMap()) {
     fail("{}: agent options must be a YAML mapping of key: value", source_);
   }
 }
 
-YAML::Node AgentOptions::lookup(const std::string& key) {
-  asked_.insert(key);
-  if (!given_ || !given_.IsMap()) return YAML::Node();
-  // operator[] on a const node does not insert the key.
-  const YAML::Node& constGiven = given_;
-  return constGiven[key];
-}
+AgentOptions::~AgentOptions() = default;
+AgentOptions::AgentOptions(AgentOptions&&) noexcept = default;
+AgentOptions& AgentOptions::operator=(AgentOptions&&) noexcept = default;
 
 double AgentOptions::getDouble(const std::string& key, double fallback) {
+  asked_.insert(key);
   double value = fallback;
-  if (YAML::Node n = lookup(key); n && !n.IsNull()) {
+  if (YAML::Node n = impl_->lookup(key); n && !n.IsNull()) {
     if (!n.IsScalar()) fail("{}: option '{}' must be a number", source_, key);
     try {
       value = n.as<double>();
@@ -37,13 +53,14 @@ double AgentOptions::getDouble(const std::string& key, double fallback) {
   }
   // Shortest round-trip text: 0.1 stays "0.1" in config.yaml (yaml-cpp would
   // write 17 digits).
-  resolved_[key] = fmt::format("{}", value);
+  impl_->resolved[key] = fmt::format("{}", value);
   return value;
 }
 
 int64_t AgentOptions::getInt(const std::string& key, int64_t fallback) {
+  asked_.insert(key);
   int64_t value = fallback;
-  if (YAML::Node n = lookup(key); n && !n.IsNull()) {
+  if (YAML::Node n = impl_->lookup(key); n && !n.IsNull()) {
     if (!n.IsScalar()) fail("{}: option '{}' must be an integer", source_, key);
     try {
       value = n.as<int64_t>();
@@ -51,13 +68,14 @@ int64_t AgentOptions::getInt(const std::string& key, int64_t fallback) {
       fail("{}: option '{}' must be an integer, got '{}'", source_, key, n.Scalar());
     }
   }
-  resolved_[key] = value;
+  impl_->resolved[key] = value;
   return value;
 }
 
 bool AgentOptions::getBool(const std::string& key, bool fallback) {
+  asked_.insert(key);
   bool value = fallback;
-  if (YAML::Node n = lookup(key); n && !n.IsNull()) {
+  if (YAML::Node n = impl_->lookup(key); n && !n.IsNull()) {
     if (!n.IsScalar()) fail("{}: option '{}' must be true or false", source_, key);
     try {
       value = n.as<bool>();
@@ -65,17 +83,18 @@ bool AgentOptions::getBool(const std::string& key, bool fallback) {
       fail("{}: option '{}' must be true or false, got '{}'", source_, key, n.Scalar());
     }
   }
-  resolved_[key] = value;
+  impl_->resolved[key] = value;
   return value;
 }
 
 std::string AgentOptions::getString(const std::string& key, const std::string& fallback) {
+  asked_.insert(key);
   std::string value = fallback;
-  if (YAML::Node n = lookup(key); n && !n.IsNull()) {
+  if (YAML::Node n = impl_->lookup(key); n && !n.IsNull()) {
     if (!n.IsScalar()) fail("{}: option '{}' must be a string", source_, key);
     value = n.Scalar();
   }
-  resolved_[key] = value;
+  impl_->resolved[key] = value;
   return value;
 }
 
@@ -89,10 +108,32 @@ std::string AgentOptions::getChoice(const std::string& key, const std::string& f
   return value;
 }
 
+std::string AgentOptions::getModelFile(const std::string& key, const std::string& fallback) {
+  namespace fs = std::filesystem;
+  const std::string given = getString(key, fallback);
+  if (given.empty()) fail("{}: option '{}' must name a model file", source_, key);
+  fs::path p(given);
+  if (p.is_relative() && !base_dir_.empty()) p = fs::path(base_dir_) / p;
+  std::error_code ec;
+  const fs::path abs = fs::weakly_canonical(fs::absolute(p), ec);
+  const std::string path = ec ? fs::absolute(p).string() : abs.string();
+  if (!fs::is_regular_file(path)) fail("{}: option '{}': model file '{}' does not exist", source_, key, path);
+  impl_->resolved[key] = path;
+  model_files_.push_back(path);
+  return path;
+}
+
+std::string AgentOptions::resolvedYaml() const {
+  YAML::Emitter out;
+  out << impl_->resolved;
+  return out.c_str();
+}
+
 void AgentOptions::requireAllUsed(const std::string& agent) const {
-  if (!given_ || !given_.IsMap()) return;
+  const YAML::Node& given = impl_->given;
+  if (!given || !given.IsMap()) return;
   std::vector<std::string> unknown;
-  for (const auto& kv : given_) {
+  for (const auto& kv : given) {
     const std::string key = kv.first.as<std::string>();
     if (!asked_.count(key)) unknown.push_back(key);
   }

@@ -3,8 +3,12 @@
 #include "core/Error.h"
 
 #include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
 
 #include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <sstream>
 
 namespace navbench::agents {
 
@@ -13,15 +17,60 @@ namespace navbench::agents {
 #include "agents/BuiltinAgents.def"
 #undef NAVBENCH_AGENT
 
-AgentSpec::AgentSpec(AgentInfo info, YAML::Node resolved)
-    : info_(std::move(info)), resolved_(std::move(resolved)) {}
+void AgentModel::actBatch(const std::vector<Agent*>& agents, const std::vector<StepObservation>& observations,
+                          std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
+  NAVBENCH_ASSERT(agents.size() == observations.size() && actions.size() == agents.size() &&
+                  errors.size() == agents.size());
+  for (size_t i = 0; i < agents.size(); ++i) {
+    try {
+      actions[i] = agents[i]->act(observations[i]);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+      if (errors[i].empty()) errors[i] = "unknown error";
+    }
+  }
+}
 
-std::unique_ptr<Agent> AgentSpec::create() const {
-  AgentOptions options(YAML::Clone(resolved_), "resolved options of '" + info_.name + "'");
-  std::unique_ptr<Agent> agent = info_.create(options);
-  NAVBENCH_ASSERT(agent != nullptr);
-  NAVBENCH_ASSERT(agent->privileged() == info_.privileged);
-  return agent;
+namespace {
+
+class StatelessModel final : public AgentModel {
+ public:
+  explicit StatelessModel(std::function<std::unique_ptr<Agent>()> make) : make_(std::move(make)) {}
+  std::unique_ptr<Agent> newAgent() const override { return make_(); }
+
+ private:
+  std::function<std::unique_ptr<Agent>()> make_;
+};
+
+}  // namespace
+
+ModelLoader statelessModel(std::function<std::unique_ptr<Agent>()> make) {
+  return [make = std::move(make)]() -> std::shared_ptr<const AgentModel> {
+    return std::make_shared<StatelessModel>(make);
+  };
+}
+
+struct AgentSpec::Loaded {
+  ModelLoader loader;
+  std::once_flag once;
+  std::shared_ptr<const AgentModel> model;
+};
+
+AgentSpec::AgentSpec(AgentInfo info, const AgentOptions& resolved, ModelLoader loader)
+    : info_(std::move(info)),
+      options_yaml_(resolved.resolvedYaml()),
+      model_files_(resolved.modelFiles()),
+      loaded_(std::make_shared<Loaded>()) {
+  loaded_->loader = std::move(loader);
+}
+
+std::shared_ptr<const AgentModel> AgentSpec::model() const {
+  std::call_once(loaded_->once, [&] {
+    auto model = loaded_->loader();
+    if (!model) fail("agent '{}': its loader returned no model", info_.name);
+    loaded_->model = std::move(model);
+  });
+  return loaded_->model;
 }
 
 const AgentRegistry& AgentRegistry::builtin() {
@@ -38,7 +87,7 @@ const AgentRegistry& AgentRegistry::builtin() {
 void AgentRegistry::add(AgentInfo info) {
   if (info.name.empty()) fail("an agent needs a name");
   if (find(info.name)) fail("agent '{}' is registered twice", info.name);
-  NAVBENCH_ASSERT(static_cast<bool>(info.create));
+  NAVBENCH_ASSERT(static_cast<bool>(info.configure));
   agents_.push_back(std::move(info));
 }
 
@@ -55,15 +104,15 @@ const AgentInfo* AgentRegistry::find(const std::string& name) const {
   return nullptr;
 }
 
-AgentSpec AgentRegistry::resolve(const std::string& name, const YAML::Node& config,
-                                 const std::string& source) const {
+AgentSpec AgentRegistry::resolve(const std::string& name, const std::string& yaml, const std::string& source,
+                                 const std::string& base_dir) const {
   const AgentInfo* info = find(name);
   if (!info) fail("unknown agent '{}' (known agents: {})", name, fmt::join(names(), ", "));
-  AgentOptions options(config, source);
-  // Building one instance validates every option value the agent reads.
-  info->create(options);
+  AgentOptions options(yaml, source, base_dir);
+  ModelLoader loader = info->configure(options);
   options.requireAllUsed(name);
-  return AgentSpec(*info, YAML::Clone(options.resolved()));
+  if (!loader) fail("agent '{}' gave no model loader", name);
+  return AgentSpec(*info, options, std::move(loader));
 }
 
 AgentSpec AgentRegistry::resolveFile(const std::string& name, const std::string& path) const {
@@ -76,14 +125,20 @@ AgentSpec AgentRegistry::resolveFile(const std::string& name, const std::string&
   } catch (const YAML::Exception& e) {
     fail("agent config '{}' is not valid YAML: {}", path, e.what());
   }
+  const std::string dir = std::filesystem::absolute(path).parent_path().string();
   if (root && root.IsMap()) {
     const YAML::Node& constRoot = root;
     if (YAML::Node nested = constRoot["agent_options"]) {
       // A config.yaml written by `navbench eval`: options sit under agent_options.
-      return resolve(name, nested, path + ": agent_options");
+      YAML::Emitter out;
+      out << nested;
+      return resolve(name, out.c_str(), path + ": agent_options", dir);
     }
   }
-  return resolve(name, root, path);
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return resolve(name, text.str(), path, dir);
 }
 
 }  // namespace navbench::agents

@@ -1,12 +1,15 @@
 #pragma once
-// The catalogue of agents navbench can evaluate. Adding an agent is one new
-// file agents/<Name>Agent.cpp defining `AgentInfo describe<Name>Agent()` plus
-// one line NAVBENCH_AGENT(<Name>Agent) in agents/BuiltinAgents.def (see the
-// README, "How to add an agent").
+// The catalogue of agents navbench can evaluate.
+//
+// A built-in agent (no heavy dependencies) is one file agents/<Name>Agent.cpp
+// defining `AgentInfo describe<Name>Agent()`, listed in agents/CMakeLists.txt
+// and in agents/BuiltinAgents.def. An agent with its own heavy dependencies
+// (libtorch) lives in its own CMake target under agents/<name>/ and exports a
+// function that adds its AgentInfo to a registry; the CLI (apps/) calls it
+// explicitly, so nothing below apps/ ever links it (see README, "How to add
+// an agent").
 #include "agents/Agent.h"
 #include "agents/AgentOptions.h"
-
-#include <yaml-cpp/yaml.h>
 
 #include <functional>
 #include <memory>
@@ -15,34 +18,47 @@
 
 namespace navbench::agents {
 
-/// One registered agent: its name, a line of description, and a factory that
-/// reads its options (throwing navbench::Error on bad values).
+/// Loads an agent's model (weights, files); called at most once per run.
+using ModelLoader = std::function<std::shared_ptr<const AgentModel>()>;
+
+/// A model with no shared data: newAgent() calls `make`.
+ModelLoader statelessModel(std::function<std::unique_ptr<Agent>()> make);
+
+/// One registered agent: its name, a line of description, and how to read
+/// its options and load its model.
 struct AgentInfo {
   std::string name;     ///< what --agent takes, lower_snake
   std::string summary;  ///< one line for `navbench agents` style listings
   bool privileged = false;
-  /// Builds an agent, reading its options from `options`.
-  std::function<std::unique_ptr<Agent>(AgentOptions& options)> create;
+  /// Reads and checks every option (cheap: loads nothing, throws
+  /// navbench::Error on a bad value) and returns the model's loader.
+  std::function<ModelLoader(AgentOptions& options)> configure;
   /// Sensors the agent reads (goal image included); unused ones are not rendered.
   Sensors sensors;
 };
 
-/// A chosen agent with validated, resolved options: builds as many identical
-/// instances as the evaluator has threads.
+/// A chosen agent with validated, resolved options. Its model is loaded on
+/// the first model() call and shared by every worker afterwards.
 class AgentSpec {
  public:
-  AgentSpec(AgentInfo info, YAML::Node resolved);
+  AgentSpec(AgentInfo info, const AgentOptions& resolved, ModelLoader loader);
   const std::string& name() const { return info_.name; }
   bool privileged() const { return info_.privileged; }
   const Sensors& sensors() const { return info_.sensors; }
-  /// The options with every default filled in (written to config.yaml).
-  const YAML::Node& options() const { return resolved_; }
-  /// A fresh agent instance configured with options().
-  std::unique_ptr<Agent> create() const;
+  /// The options with every default filled in, as YAML (written to config.yaml).
+  const std::string& optionsYaml() const { return options_yaml_; }
+  /// Absolute paths of the model files the options name (hashed into provenance.json).
+  const std::vector<std::string>& modelFiles() const { return model_files_; }
+  /// The shared model, loaded once (thread-safe). Throws what the loader
+  /// throws (navbench::Error naming a bad file).
+  std::shared_ptr<const AgentModel> model() const;
 
  private:
+  struct Loaded;
   AgentInfo info_;
-  YAML::Node resolved_;
+  std::string options_yaml_;
+  std::vector<std::string> model_files_;
+  std::shared_ptr<Loaded> loaded_;  // shared by copies of this spec
 };
 
 class AgentRegistry {
@@ -57,15 +73,18 @@ class AgentRegistry {
   /// Null when unknown.
   const AgentInfo* find(const std::string& name) const;
 
-  /// Resolves `name` with options `config` (a YAML mapping or null) from
-  /// `source`. Throws navbench::Error for an unknown agent (listing the known
-  /// names), a bad option value or an unknown option key (naming source+key).
-  AgentSpec resolve(const std::string& name, const YAML::Node& config = YAML::Node(),
-                    const std::string& source = "<defaults>") const;
-  /// As resolve(), options read from the YAML file `path` (empty = none).
-  /// The file holds a mapping of options, optionally nested under the key
-  /// `agent_options` (so a run's config.yaml can be fed back). Throws
-  /// navbench::Error naming the file for a missing or malformed file.
+  /// Resolves `name` with options `yaml` (a YAML mapping, "" = none) from
+  /// `source`; relative model files resolve against `base_dir`. Throws
+  /// navbench::Error for an unknown agent (listing the known names), a bad
+  /// option value or an unknown option key (naming source and key). Loads
+  /// no model.
+  AgentSpec resolve(const std::string& name, const std::string& yaml = "", const std::string& source = "<defaults>",
+                    const std::string& base_dir = "") const;
+  /// As resolve(), options read from the YAML file `path` (empty = none),
+  /// model files relative to the file's directory. The file holds a mapping
+  /// of options, optionally nested under the key `agent_options` (so a run's
+  /// config.yaml can be fed back). Throws navbench::Error naming the file for
+  /// a missing or malformed file.
   AgentSpec resolveFile(const std::string& name, const std::string& path) const;
 
  private:

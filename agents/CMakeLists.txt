@@ -13,5 +13,4 @@ add_library(navbench_agents
 navbench_include_root(navbench_agents agents)
 target_link_libraries(navbench_agents
   PUBLIC navbench_sim
-  PUBLIC yaml-cpp
-  PRIVATE navbench_warnings)
+  PRIVATE navbench_warnings yaml-cpp)

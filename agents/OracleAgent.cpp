@@ -47,11 +47,11 @@ AgentInfo describeOracleAgent() {
   info.summary = "privileged shortest-path follower, STOP within 1 m (upper bound)";
   info.privileged = true;
   info.sensors = {false, false};  // follows ground truth, never looks
-  info.create = [](AgentOptions& o) -> std::unique_ptr<Agent> {
+  info.configure = [](AgentOptions& o) {
     const double radius = o.getDouble("stop_radius", 1.0);
     if (radius <= 0.0) fail("{}: option 'stop_radius' must be > 0 (meters), got {}", o.source(), radius);
-    const std::string on = o.getChoice("stop_on", "euclidean", {"euclidean", "geodesic"});
-    return std::make_unique<OracleAgent>(radius, on == "geodesic");
+    const bool on_geodesic = o.getChoice("stop_on", "euclidean", {"euclidean", "geodesic"}) == "geodesic";
+    return statelessModel([radius, on_geodesic] { return std::make_unique<OracleAgent>(radius, on_geodesic); });
   };
   return info;
 }

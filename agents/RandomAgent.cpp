@@ -38,10 +38,10 @@ AgentInfo describeRandomAgent() {
   info.name = "random";
   info.summary = "uniform over forward/left/right, never stops (lower bound)";
   info.sensors = {false, false};  // blind: nothing to render
-  info.create = [](AgentOptions& o) -> std::unique_ptr<Agent> {
+  info.configure = [](AgentOptions& o) {
     // `seed` varies the per-episode streams between otherwise equal runs.
-    const int64_t seed = o.getInt("seed", 0);
-    return std::make_unique<RandomAgent>(static_cast<uint64_t>(seed));
+    const auto seed = static_cast<uint64_t>(o.getInt("seed", 0));
+    return statelessModel([seed] { return std::make_unique<RandomAgent>(seed); });
   };
   return info;
 }

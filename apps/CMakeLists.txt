@@ -1,6 +1,7 @@
 # The navbench CLI: one cmd_*.cpp per subcommand.
 add_executable(navbench
   main.cpp
+  AgentCatalog.cpp
   cmd_render.cpp
   cmd_bench_sim.cpp
   cmd_table.cpp

@@ -3,6 +3,7 @@
 // (collision + RGB-D render + readback), K simulators on K threads sharing one
 // Scene and one CollisionWorld, each driven by a seeded random walk.
 #include "apps/Commands.h"
+#include "core/ThreadBudget.h"
 #include "scenes/MeshLoader.h"
 #include "sim/CollisionWorld.h"
 #include "core/Error.h"
@@ -131,7 +132,7 @@ void runBenchSim(const BenchSimOptions& o) {
   sim::SimulatorConfig config;
   config.camera.width = o.width;
   config.camera.height = o.height;
-  sim::Renderer::planThreads(o.threads, config.camera);
+  sim::Renderer::planThreads(planThreadBudget(o.threads, 0).per_worker, config.camera);
 
   const int k = o.threads;
   std::vector<WorkerResult> results(static_cast<size_t>(k));

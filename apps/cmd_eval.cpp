@@ -1,6 +1,7 @@
 // `navbench eval --agent NAME [--agent-config FILE] --episodes DIR --scenes DIR
-//  --out RUN_DIR [--threads K] [--limit N] [--resume] [--trajectories]`: runs one agent through
+//  --out RUN_DIR [--threads K] [--batch B] [--limit N] [--resume] [--trajectories]`: runs one agent through
 // an episode dataset under the NRNS protocol into a run directory.
+#include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
 #include "eval/EvalRun.h"
 #include "metrics/Summary.h"
@@ -19,6 +20,7 @@ void registerEvalCommand(CLI::App& app) {
   auto progress = std::make_shared<std::string>("auto");
   auto json = std::make_shared<bool>(false);
   opts->threads = defaultThreads();
+  opts->registry = &agentCatalog();
   CLI::App* cmd = app.add_subcommand("eval", "run an agent through an episode dataset into a run directory");
   cmd->add_option("--agent", opts->agent, "registered agent name (random, oracle, ...)")->required();
   cmd->add_option("--agent-config", opts->agent_config, "YAML file of agent options");
@@ -26,6 +28,8 @@ void registerEvalCommand(CLI::App& app) {
   cmd->add_option("--scenes", opts->scenes_dir, "directory the episodes' scene ids resolve in")->required();
   cmd->add_option("--out", opts->out, "run directory (must be new or empty unless --resume)")->required();
   cmd->add_option("--threads", opts->threads, "worker threads, each with its own simulator")
+      ->capture_default_str();
+  cmd->add_option("--batch", opts->batch, "episodes per worker run in lockstep; the agent acts on all at once")
       ->capture_default_str();
   cmd->add_option("--limit", opts->limit, "at most N episodes per split (0 = all)")->capture_default_str();
   cmd->add_flag("--resume", opts->resume, "continue RUN_DIR, skipping finished episodes");

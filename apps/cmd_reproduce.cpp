@@ -7,6 +7,7 @@
 // `navbench bench eval --agent NAME --preset quick --threads K [--json]`:
 // evaluator speed on the preset, scenes preloaded, nothing written.
 #include "eval/BenchmarkData.h"
+#include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
 #include "eval/EvalRun.h"
 #include "eval/RunDirectory.h"
@@ -38,6 +39,7 @@ struct ReproduceOptions {
   bool resume = false;
   bool trajectories = false;  // each agent's eval writes trajectory pictures
   int threads = 1;
+  int batch = 1;
   int scene_count = -1;
   uint64_t seed = 0;
   int width = 640;
@@ -69,9 +71,11 @@ void reproduce(const ReproduceOptions& o) {
   const BenchmarkData data = prepareBenchmarkData(dreq, cache);
 
   std::vector<metrics::EpisodeResult> all;
-  for (const std::string& agent : agents::AgentRegistry::builtin().names()) {
+  for (const std::string& agent : agentCatalog().names()) {
     EvalRunOptions e;
     e.agent = agent;
+    e.registry = &agentCatalog();
+    e.batch = o.batch;
     e.episodes_dir = data.episodes_dir;
     e.scenes_dir = data.scenes_dir;
     e.out = (out / agent).string();
@@ -101,6 +105,7 @@ struct BenchEvalOptions {
   std::string preset = "quick";
   std::string data = "data";
   int threads = 1;
+  int batch = 1;
   int scene_count = -1;
   uint64_t seed = 0;
   int width = 640;
@@ -111,7 +116,7 @@ struct BenchEvalOptions {
 };
 
 void benchEval(const BenchEvalOptions& o) {
-  const agents::AgentSpec spec = agents::AgentRegistry::builtin().resolve(o.agent);
+  const agents::AgentSpec spec = agentCatalog().resolve(o.agent);
   auto cache = std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
   BenchmarkDataRequest dreq;
   dreq.data_dir = o.data;
@@ -124,6 +129,7 @@ void benchEval(const BenchEvalOptions& o) {
   EvalRequest req;
   req.episodes = loadEvalEpisodes(data.episodes_dir, data.scenes_dir, o.limit);
   req.threads = o.threads;
+  req.batch = o.batch;
   req.sim.camera.width = o.width;
   req.sim.camera.height = o.height;
   req.cache = cache;
@@ -142,6 +148,9 @@ void benchEval(const BenchEvalOptions& o) {
   j["agent"] = spec.name();
   j["preset"] = o.preset;
   j["threads"] = o.threads;
+  j["batch"] = o.batch;
+  j["workers"] = s.workers;
+  j["compute_threads_per_worker"] = s.compute_threads_per_worker;
   j["width"] = o.width;
   j["height"] = o.height;
   j["episodes"] = s.episodes;
@@ -176,6 +185,7 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_flag("--resume", o->resume, "continue an interrupted reproduce");
   cmd->add_flag("--trajectories", o->trajectories, "trajectory pictures in RUN_DIR/<agent>/trajectories/");
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+  cmd->add_option("--batch", o->batch, "episodes per worker in lockstep")->capture_default_str();
   cmd->add_option("--data", o->data, "where scenes and episodes are generated/reused (default RUN_DIR/data)");
   cmd->add_option("--scene-count", o->scene_count, "homes of the test set to use (-1 = all 14)")
       ->capture_default_str();
@@ -193,6 +203,7 @@ void registerBenchEvalCommand(CLI::App& bench) {
   cmd->add_option("--agent", o->agent, "registered agent")->capture_default_str();
   cmd->add_option("--preset", o->preset, "quick or paper")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
+  cmd->add_option("--batch", o->batch, "episodes per worker in lockstep")->capture_default_str();
   cmd->add_option("--data", o->data, "where preset data is generated/reused")->capture_default_str();
   cmd->add_option("--scene-count", o->scene_count, "homes of the test set (-1 = all 14)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "episode generation seed")->capture_default_str();

@@ -6,7 +6,7 @@
 
 namespace navbench {
 
-constexpr uint64_t kFnvOffset = 1469598103934665603ull;
+constexpr uint64_t kFnvOffset = 14695981039346656037ull;  // 0xcbf29ce484222325
 constexpr uint64_t kFnvPrime = 1099511628211ull;
 
 /// Continues an FNV-1a hash `h` over the bytes of `data`.

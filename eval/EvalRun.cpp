@@ -52,7 +52,7 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
                           const EvalRequest& req, const std::vector<EvalEpisode>& eps) {
   YAML::Node c(YAML::NodeType::Map);
   c["agent"] = spec.name();
-  c["agent_options"] = YAML::Clone(spec.options());
+  c["agent_options"] = YAML::Load(spec.optionsYaml());
   c["privileged"] = spec.privileged();
   c["episodes"] = absolute(o.episodes_dir);
   c["episodes_count"] = eps.size();
@@ -74,6 +74,7 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   c["protocol"] = p;
   c["episode_seed"] = "splitmix64(fnv1a64(\"path_type/difficulty/scene_id/episode_id\"))";
   c["threads"] = req.threads;  // volatile: does not change results
+  c["batch"] = req.batch;      // volatile: does not change results
   return c;
 }
 
@@ -112,15 +113,18 @@ int defaultThreads() { return std::max(1u, std::thread::hardware_concurrency());
 
 EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   if (o.threads < 1) fail("--threads must be >= 1, got {}", o.threads);
+  if (o.batch < 1) fail("--batch must be >= 1, got {}", o.batch);
   if (o.limit < 0) fail("--limit must be >= 0, got {}", o.limit);
   if (o.width < 1 || o.height < 1) fail("render size must be positive, got {}x{}", o.width, o.height);
   if (o.out.empty()) fail("--out RUN_DIR is required");
 
   // Everything that can be wrong with the input is found before RUN_DIR is touched.
-  const agents::AgentSpec spec = agents::AgentRegistry::builtin().resolveFile(o.agent, o.agent_config);
+  const agents::AgentRegistry& registry = o.registry ? *o.registry : agents::AgentRegistry::builtin();
+  const agents::AgentSpec spec = registry.resolveFile(o.agent, o.agent_config);
   EvalRequest req;
   req.episodes = loadEvalEpisodes(o.episodes_dir, o.scenes_dir, o.limit);
   req.threads = o.threads;
+  req.batch = o.batch;
   req.cache = o.cache;
   req.up = scenes::parseUpAxis(o.up);
   req.sim.camera.width = o.width;
@@ -163,10 +167,21 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   nlohmann::ordered_json extra;
   extra["agent"] = spec.name();
   extra["threads"] = o.threads;
+  extra["batch"] = o.batch;
+  // Every model file the agent's options name, with its size and hash, so a
+  // row can always say which weights made it.
+  extra["model_files"] = nlohmann::ordered_json::array();
+  for (const std::string& file : spec.modelFiles()) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) fail("model file '{}' cannot be read", file);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    extra["model_files"].push_back(
+        {{"path", file}, {"bytes", bytes.size()}, {"fnv1a64", fmt::format("{:016x}", fnv1a(bytes))}});
+  }
   extra["episodes_total"] = total;
   extra["episodes_already_done"] = outcome.skipped;
   extra["episode_seed"] = config["episode_seed"].as<std::string>();
-  if (spec.options()["seed"]) extra["agent_seed"] = spec.options()["seed"].as<int64_t>();
+  if (const YAML::Node seed = YAML::Load(spec.optionsYaml())["seed"]) extra["agent_seed"] = seed.as<int64_t>();
   // Datasets made by reproduce/bench carry a stamp naming preset and seed.
   if (std::ifstream stamp(fs::path(o.episodes_dir) / "COMPLETE"); stamp) {
     std::string line;
@@ -183,6 +198,8 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   after["steps_run"] = outcome.stats.steps;
   after["wall_seconds"] = outcome.stats.wall_seconds;
   after["scene_load_seconds"] = outcome.stats.scene_load_seconds;
+  after["workers"] = outcome.stats.workers;
+  after["compute_threads_per_worker"] = outcome.stats.compute_threads_per_worker;
   dir.updateProvenance(after);
 
   outcome.records = metrics::readRunDir(dir.path()).records;

@@ -21,6 +21,10 @@ struct EvalRunOptions {
   std::string scenes_dir;     ///< where scene ids resolve
   std::string out;            ///< RUN_DIR
   int threads = 1;
+  int batch = 1;              ///< episodes per worker in lockstep (see EvalRequest::batch)
+  /// Where the agent is looked up; null = agents::AgentRegistry::builtin().
+  /// The CLI passes its registry with every linked agent target.
+  const agents::AgentRegistry* registry = nullptr;
   int limit = 0;              ///< at most this many episodes per split (0 = all)
   bool resume = false;
   int width = 640;            ///< render size (NRNS: 640x480)

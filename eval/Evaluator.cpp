@@ -8,6 +8,7 @@
 #include "core/Hash.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"
+#include "core/ThreadBudget.h"
 #include "sim/ImageIO.h"
 
 #include <algorithm>
@@ -18,7 +19,7 @@
 #include <filesystem>
 #include <mutex>
 #include <numeric>
-#include <thread>
+#include <optional>
 
 namespace navbench::eval {
 
@@ -58,30 +59,124 @@ class EpisodePrivileged final : public agents::PrivilegedInfo {
   nav::ShortestPathFollower follower_;
 };
 
-/// One worker thread's state: its agent, and a simulator for the scene it is on.
+/// One episode slot of a worker: a simulator for the scene it is on, the
+/// agent's per-episode state and the running episode's tallies.
+struct Slot {
+  const EvalEpisode* item = nullptr;  ///< null: free
+  std::shared_ptr<const SceneResources> resources;
+  std::unique_ptr<sim::Simulator> sim;
+  std::unique_ptr<agents::Agent> agent;
+  std::unique_ptr<EpisodePrivileged> privileged;
+  const sim::Observation* obs = nullptr;
+  metrics::EpisodeResult record;
+  metrics::EpisodeEnd end;
+  Clock::time_point t0;
+  int steps = 0;
+  int collisions = 0;
+  double path = 0.0;
+  std::vector<Eigen::Vector3f> walked;  ///< reused between episodes (pictures only)
+};
+
+/// One worker thread: B slots run B episodes in lockstep, and the model is
+/// asked for their B actions in one call. An episode's result depends only
+/// on the episode (its seed comes from its id), never on its slot or batch.
 class Worker {
  public:
-  Worker(const agents::AgentSpec& spec, const EvalRequest& request, SceneCache& cache,
-         TrajectoryMapCache& maps)
-      : spec_(spec), request_(request), cache_(cache), maps_(maps), agent_(spec.create()) {}
+  Worker(const agents::AgentSpec& spec, std::shared_ptr<const agents::AgentModel> model, const EvalRequest& request,
+         SceneCache& cache, TrajectoryMapCache& maps)
+      : spec_(spec), model_(std::move(model)), request_(request), cache_(cache), maps_(maps),
+        slots_(static_cast<size_t>(request.batch)) {
+    for (Slot& s : slots_) s.agent = model_->newAgent();
+  }
 
-  metrics::EpisodeResult run(const EvalEpisode& item, long long& steps_out) {
+  /// Runs episodes handed out by `next` (null when none are left) until all
+  /// are done; `done` gets every result and the episode's step count.
+  template <typename Next, typename Done>
+  void run(Next&& next, Done&& done) {
+    std::vector<Slot*> active;
+    std::vector<agents::Agent*> agents;
+    std::vector<agents::StepObservation> observations;
+    std::vector<sim::Action> actions;
+    std::vector<std::string> errors;
+    while (true) {
+      for (Slot& slot : slots_) {
+        // Invalid episodes finish at once: keep filling the slot.
+        while (!slot.item) {
+          const EvalEpisode* item = next();
+          if (!item) break;
+          if (std::optional<metrics::EpisodeResult> r = begin(slot, *item)) done(*r, 0);
+        }
+      }
+      active.clear();
+      for (Slot& slot : slots_)
+        if (slot.item) active.push_back(&slot);
+      if (active.empty()) return;
+      agents.clear();
+      observations.clear();
+      for (Slot* slot : active) {
+        agents.push_back(slot->agent.get());
+        agents::StepObservation so;
+        so.rgb = slot->obs->rgb;
+        so.depth = slot->obs->depth;
+        so.collided = slot->obs->collided;
+        observations.push_back(so);
+      }
+      actions.assign(active.size(), sim::Action::Stop);
+      errors.assign(active.size(), std::string());
+      try {
+        model_->actBatch(agents, observations, actions, errors);
+      } catch (const std::exception& e) {
+        for (std::string& err : errors) err = e.what();
+      }
+      for (size_t i = 0; i < active.size(); ++i) {
+        Slot& slot = *active[i];
+        ++slot.steps;
+        bool over = false;
+        if (!errors[i].empty()) {
+          slot.end.agent_error = true;
+          slot.end.agent_error_message = fmt::format("agent threw at step {}: {}", slot.steps - 1, errors[i]);
+          // A failed agent may be in any state: a fresh one (the model stays).
+          slot.agent = model_->newAgent();
+          over = true;
+        } else if (actions[i] == sim::Action::Stop) {
+          slot.end.stop_called = true;
+          over = true;
+        } else {
+          slot.obs = &slot.sim->step(actions[i]);
+          slot.path += slot.obs->moved;
+          slot.collisions += slot.obs->collided ? 1 : 0;
+          if (!request_.trajectories_dir.empty()) slot.walked.push_back(slot.sim->pose().position);
+          over = slot.steps >= request_.max_steps;
+        }
+        if (over) done(finish(slot), slot.steps);
+      }
+    }
+  }
+
+  std::string rendererInfo() const {
+    for (const Slot& s : slots_)
+      if (s.sim && s.sim->renderer()) return s.sim->renderer()->backendInfo();
+    return {};
+  }
+
+ private:
+  /// Starts `item` in `slot`; a result when the episode cannot be run.
+  std::optional<metrics::EpisodeResult> begin(Slot& slot, const EvalEpisode& item) {
     const episodes::Episode& ep = item.episode;
-    metrics::EpisodeResult r;
+    metrics::EpisodeResult& r = slot.record;
+    r = metrics::EpisodeResult();
     r.episode_id = ep.episode_id;
     r.scene_id = ep.scene_id;
     r.path_type = toMetrics(ep.path_type);
     r.difficulty = toMetrics(ep.difficulty);
     r.agent = spec_.name();
     r.length_shortest = ep.length_shortest;
-
-    if (!metrics::isValidShortestLength(ep.length_shortest)) {
+    if (!metrics::isValidShortestLength(ep.length_shortest))
       return invalid(ep, fmt::format("length_shortest {} m is not finite and > 0", ep.length_shortest));
-    }
-    switchScene(item.scene_path);
+    switchScene(slot, item.scene_path);
     // The clock starts after scene loading: wall time is the episode's own.
-    const auto t0 = Clock::now();
-    const SceneResources& res = *resources_;
+    slot.t0 = Clock::now();
+    const SceneResources& res = *slot.resources;
     const sim::Pose start = ep.start.toPose();
     const sim::Pose goalPose = ep.goal.toPose();
     if (!start.isFinite() || !goalPose.isFinite()) return invalid(ep, "start or goal pose is not finite");
@@ -90,72 +185,56 @@ class Worker {
                                      start.position.x(), start.position.y(), start.position.z(),
                                      item.scene_path));
     }
-
-    const sim::Observation goalObs = sim_->renderAt(goalPose);
-    const sim::Observation* obs = &sim_->reset(start);
-    std::unique_ptr<EpisodePrivileged> privileged;
+    const sim::Observation goalObs = slot.sim->renderAt(goalPose);
+    slot.obs = &slot.sim->reset(start);
+    slot.privileged.reset();
     if (spec_.privileged()) {
-      privileged = std::make_unique<EpisodePrivileged>(*sim_, *res.geodesic, ep, request_.sim.forward_step,
-                                                       request_.sim.turn_deg);
+      slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, *res.geodesic, ep, request_.sim.forward_step,
+                                                            request_.sim.turn_deg);
     }
-
-    metrics::EpisodeEnd end;
-    end.goal_position = point(ep.goal.position);
-    end.length_shortest = ep.length_shortest;
-    int steps = 0;
-    int collisions = 0;
-    double path = 0.0;
-    // Positions are only kept when pictures were asked for.
-    std::vector<Eigen::Vector3f>* walked = request_.trajectories_dir.empty() ? nullptr : &walked_;
-    if (walked) walked->assign(1, sim_->pose().position);
+    slot.end = metrics::EpisodeEnd();
+    slot.end.goal_position = point(ep.goal.position);
+    slot.end.length_shortest = ep.length_shortest;
+    slot.steps = 0;
+    slot.collisions = 0;
+    slot.path = 0.0;
+    if (!request_.trajectories_dir.empty()) slot.walked.assign(1, slot.sim->pose().position);
+    slot.item = &item;
     try {
       agents::EpisodeStart es;
       es.goal.rgb = goalObs.rgb;
       es.goal.depth = goalObs.depth;
       es.seed = episodeSeed(ep);
-      es.privileged = privileged.get();
-      agent_->reset(es);
-      while (steps < request_.max_steps) {
-        agents::StepObservation so;
-        so.rgb = obs->rgb;
-        so.depth = obs->depth;
-        so.collided = obs->collided;
-        const sim::Action action = agent_->act(so);
-        ++steps;
-        if (action == sim::Action::Stop) {
-          end.stop_called = true;
-          break;
-        }
-        obs = &sim_->step(action);
-        path += obs->moved;
-        collisions += obs->collided ? 1 : 0;
-        if (walked) walked->push_back(sim_->pose().position);
-      }
+      es.privileged = slot.privileged.get();
+      slot.agent->reset(es);
     } catch (const std::exception& e) {
-      end.agent_error = true;
-      end.agent_error_message = fmt::format("agent threw at step {}: {}", steps, e.what());
-      // A throwing agent may have left itself in any state: start afresh.
-      agent_ = spec_.create();
+      slot.end.agent_error = true;
+      slot.end.agent_error_message = fmt::format("agent threw at reset: {}", e.what());
+      slot.agent = model_->newAgent();
+      return finish(slot);
     }
-    const Eigen::Vector3f final_pos = sim_->pose().position;
-    end.final_position = point(final_pos);
-    end.path_length = path;
-    const metrics::EpisodeScore score = metrics::scoreEpisode(end);
-    metrics::applyScore(r, end, score);
-    r.final_geodesic_to_goal = res.geodesic->distance(final_pos, goalPose.position);
-    r.steps = steps;
-    r.collisions = collisions;
-    r.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-    steps_out += steps;
-    if (walked) writeTrajectory(ep, res, *walked, r);
+    return std::nullopt;
+  }
+
+  /// Scores the slot's episode and frees the slot.
+  metrics::EpisodeResult finish(Slot& slot) {
+    const episodes::Episode& ep = slot.item->episode;
+    const SceneResources& res = *slot.resources;
+    const Eigen::Vector3f final_pos = slot.sim->pose().position;
+    slot.end.final_position = point(final_pos);
+    slot.end.path_length = slot.path;
+    metrics::EpisodeResult r = slot.record;
+    metrics::applyScore(r, slot.end, metrics::scoreEpisode(slot.end));
+    r.final_geodesic_to_goal = res.geodesic->distance(final_pos, ep.goal.toPose().position);
+    r.steps = slot.steps;
+    r.collisions = slot.collisions;
+    r.wall_seconds = std::chrono::duration<double>(Clock::now() - slot.t0).count();
+    if (!request_.trajectories_dir.empty()) writeTrajectory(ep, res, slot.walked, r);
+    slot.item = nullptr;
+    slot.privileged.reset();
     return r;
   }
 
-  std::string rendererInfo() {
-    return sim_ && sim_->renderer() ? sim_->renderer()->backendInfo() : std::string();
-  }
-
- private:
   metrics::EpisodeResult invalid(const episodes::Episode& ep, std::string why) const {
     return metrics::invalidEpisodeResult(spec_.name(), toMetrics(ep.path_type), toMetrics(ep.difficulty),
                                          ep.scene_id, ep.episode_id, ep.length_shortest, std::move(why));
@@ -176,25 +255,23 @@ class Worker {
     sim::writePng(file, drawTrajectoryPicture(*base, ep, walked, shortest, r));
   }
 
-  void switchScene(const std::string& path) {
-    if (resources_ && resources_->path == path) return;
+  void switchScene(Slot& slot, const std::string& path) {
+    if (slot.resources && slot.resources->path == path) return;
     // Drop the old simulator (and its EGL context) before making the new one.
-    sim_.reset();
-    resources_ = cache_.get(path);
+    slot.sim.reset();
+    slot.resources = cache_.get(path);
     sim::SimulatorConfig config = request_.sim;
     config.rgb = config.rgb && (spec_.sensors().rgb || request_.render_all_sensors);
     config.depth = config.depth && (spec_.sensors().depth || request_.render_all_sensors);
-    sim_ = std::make_unique<sim::Simulator>(resources_->scene, resources_->collision, config);
+    slot.sim = std::make_unique<sim::Simulator>(slot.resources->scene, slot.resources->collision, config);
   }
 
   const agents::AgentSpec& spec_;
+  std::shared_ptr<const agents::AgentModel> model_;
   const EvalRequest& request_;
   SceneCache& cache_;
   TrajectoryMapCache& maps_;
-  std::vector<Eigen::Vector3f> walked_;  ///< reused between episodes
-  std::unique_ptr<agents::Agent> agent_;
-  std::shared_ptr<const SceneResources> resources_;
-  std::unique_ptr<sim::Simulator> sim_;
+  std::vector<Slot> slots_;
 };
 
 }  // namespace
@@ -219,6 +296,8 @@ metrics::Difficulty toMetrics(episodes::Difficulty d) {
 
 EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& request) {
   if (request.threads < 1) fail("--threads must be >= 1, got {}", request.threads);
+  if (request.batch < 1) fail("--batch must be >= 1, got {}", request.batch);
+  if (request.compute_threads < 0) fail("compute threads must be >= 0, got {}", request.compute_threads);
   if (request.max_steps < 1) fail("max_steps must be >= 1, got {}", request.max_steps);
   EvalStats stats;
 
@@ -234,67 +313,53 @@ EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& reque
       request.cache ? request.cache : std::make_shared<SceneCache>(request.up, request.sim.agent);
   SceneCache& cache = *cachePtr;
   const double loadBefore = cache.loadSeconds();
+  TrajectoryMapCache maps;  // rendered only when pictures are asked for
+
+  // No more workers than batches of episodes.
+  const size_t batches = (order.size() + static_cast<size_t>(request.batch) - 1) / static_cast<size_t>(request.batch);
+  const int k = std::max(1, std::min<int>(request.threads, static_cast<int>(std::max<size_t>(1, batches))));
+  const ThreadBudget budget = planThreadBudget(k, request.compute_threads);
+  stats.workers = budget.workers;
+  stats.compute_threads_per_worker = budget.per_worker;
+  if (request.preload_scenes) {
+    std::vector<std::string> paths;
+    for (size_t i : order)
+      if (paths.empty() || paths.back() != request.episodes[i].scene_path) paths.push_back(request.episodes[i].scene_path);
+    parallelFor(paths.size(), k, [&](size_t i) { cache.get(paths[i]); });
+  }
+  // The model is loaded once, before the clock starts, and shared.
+  const std::shared_ptr<const agents::AgentModel> model = agent.model();
+  // B renderers per worker draw one after another: the share is per worker.
+  sim::Renderer::planThreads(budget.per_worker, request.sim.camera);
+  const auto t0 = Clock::now();
   std::atomic<size_t> next{0};
   std::atomic<bool> stop{false};
   std::atomic<long long> steps{0};
   std::atomic<size_t> done{0};
-  std::mutex errorMutex;
-  std::exception_ptr firstError;
-  std::string renderer;
-  TrajectoryMapCache maps;  // rendered only when pictures are asked for
-
-  const int k = std::max(1, std::min<int>(request.threads, std::max<size_t>(1, order.size())));
-  if (request.preload_scenes) {
-    std::vector<std::string> paths;
-    for (size_t i : order) {
-      if (paths.empty() || paths.back() != request.episodes[i].scene_path) {
-        paths.push_back(request.episodes[i].scene_path);
-      }
-    }
-    std::atomic<size_t> nextScene{0};
-    auto load = [&] {
-      try {
-        for (size_t i = nextScene++; i < paths.size(); i = nextScene++) cache.get(paths[i]);
-      } catch (...) {
-        // The cache keeps the error; the loop below rethrows it on this thread.
-      }
-    };
-    std::vector<std::thread> loaders;
-    for (int i = 1; i < k; ++i) loaders.emplace_back(load);
-    load();
-    for (auto& t : loaders) t.join();
-    for (const std::string& p : paths) cache.get(p);
-  }
-  sim::Renderer::planThreads(k, request.sim.camera);
-  const auto t0 = Clock::now();
-  auto work = [&](int index) {
+  std::mutex rendererMutex;
+  parallelFor(static_cast<size_t>(k), k, [&](size_t) {
     try {
-      Worker worker(agent, request, cache, maps);
-      while (!stop) {
-        const size_t i = next.fetch_add(1);
-        if (i >= order.size()) break;
-        long long s = 0;
-        const metrics::EpisodeResult r = worker.run(request.episodes[order[i]], s);
-        steps += s;
-        ++done;
-        if (request.on_result) request.on_result(r);
-        if (index == 0 && renderer.empty()) renderer = worker.rendererInfo();
-      }
+      Worker worker(agent, model, request, cache, maps);
+      worker.run(
+        [&]() -> const EvalEpisode* {
+          const size_t i = next.fetch_add(1);
+          return stop || i >= order.size() ? nullptr : &request.episodes[order[i]];
+        },
+        [&](const metrics::EpisodeResult& r, int s) {
+          steps += s;
+          ++done;
+          if (request.on_result) request.on_result(r);
+        });
+      std::lock_guard<std::mutex> lock(rendererMutex);
+      if (stats.renderer.empty()) stats.renderer = worker.rendererInfo();
     } catch (...) {
-      std::lock_guard<std::mutex> lock(errorMutex);
-      if (!firstError) firstError = std::current_exception();
-      stop = true;
+      stop = true;  // the other workers finish their running episodes and stop
+      throw;
     }
-  };
-  std::vector<std::thread> threads;
-  for (int i = 1; i < k; ++i) threads.emplace_back(work, i);
-  work(0);
-  for (auto& t : threads) t.join();
-  if (firstError) std::rethrow_exception(firstError);
+  });
 
   stats.episodes = done;
   stats.steps = steps;
-  stats.renderer = renderer;
   stats.scene_load_seconds = cache.loadSeconds() - loadBefore;
   stats.wall_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   return stats;

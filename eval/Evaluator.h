@@ -8,11 +8,15 @@
 // STOP within 1.0 m (3-D Euclidean) of the goal; SPL = S * l / max(l, p)
 // (metrics/Spl.h).
 //
-// Threads: K workers, each with its own Simulator (own EGL context) and agent
-// instance; every scene is loaded once, lazily, and its Scene, CollisionWorld,
-// NavigableSpace and Geodesic are shared read-only by all workers. Seeds come
-// from episode ids, never from the order episodes run in, so the results do
-// not depend on K.
+// Threads and batches: K workers, each running B episodes in lockstep, one
+// Simulator (own EGL context) and one agent state per episode slot; the
+// agent's model is loaded once and shared by all workers, and each step asks
+// it for the B actions of a worker in one call (agents::AgentModel). Every
+// scene is loaded once, lazily, and its Scene, CollisionWorld, NavigableSpace
+// and Geodesic are shared read-only. Seeds come from episode ids, never from
+// the order, slot or batch episodes run in, so results do not depend on K or
+// B (for agents deterministic per episode); records arrive in completion
+// order.
 #include "agents/AgentRegistry.h"
 #include "episodes/Episode.h"
 #include "metrics/EpisodeResult.h"
@@ -39,6 +43,10 @@ struct EvalEpisode {
 struct EvalRequest {
   std::vector<EvalEpisode> episodes;
   int threads = 1;        ///< worker threads (K >= 1)
+  int batch = 1;          ///< episodes per worker in lockstep (B >= 1)
+  /// Compute threads per worker (rasterizer, later torch intra-op); 0 =
+  /// cores / K (core/ThreadBudget.h).
+  int compute_threads = 0;
   int max_steps = 500;    ///< NRNS: an episode ends after 500 actions
   /// Simulator settings (camera 640x480 HFOV 120 by default; agent 1.5 m x 0.1 m).
   sim::SimulatorConfig sim;
@@ -54,7 +62,7 @@ struct EvalRequest {
   std::shared_ptr<SceneCache> cache;
   /// When not empty: a top-down trajectory picture of every episode run (not
   /// of invalid ones) is written to DIR/<path_type>_<difficulty>/<episode_id>.png
-  /// (apps/TrajectoryPicture.h). Empty = off, at no cost.
+  /// (eval/TrajectoryPicture.h). Empty = off, at no cost.
   std::string trajectories_dir;
   /// Called from worker threads (serialise inside) as each episode finishes,
   /// in completion order. Exceptions thrown here stop the run and are
@@ -68,7 +76,9 @@ struct EvalStats {
   long long steps = 0;     ///< actions taken over those episodes
   double wall_seconds = 0.0;   ///< episodes (and scene loads unless preloaded)
   double scene_load_seconds = 0.0;  ///< summed over scenes (load + navmesh + geodesic)
-  std::string renderer;    ///< renderer backend of worker 0, "" when not rendering
+  std::string renderer;    ///< renderer backend of a worker, "" when not rendering
+  int workers = 0;         ///< worker threads used
+  int compute_threads_per_worker = 0;  ///< per the thread budget
 };
 
 /// Per-episode agent seed: a hash of the episode's identity (path type,

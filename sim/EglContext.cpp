@@ -24,16 +24,15 @@ namespace navbench::sim {
 //   one simulator,  640x480:  0 ->   250-280     1 ->   212   2 ->   320-360
 //   two simulators, 128x128:  0 -> 5,175 (two displays)         2 -> 3,920
 //   two simulators, 640x480:  0 ->   489 (two displays)         2 ->   382
-// So each simulator gets its share of the cores, cores / simulators
-// rasterizer threads, except that small frames (<= 256x256) and shares of
-// one core or less rasterize on the calling thread (0: no hand-off, which
-// costs more than it gains there). planRendererThreads() applies this before
-// the first display opens; the user's own LP_NUM_THREADS always wins.
-std::string lpNumThreadsFor(int simulators, long pixels) {
-  const unsigned cores = std::max(1u, std::thread::hardware_concurrency());
-  const unsigned share = cores / static_cast<unsigned>(std::max(1, simulators));
+// So each concurrently drawing simulator gets its share of the cores
+// (ThreadBudget::per_worker, core/ThreadBudget.h) as rasterizer threads,
+// except that small frames (<= 256x256) and shares of one core or less
+// rasterize on the calling thread (0: no hand-off, which costs more than it
+// gains there). planRendererThreads() applies this before the first display
+// opens; the user's own LP_NUM_THREADS always wins.
+std::string lpNumThreadsFor(int share, long pixels) {
   const bool small = pixels > 0 && pixels <= 256L * 256L;
-  return std::to_string(share <= 1 || small ? 0u : std::min(share, 16u));
+  return std::to_string(share <= 1 || small ? 0 : std::min(share, 16));
 }
 
 namespace {
@@ -41,8 +40,8 @@ namespace {
 const bool kUserLpNumThreads = std::getenv("LP_NUM_THREADS") != nullptr;
 }  // namespace
 
-void planRendererThreads(int simulators, long pixels) {
-  if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(simulators, pixels).c_str(), 1);
+void planRendererThreads(int share, long pixels) {
+  if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(share, pixels).c_str(), 1);
 }
 
 namespace {
@@ -126,7 +125,7 @@ struct SharedDisplay {
   void open() {
     // One simulator unless planRendererThreads() said otherwise; never
     // overrides a value already set (by the user or by the plan).
-    if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(1, 0).c_str(), 0);
+    if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 0).c_str(), 0);
 
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     auto getPlatformDisplay =

@@ -15,12 +15,12 @@
 
 namespace navbench::sim {
 
-/// llvmpipe's rasterizer thread count for `simulators` renderers of
-/// `pixels` per frame (0 = unknown) sharing the machine's cores (see the
-/// figures in EglContext.cpp).
-std::string lpNumThreadsFor(int simulators, long pixels);
+/// llvmpipe's rasterizer thread count for a renderer that may use `share`
+/// cores, drawing `pixels` per frame (0 = unknown); see the figures in
+/// EglContext.cpp.
+std::string lpNumThreadsFor(int share, long pixels);
 /// Sets LP_NUM_THREADS to lpNumThreadsFor() unless the user set it.
-void planRendererThreads(int simulators, long pixels);
+void planRendererThreads(int share, long pixels);
 
 class EglContext {
  public:

@@ -487,8 +487,8 @@ Renderer::Renderer(const Scene& scene, CameraSpec camera) {
 
 Renderer::~Renderer() = default;  // destroying the context frees its GL objects
 
-void Renderer::planThreads(int simulators, const CameraSpec& camera) {
-  planRendererThreads(simulators, static_cast<long>(camera.width) * camera.height);
+void Renderer::planThreads(int share, const CameraSpec& camera) {
+  planRendererThreads(share, static_cast<long>(camera.width) * camera.height);
 }
 
 const CameraSpec& Renderer::camera() const { return impl_->camera; }

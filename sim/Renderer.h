@@ -58,11 +58,11 @@ class Renderer {
 
   const RenderStats& lastStats() const;
 
-  /// Tells the software rasterizer how many renderers will draw at once so
-  /// each gets its share of the cores. Call before the first Renderer is
-  /// made (later calls do nothing on a display already open); a
+  /// Tells the software rasterizer how many cores each concurrently drawing
+  /// renderer may use (ThreadBudget::per_worker). Call before the first
+  /// Renderer is made (later calls do nothing on a display already open); a
   /// user-set LP_NUM_THREADS always wins. No effect on GPUs.
-  static void planThreads(int simulators, const CameraSpec& camera);
+  static void planThreads(int share, const CameraSpec& camera);
 
   /// Which EGL platform and GL renderer are in use, e.g.
   /// "EGL surfaceless / llvmpipe (LLVM 15.0.6, 256 bits)".

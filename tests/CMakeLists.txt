@@ -19,6 +19,7 @@ function(navbench_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
+navbench_add_test(test_core core/test_core.cpp LIBS navbench_core)
 navbench_add_test(test_pose sim/test_pose.cpp LIBS navbench_sim)
 navbench_add_test(test_collision_world sim/test_collision_world.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_simulator_motion sim/test_simulator_motion.cpp LIBS navbench_sim navbench_scenes)

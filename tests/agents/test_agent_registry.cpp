@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -33,6 +34,7 @@ fs::path writeTemp(const std::string& name, const std::string& text) {
   const fs::path dir = fs::temp_directory_path() / ("navbench_agents_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path p = dir / name;
+  fs::create_directories(p.parent_path());
   std::ofstream(p) << text;
   return p;
 }
@@ -69,24 +71,22 @@ TEST(AgentRegistry, UnknownAgentListsKnownNames) {
 
 TEST(AgentRegistry, ResolvedOptionsHaveDefaults) {
   const AgentSpec spec = AgentRegistry::builtin().resolve("oracle");
-  EXPECT_DOUBLE_EQ(spec.options()["stop_radius"].as<double>(), 1.0);
-  EXPECT_EQ(spec.options()["stop_on"].as<std::string>(), "euclidean");
-  EXPECT_TRUE(spec.create()->privileged());
+  EXPECT_NE(spec.optionsYaml().find("stop_radius: 1"), std::string::npos) << spec.optionsYaml();
+  EXPECT_NE(spec.optionsYaml().find("stop_on: euclidean"), std::string::npos) << spec.optionsYaml();
+  EXPECT_TRUE(spec.model()->newAgent()->privileged());
 }
 
 TEST(AgentRegistry, ResolvedOptionsRoundTripThroughYaml) {
-  YAML::Node cfg = YAML::Load("stop_radius: 0.5\nstop_on: geodesic\n");
-  const AgentSpec spec = AgentRegistry::builtin().resolve("oracle", cfg, "inline");
-  YAML::Emitter out;
-  out << spec.options();
-  const AgentSpec again = AgentRegistry::builtin().resolve("oracle", YAML::Load(out.c_str()), "again");
-  EXPECT_DOUBLE_EQ(again.options()["stop_radius"].as<double>(), 0.5);
-  EXPECT_EQ(again.options()["stop_on"].as<std::string>(), "geodesic");
+  const AgentSpec spec = AgentRegistry::builtin().resolve("oracle", "stop_radius: 0.5\nstop_on: geodesic\n", "inline");
+  const AgentSpec again = AgentRegistry::builtin().resolve("oracle", spec.optionsYaml(), "again");
+  EXPECT_EQ(again.optionsYaml(), spec.optionsYaml());
+  EXPECT_NE(again.optionsYaml().find("stop_radius: 0.5"), std::string::npos) << again.optionsYaml();
+  EXPECT_NE(again.optionsYaml().find("stop_on: geodesic"), std::string::npos) << again.optionsYaml();
 }
 
 TEST(AgentRegistry, UnknownKeyIsNamed) {
   const std::string msg = errorOf([] {
-    AgentRegistry::builtin().resolve("oracle", YAML::Load("stop_radus: 0.5"), "my.yaml");
+    AgentRegistry::builtin().resolve("oracle", "stop_radus: 0.5", "my.yaml");
   });
   EXPECT_NE(msg.find("my.yaml"), std::string::npos) << msg;
   EXPECT_NE(msg.find("stop_radus"), std::string::npos) << msg;
@@ -95,18 +95,18 @@ TEST(AgentRegistry, UnknownKeyIsNamed) {
 
 TEST(AgentRegistry, BadTypeIsNamed) {
   std::string msg = errorOf([] {
-    AgentRegistry::builtin().resolve("oracle", YAML::Load("stop_radius: far"), "my.yaml");
+    AgentRegistry::builtin().resolve("oracle", "stop_radius: far", "my.yaml");
   });
   EXPECT_NE(msg.find("my.yaml"), std::string::npos) << msg;
   EXPECT_NE(msg.find("'stop_radius' must be a number"), std::string::npos) << msg;
-  msg = errorOf([] { AgentRegistry::builtin().resolve("random", YAML::Load("seed: 1.5"), "r.yaml"); });
+  msg = errorOf([] { AgentRegistry::builtin().resolve("random", "seed: 1.5", "r.yaml"); });
   EXPECT_NE(msg.find("'seed' must be an integer"), std::string::npos) << msg;
-  msg = errorOf([] { AgentRegistry::builtin().resolve("oracle", YAML::Load("stop_on: gps"), "o.yaml"); });
+  msg = errorOf([] { AgentRegistry::builtin().resolve("oracle", "stop_on: gps", "o.yaml"); });
   EXPECT_NE(msg.find("stop_on"), std::string::npos) << msg;
   EXPECT_NE(msg.find("gps"), std::string::npos) << msg;
-  msg = errorOf([] { AgentRegistry::builtin().resolve("oracle", YAML::Load("stop_radius: -1"), "o.yaml"); });
+  msg = errorOf([] { AgentRegistry::builtin().resolve("oracle", "stop_radius: -1", "o.yaml"); });
   EXPECT_NE(msg.find("stop_radius"), std::string::npos) << msg;
-  msg = errorOf([] { AgentRegistry::builtin().resolve("oracle", YAML::Load("stop_radius: .nan"), "o.yaml"); });
+  msg = errorOf([] { AgentRegistry::builtin().resolve("oracle", "stop_radius: .nan", "o.yaml"); });
   EXPECT_NE(msg.find("finite"), std::string::npos) << msg;
 }
 
@@ -133,7 +133,7 @@ TEST(AgentRegistry, MissingFileIsNamed) {
 TEST(AgentRegistry, FileWithNestedAgentOptions) {
   const fs::path p = writeTemp("config.yaml", "agent: oracle\nagent_options:\n  stop_radius: 0.75\n");
   const AgentSpec spec = AgentRegistry::builtin().resolveFile("oracle", p.string());
-  EXPECT_DOUBLE_EQ(spec.options()["stop_radius"].as<double>(), 0.75);
+  EXPECT_NE(spec.optionsYaml().find("stop_radius: 0.75"), std::string::npos) << spec.optionsYaml();
   const fs::path bad = writeTemp("config_bad.yaml", "agent_options:\n  bogus: 1\n");
   const std::string msg = errorOf([&] { AgentRegistry::builtin().resolveFile("oracle", bad.string()); });
   EXPECT_NE(msg.find(bad.string()), std::string::npos) << msg;
@@ -142,13 +142,13 @@ TEST(AgentRegistry, FileWithNestedAgentOptions) {
 
 TEST(AgentRegistry, DuplicateNameRejected) {
   AgentRegistry r;
-  AgentInfo a{"x", "", false, [](AgentOptions&) -> std::unique_ptr<Agent> { return nullptr; }, {}};
+  AgentInfo a{"x", "", false, [](AgentOptions&) { return statelessModel([] { return std::unique_ptr<Agent>(); }); }, {}};
   r.add(a);
   EXPECT_THROW(r.add(a), navbench::Error);
 }
 
 TEST(RandomAgent, NeverStopsAndIsUniform) {
-  auto agent = AgentRegistry::builtin().resolve("random").create();
+  auto agent = AgentRegistry::builtin().resolve("random").model()->newAgent();
   std::array<int, 4> counts{};
   for (uint64_t seed = 0; seed < 30; ++seed) {
     EpisodeStart start;
@@ -164,9 +164,9 @@ TEST(RandomAgent, NeverStopsAndIsUniform) {
 }
 
 TEST(RandomAgent, SameSeedSameActions) {
-  auto a = AgentRegistry::builtin().resolve("random").create();
-  auto b = AgentRegistry::builtin().resolve("random").create();
-  auto c = AgentRegistry::builtin().resolve("random", YAML::Load("seed: 7"), "inline").create();
+  auto a = AgentRegistry::builtin().resolve("random").model()->newAgent();
+  auto b = AgentRegistry::builtin().resolve("random").model()->newAgent();
+  auto c = AgentRegistry::builtin().resolve("random", "seed: 7", "inline").model()->newAgent();
   EpisodeStart s;
   s.seed = 12345;
   a->reset(s);
@@ -188,7 +188,7 @@ TEST(RandomAgent, SameSeedSameActions) {
 }
 
 TEST(OracleAgent, FollowsThenStopsInsideRadius) {
-  auto agent = AgentRegistry::builtin().resolve("oracle").create();
+  auto agent = AgentRegistry::builtin().resolve("oracle").model()->newAgent();
   ScriptedInfo info;
   EpisodeStart s;
   s.privileged = &info;
@@ -207,7 +207,7 @@ TEST(OracleAgent, FollowsThenStopsInsideRadius) {
 }
 
 TEST(OracleAgent, GeodesicModeUsesGeodesic) {
-  auto agent = AgentRegistry::builtin().resolve("oracle", YAML::Load("stop_on: geodesic"), "i").create();
+  auto agent = AgentRegistry::builtin().resolve("oracle", "stop_on: geodesic", "i").model()->newAgent();
   ScriptedInfo info;
   info.euclid = 0.5;  // behind a wall: close in a straight line, far to walk
   info.geo = 3.0;
@@ -220,6 +220,95 @@ TEST(OracleAgent, GeodesicModeUsesGeodesic) {
 }
 
 TEST(OracleAgent, RequiresPrivilegedInfo) {
-  auto agent = AgentRegistry::builtin().resolve("oracle").create();
+  auto agent = AgentRegistry::builtin().resolve("oracle").model()->newAgent();
   EXPECT_THROW(agent->reset(EpisodeStart{}), navbench::Error);
+}
+
+// ---- model and state ----
+
+namespace {
+
+/// A test agent whose model counts its loads and whose option names a file.
+struct CountingModel : AgentModel {
+  static inline std::atomic<int> loads{0};
+  static inline std::atomic<int> batches{0};
+  explicit CountingModel(std::string weights) : weights(std::move(weights)) { ++loads; }
+  std::string weights;
+  std::unique_ptr<Agent> newAgent() const override;
+  void actBatch(const std::vector<Agent*>& agents, const std::vector<StepObservation>& obs,
+                std::vector<sim::Action>& actions, std::vector<std::string>& errors) const override {
+    ++batches;
+    AgentModel::actBatch(agents, obs, actions, errors);
+  }
+};
+
+struct CountingAgent : Agent {
+  int acted = 0;
+  void reset(const EpisodeStart&) override { acted = 0; }
+  sim::Action act(const StepObservation&) override {
+    if (++acted == 3) throw std::runtime_error("third step fails");
+    return sim::Action::TurnLeft;
+  }
+};
+
+std::unique_ptr<Agent> CountingModel::newAgent() const { return std::make_unique<CountingAgent>(); }
+
+AgentRegistry countingRegistry() {
+  AgentRegistry r;
+  AgentInfo info;
+  info.name = "counting";
+  info.configure = [](AgentOptions& o) {
+    const std::string weights = o.getModelFile("weights", "weights.bin");
+    return ModelLoader([weights] { return std::make_shared<const CountingModel>(weights); });
+  };
+  r.add(info);
+  return r;
+}
+
+}  // namespace
+
+TEST(AgentModel, ResolvingLoadsNothingAndTheModelLoadsOnce) {
+  const fs::path weights = writeTemp("model/weights.bin", "");
+  std::ofstream(weights) << "0123456789";
+  const fs::path config = writeTemp("model/agent.yaml", "weights: weights.bin\n");
+  const AgentRegistry r = countingRegistry();
+  const int before = CountingModel::loads;
+  const AgentSpec spec = r.resolveFile("counting", config.string());
+  EXPECT_EQ(CountingModel::loads, before);  // options checked, no model built
+  // The path resolves against the config file's directory, made absolute.
+  ASSERT_EQ(spec.modelFiles().size(), 1u);
+  EXPECT_EQ(spec.modelFiles()[0], fs::weakly_canonical(weights).string());
+  const auto m1 = spec.model();
+  const AgentSpec copy = spec;
+  EXPECT_EQ(copy.model().get(), m1.get());
+  EXPECT_EQ(CountingModel::loads, before + 1);
+  EXPECT_EQ(static_cast<const CountingModel&>(*m1).weights, spec.modelFiles()[0]);
+}
+
+TEST(AgentModel, MissingModelFileNamesConfigKeyAndPath) {
+  const fs::path config = writeTemp("nomodel/agent.yaml", "weights: absent.bin\n");
+  const std::string msg = errorOf([&] { countingRegistry().resolveFile("counting", config.string()); });
+  EXPECT_NE(msg.find(config.string()), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'weights'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("absent.bin"), std::string::npos) << msg;
+}
+
+TEST(AgentModel, DefaultBatchAsksEachAgentAndReportsFailuresPerSlot) {
+  CountingModel model("w");
+  std::vector<std::unique_ptr<Agent>> owned;
+  std::vector<Agent*> agents;
+  for (int i = 0; i < 3; ++i) {
+    owned.push_back(model.newAgent());
+    agents.push_back(owned.back().get());
+  }
+  static_cast<CountingAgent*>(agents[1])->acted = 2;  // its next act is its third: throws
+  std::vector<StepObservation> obs(3);
+  std::vector<sim::Action> actions(3, sim::Action::Stop);
+  std::vector<std::string> errors(3);
+  model.actBatch(agents, obs, actions, errors);
+  EXPECT_EQ(actions[0], sim::Action::TurnLeft);
+  EXPECT_EQ(actions[2], sim::Action::TurnLeft);
+  EXPECT_TRUE(errors[0].empty());
+  EXPECT_EQ(errors[1], "third step fails");
+  EXPECT_TRUE(errors[2].empty());
 }

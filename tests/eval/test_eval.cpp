@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -268,12 +269,27 @@ TEST(EvalQuick, AgentThatThrowsIsRecordedAndTheRunGoesOn) {
     }
     int steps_ = 0;
   };
-  agents::AgentInfo info{"flaky", "test agent", false,
-                         [](agents::AgentOptions&) -> std::unique_ptr<agents::Agent> { return std::make_unique<Flaky>(); }, {}};
-  const agents::AgentSpec spec(info, YAML::Node(YAML::NodeType::Map));
+  // The model counts its loads: an agent error makes a fresh agent state,
+  // never a second model.
+  struct FlakyModel : agents::AgentModel {
+    std::unique_ptr<agents::Agent> newAgent() const override { return std::make_unique<Flaky>(); }
+  };
+  static std::atomic<int> loads{0};
+  agents::AgentRegistry registry;
+  registry.add({"flaky", "test agent", false,
+                [](agents::AgentOptions&) {
+                  return agents::ModelLoader([] {
+                    ++loads;
+                    return std::make_shared<const FlakyModel>();
+                  });
+                },
+                {}});
+  const agents::AgentSpec spec = registry.resolve("flaky");
+  EXPECT_EQ(loads, 0);
   eval::EvalRequest req;
   req.episodes = eval::loadEvalEpisodes(episodesDir().string(), kScenes.string(), 1);
   req.threads = 2;
+  req.batch = 3;
   req.sim.camera.width = 16;
   req.sim.camera.height = 12;
   std::mutex m;
@@ -291,6 +307,62 @@ TEST(EvalQuick, AgentThatThrowsIsRecordedAndTheRunGoesOn) {
     // Turns only: the agent never left its start.
     EXPECT_DOUBLE_EQ(r.path_length, 0.0);
   }
+  EXPECT_EQ(loads, 1);
+}
+
+TEST(EvalQuick, SameRecordsForAnyBatchAndThreadCount) {
+  // Agents deterministic per episode give identical records whatever the
+  // batch size B and worker count K (records compared by episode key).
+  for (const char* agent : {"random", "oracle"}) {
+    auto o1 = baseOptions(agent, freshDir(std::string("b1_") + agent));
+    o1.threads = 1;
+    o1.batch = 1;
+    o1.limit = 2;
+    auto o4 = baseOptions(agent, freshDir(std::string("b4_") + agent));
+    o4.threads = 2;
+    o4.batch = 4;
+    o4.limit = 2;
+    const auto r1 = eval::runEvalToDirectory(o1);
+    const auto r4 = eval::runEvalToDirectory(o4);
+    ASSERT_GE(r1.records.size(), 8u);
+    expectSameRecords(r1.records, r4.records);
+    EXPECT_EQ(readFile(fs::path(o1.out) / "table.csv"), readFile(fs::path(o4.out) / "table.csv"));
+    const auto prov = nlohmann::json::parse(readFile(fs::path(o4.out) / "provenance.json"));
+    EXPECT_EQ(prov["batch"], 4);
+    EXPECT_EQ(prov["workers"], 2);
+  }
+}
+
+TEST(EvalQuick, ProvenanceHashesEveryModelFile) {
+  const fs::path dir = freshDir("model_files");
+  fs::create_directories(dir / "model");
+  std::ofstream(dir / "model" / "weights.bin", std::ios::binary) << "a";
+  std::ofstream(dir / "agent.yaml") << "weights: model/weights.bin\n";
+  struct Model : agents::AgentModel {
+    std::unique_ptr<agents::Agent> newAgent() const override {
+      return agents::AgentRegistry::builtin().resolve("random").model()->newAgent();
+    }
+  };
+  agents::AgentRegistry registry;
+  registry.add({"weighted", "test agent", false,
+                [](agents::AgentOptions& o) {
+                  o.getModelFile("weights", "");
+                  return agents::ModelLoader([] { return std::make_shared<const Model>(); });
+                },
+                {false, false}});
+  auto o = baseOptions("weighted", dir / "run");
+  o.registry = &registry;
+  o.agent_config = (dir / "agent.yaml").string();
+  o.limit = 1;
+  eval::runEvalToDirectory(o);
+  const auto prov = nlohmann::json::parse(readFile(dir / "run" / "provenance.json"));
+  ASSERT_EQ(prov["model_files"].size(), 1u);
+  EXPECT_EQ(prov["model_files"][0]["path"], fs::weakly_canonical(dir / "model" / "weights.bin").string());
+  EXPECT_EQ(prov["model_files"][0]["bytes"], 1);
+  EXPECT_EQ(prov["model_files"][0]["fnv1a64"], "af63dc4c8601ec8c");  // FNV-1a 64 of "a"
+  // config.yaml records the resolved (absolute) path.
+  EXPECT_NE(readFile(dir / "run" / "config.yaml").find(fs::weakly_canonical(dir / "model").string()),
+            std::string::npos);
 }
 
 TEST(EvalQuick, SeedsComeFromEpisodeIdentity) {

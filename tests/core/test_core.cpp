@@ -1,0 +1,62 @@
+// core/: hashing against published test vectors, the parallel-for and the
+// thread budget rule.
+#include "core/Hash.h"
+#include "core/ParallelFor.h"
+#include "core/SeededRng.h"
+#include "core/ThreadBudget.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <stdexcept>
+#include <vector>
+
+namespace navbench {
+namespace {
+
+TEST(Hash, Fnv1aMatchesPublishedVectors) {
+  // FNV-1a 64-bit test vectors (Fowler/Noll/Vo).
+  EXPECT_EQ(fnv1a(""), 0xcbf29ce484222325ull);
+  EXPECT_EQ(fnv1a("a"), 0xaf63dc4c8601ec8cull);
+  EXPECT_EQ(fnv1a("foobar"), 0x85944171f73967e8ull);
+  // Fields are separated: ("ab", "c") and ("a", "bc") differ.
+  EXPECT_NE(Fnv1a().add("ab").add("c").value(), Fnv1a().add("a").add("bc").value());
+}
+
+TEST(SeededRng, MixSeedIsSplitmix64) {
+  // splitmix64 outputs for state 0 (first value of the reference generator).
+  EXPECT_EQ(mixSeed(0), 0xe220a8397b1dcdafull);
+}
+
+TEST(ParallelFor, VisitsEveryIndexOnceOnAnyThreadCount) {
+  for (int threads : {1, 2, 5}) {
+    std::vector<std::atomic<int>> hits(1000);
+    parallelFor(hits.size(), threads, [&](size_t i) { ++hits[i]; });
+    for (const auto& h : hits) ASSERT_EQ(h.load(), 1) << threads;
+  }
+}
+
+TEST(ParallelFor, RethrowsTheFirstErrorAndStopsHandingOut) {
+  std::atomic<int> ran{0};
+  EXPECT_THROW(parallelFor(10000, 2,
+                           [&](size_t i) {
+                             ++ran;
+                             if (i == 3) throw std::runtime_error("boom");
+                           }),
+               std::runtime_error);
+  EXPECT_LT(ran.load(), 10000);
+}
+
+TEST(ThreadBudget, WorkersTimesComputeThreadsFitTheCores) {
+  EXPECT_EQ(planThreadBudget(0, 0, 8).workers, 8);
+  EXPECT_EQ(planThreadBudget(0, 0, 8).per_worker, 1);
+  EXPECT_EQ(planThreadBudget(2, 0, 8).per_worker, 4);
+  EXPECT_EQ(planThreadBudget(3, 0, 8).per_worker, 2);  // 3 x 2 <= 8
+  EXPECT_EQ(planThreadBudget(16, 0, 8).per_worker, 1);
+  // What the user sets is kept, even oversubscribed.
+  EXPECT_EQ(planThreadBudget(2, 6, 8).per_worker, 6);
+  EXPECT_EQ(planThreadBudget(0, 4, 8).workers, 8);
+}
+
+}  // namespace
+}  // namespace navbench
