@@ -19,6 +19,22 @@ function(navbench_add_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
 endfunction()
 
+# Layering: includes between our libraries follow the table in
+# scripts/check_layering.cmake. The source tree must pass; the fixture trees
+# check the checker (tests/layering/check_fixture.cmake asserts exit status
+# and output together).
+set(NAVBENCH_LAYERING_CHECK ${PROJECT_SOURCE_DIR}/scripts/check_layering.cmake)
+add_test(NAME layering_source_tree COMMAND ${CMAKE_COMMAND}
+  -DROOT=${PROJECT_SOURCE_DIR} -P ${NAVBENCH_LAYERING_CHECK})
+add_test(NAME layering_detects_violation COMMAND ${CMAKE_COMMAND}
+  -DCHECKER=${NAVBENCH_LAYERING_CHECK} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/data/layering_bad
+  -DEXPECT=fail -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_fixture.cmake)
+add_test(NAME layering_accepts_allowed COMMAND ${CMAKE_COMMAND}
+  -DCHECKER=${NAVBENCH_LAYERING_CHECK} -DFIXTURE=${CMAKE_CURRENT_SOURCE_DIR}/data/layering_good
+  -DEXPECT=pass -P ${CMAKE_CURRENT_SOURCE_DIR}/layering/check_fixture.cmake)
+set_tests_properties(layering_source_tree layering_detects_violation layering_accepts_allowed
+  PROPERTIES LABELS layering TIMEOUT 60)
+
 navbench_add_test(test_pose sim/test_pose.cpp LIBS navbench_sim)
 navbench_add_test(test_collision_world sim/test_collision_world.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_simulator_motion sim/test_simulator_motion.cpp LIBS navbench_sim navbench_scenes)

@@ -1,0 +1,4 @@
+#pragma once
+
+// core includes nothing of ours.
+#include "sim/Pose.h"

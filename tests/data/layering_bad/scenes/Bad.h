@@ -1,0 +1,3 @@
+#pragma once
+// scenes must not see nav.
+#include "nav/Geodesic.h"
