@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <cstdio>
 #include <cstdlib>
@@ -133,8 +134,8 @@ struct BenchOptions {
   int queries = 1000;
   uint64_t seed = 1;
   float min_island_radius = 1.0f;
-  int reference_queries = 40;
-  float reference_resolution = 0.01f;
+  int reference_queries = 100;
+  float reference_resolution = 0.005f;
   bool json = false;
 };
 
@@ -184,26 +185,47 @@ void runBenchGeodesic(const BenchOptions& o) {
   const auto ti = Clock::now();
   std::map<long, std::unique_ptr<nav::RasterReference>> rasters;
   std::vector<double> independent;
+  nlohmann::json worst = nlohmann::json::array();  // the largest |error| pairs, for a look
+  std::vector<std::pair<double, nlohmann::json>> cases;
   int shorter_than_independent = 0, independent_disagree = 0;
   const size_t n_ref = std::min<size_t>(pairs.size(), static_cast<size_t>(std::max(0, o.reference_queries)));
+  int independent_not_flat = 0;
   for (size_t i = 0; i < n_ref; ++i) {
+    // The reference slices one flat floor: pairs on ramps, stairs or uneven
+    // furniture tops (cell regions) are left out and counted.
+    const int island = p.space->islandOf(pairs[i].first);
+    if (island < 0 || !p.space->regions()[p.space->regionOfIsland(island)].exact) {
+      ++independent_not_flat;
+      continue;
+    }
     const float floor_y = p.space->floorHeight(pairs[i].first);
     auto& raster = rasters[std::lround(floor_y * 1000.0f)];
     if (!raster)
       raster = std::make_unique<nav::RasterReference>(p.scene, p.space->config().agent, floor_y, o.reference_resolution);
-    const float r = raster->distance(pairs[i].first, pairs[i].second);
+    const float r = raster->distance(pairs[i].first, pairs[i].second,
+                                     p.geodesic->path(pairs[i].first, pairs[i].second).points);
+    auto pair_json = [&](double e) {
+      return nlohmann::json{{"from", point(pairs[i].first)}, {"to", point(pairs[i].second)},
+                            {"geodesic", std::isfinite(geo[i]) ? nlohmann::json(geo[i]) : nlohmann::json(nullptr)},
+                            {"independent", std::isfinite(r) ? nlohmann::json(r) : nlohmann::json(nullptr)},
+                            {"error", e}};
+    };
     if (std::isfinite(r) != std::isfinite(geo[i])) {
       ++independent_disagree;
+      cases.push_back({1e9, pair_json(std::numeric_limits<double>::quiet_NaN())});
       continue;
     }
     if (!std::isfinite(r) || r < 1e-6f) continue;
     const double e = static_cast<double>(geo[i]) / r - 1.0;
+    cases.push_back({std::fabs(e), pair_json(e)});
     if (e < -0.005) ++shorter_than_independent;
     independent.push_back(e);
     std::fprintf(stderr, "bench geodesic: independent reference %zu/%zu\r", i + 1, n_ref);
   }
   if (n_ref) std::fprintf(stderr, "\n");
   const double independent_seconds = secondsSince(ti);
+  std::sort(cases.begin(), cases.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+  for (size_t k = 0; k < cases.size() && k < 5; ++k) worst.push_back(cases[k].second);
   std::vector<double> abs_independent;
   for (double e : independent) abs_independent.push_back(std::fabs(e));
   std::sort(independent.begin(), independent.end());
@@ -260,6 +282,8 @@ void runBenchGeodesic(const BenchOptions& o) {
   j["error_vs_independent_signed_max"] = independent.empty() ? 0.0 : independent.back();
   j["shorter_than_independent_by_0.5pct"] = shorter_than_independent;
   j["reachability_disagrees_with_independent"] = independent_disagree;
+  j["independent_worst"] = worst;
+  j["independent_skipped_not_flat"] = independent_not_flat;
   if (o.json) {
     std::cout << j.dump() << "\n";
   } else {
@@ -288,7 +312,7 @@ void registerBenchGeodesicCommand(CLI::App& bench) {
   cmd->add_option("--min-island-radius", opts->min_island_radius, "only islands at least this big, meters")
       ->capture_default_str();
   cmd->add_option("--reference-queries", opts->reference_queries,
-                  "pairs also checked against the independent raster reference (about 1 s each)")
+                  "pairs also checked against the independent raster reference (~0.1 s each at 5 mm)")
       ->capture_default_str();
   cmd->add_option("--reference-resolution", opts->reference_resolution, "raster reference pixel size, meters")
       ->capture_default_str();

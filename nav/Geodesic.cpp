@@ -18,6 +18,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <set>
 #include <cmath>
 #include <mutex>
 #include <numeric>
@@ -109,6 +110,8 @@ void quietOmpl() {
 // one are skipped: a grown corner is an arc of many reflex vertices, and one
 // milestone per arc fixes the topology (the taut-path step uses them all).
 constexpr double kCornerSpacing = 0.05;
+// Meters between a corner milestone and its reflex vertex.
+constexpr double kCornerOffset = 0.01;
 
 /// One region: its exact geometry and a frozen roadmap (CSR graph, meters)
 /// plus a bucket index over the milestones.
@@ -214,17 +217,24 @@ Geodesic::Geodesic(std::shared_ptr<const NavigableSpace> space, GeodesicConfig c
     RegionRoadmap& rm = impl_->roadmaps[ri];
     const RegionGeometry* region = &impl_->geometry[ri];
     rm.geometry = region;
-    // Corner milestones, a hair inside the free side of each reflex vertex
-    // (the taut-path step snaps to the exact vertex later).
+    // Corner milestones just off the reflex vertices, on their free side
+    // (the taut-path step snaps to the exact vertices later).
     std::vector<Vec2> corner_points;
     {
       Vec2 last(std::numeric_limits<double>::infinity(), 0.0);
-      for (const RegionCorner& k : region->corners()) {
-        if ((k.p - last).norm() < kCornerSpacing) continue;
-        last = k.p;
-        corner_points.push_back(k.p + 1e-4 * k.inward);
+      const auto& corners = region->corners();
+      for (size_t k = 0; k < corners.size(); ++k) {
+        if ((corners[k].p - last).norm() < kCornerSpacing) continue;
+        last = corners[k].p;
+        // 1 cm out, so edges may leave the milestone in near-tangent
+        // directions without grazing its own arc (a hair out in a passage
+        // narrower than that).
+        Vec2 q = corners[k].p + kCornerOffset * corners[k].inward;
+        if (!region->pointFree(q) || !region->lineOfSight(corners[k].p, q)) q = corners[k].p + 1e-4 * corners[k].inward;
+        corner_points.push_back(q);
       }
     }
+    std::set<std::pair<double, double>> corner_milestones;  // their jittered states
     const double area = region->area();
     const double want = std::clamp<double>(config_.roadmap_density * area, config_.min_roadmap_vertices,
                                            config_.max_roadmap_vertices);
@@ -263,7 +273,10 @@ Geodesic::Geodesic(std::shared_ptr<const NavigableSpace> space, GeodesicConfig c
           double* v = st->as<ob::RealVectorStateSpace::StateType>()->values;
           v[0] = p.x() + (uniform01(jitter) - 0.5) * 1e-6;
           v[1] = p.y() + (uniform01(jitter) - 0.5) * 1e-6;
-          if (region->pointFree(Vec2(v[0], v[1]))) prm.addCorner(st);
+          if (region->pointFree(Vec2(v[0], v[1]))) {
+            prm.addCorner(st);
+            corner_milestones.insert({v[0], v[1]});
+          }
         }
         si->freeState(st);
       }
@@ -286,6 +299,23 @@ Geodesic::Geodesic(std::shared_ptr<const NavigableSpace> space, GeodesicConfig c
           const float w = static_cast<float>((rm.nodes[i] - rm.nodes[j]).norm());
           adj[i].push_back({j, w});
           adj[j].push_back({i, w});
+        }
+      }
+      // PRM* links each milestone to its nearest neighbours only; between
+      // corner milestones (one per grown corner's arc) the roadmap also gets
+      // every visible edge, so the route it finds round the obstacles is the
+      // shortest one, not only a nearby one (the taut-path step then puts
+      // each bend on the exact arc vertex).
+      std::vector<uint32_t> corner_nodes;
+      for (unsigned i = 0; i < n; ++i)
+        if (corner_milestones.count({rm.nodes[i].x(), rm.nodes[i].y()})) corner_nodes.push_back(i);
+      for (size_t a = 0; a < corner_nodes.size(); ++a) {
+        for (size_t b = a + 1; b < corner_nodes.size(); ++b) {
+          const uint32_t ni = corner_nodes[a], nj = corner_nodes[b];
+          if (!region->lineOfSight(rm.nodes[ni], rm.nodes[nj])) continue;
+          const float w = static_cast<float>((rm.nodes[ni] - rm.nodes[nj]).norm());
+          adj[ni].push_back({nj, w});
+          adj[nj].push_back({ni, w});
         }
       }
       for (auto& a : adj) {

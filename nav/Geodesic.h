@@ -2,17 +2,25 @@
 // Geodesic (shortest collision-free walking) distance and path between two
 // points of a NavigableSpace, computed with OMPL.
 //
-// Preparation (constructor, once per scene): for every island big enough, an
-// OMPL PRM* roadmap is built on a RealVectorStateSpace(2) whose state validity
-// checker is the island's cells and whose motion validator is an exact
-// line-of-sight test on the grid. Its milestones are the island's convex
-// obstacle corners (so narrow gaps are never missed) plus seeded uniform
-// samples; the roadmap is then frozen into an immutable graph. A query attaches both endpoints to nearby visible milestones, finds
-// the shortest roadmap route (which fixes the way around every obstacle) and
-// pulls that route taut against the obstacle corners, which gives the exact
-// any-angle shortest path of that homotopy class. Result: never shorter than
-// the straight line, and equal to the true shortest path unless two ways
-// around an obstacle are nearly equally long.
+// Geometry: the exact free space of the agent's centre (FreeSpace.h): the
+// mesh slice through the body's height band, grown by exactly the agent
+// radius, one polygonal region per connected piece. The conservative 5 cm
+// cells serve only for sampling milestones.
+//
+// Preparation (constructor, once per scene): for every region, an OMPL PRM*
+// roadmap on a RealVectorStateSpace(2) whose validity checker is
+// point-in-region and whose motion validator is an exact segment-in-region
+// test. Its milestones are one point just off each grown obstacle corner (so
+// narrow gaps are never missed) plus seeded uniform samples; every pair of
+// corner milestones in sight of each other is linked too (their visibility
+// graph), and the roadmap is frozen into an immutable graph. A query
+// attaches both endpoints to nearby visible milestones, finds the shortest
+// roadmap route (which fixes the way around every obstacle) and pulls it
+// taut against the region's reflex vertices: the any-angle shortest path of
+// that homotopy class, which matches the full visibility graph
+// (VisibilityGraph.h) to within 0.5% at worst on the test homes (bench
+// geodesic). Never shorter than the straight line; paths hug obstacles at
+// exactly the agent radius (the capsule of sim::CollisionWorld).
 //
 // Thread-safety: a Geodesic is immutable after construction; path() and
 // distance() are const and safe to call from many threads at once (no OMPL

@@ -5,6 +5,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -58,7 +59,12 @@ RasterReference::RasterReference(const sim::Scene& scene, const sim::AgentShape&
   cv::Mat clear = 255 - obstacle, dist;
   cv::distanceTransform(clear, dist, cv::DIST_L2, cv::DIST_MASK_PRECISE);
   std::vector<uint8_t> mask(static_cast<size_t>(cols) * rows, 0);
-  const float need = agent.radius / resolution;
+  // Obstacle pixels are those whose centre the obstacle covers, so the true
+  // boundary lies between 0 and 1 pixel beyond the nearest such centre (half
+  // a pixel on average): a pixel is free when its distance minus that half
+  // pixel reaches the radius. A gap of exactly 2r then closes and one of
+  // 2r + 1 px opens, as in the exact free space.
+  const float need = agent.radius / resolution + 0.5f;
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c)
       mask[static_cast<size_t>(r) * cols + c] = floor.at<uint8_t>(r, c) && dist.at<float>(r, c) >= need;
@@ -69,7 +75,8 @@ RasterReference::RasterReference(const sim::Scene& scene, const sim::AgentShape&
 
 RasterReference::~RasterReference() = default;
 
-float RasterReference::distance(const Eigen::Vector3f& from, const Eigen::Vector3f& to) const {
+float RasterReference::distance(const Eigen::Vector3f& from, const Eigen::Vector3f& to,
+                                const std::vector<Eigen::Vector3f>& hint) const {
   const detail::Endpoints e =
       detail::resolveEndpoints(*space_, from, to, 5.0f * space_->resolution());
   if (!e.ok) return std::numeric_limits<float>::infinity();
@@ -81,10 +88,26 @@ float RasterReference::distance(const Eigen::Vector3f& from, const Eigen::Vector
     grid = &slot->grid;
   }
   const detail::Vec2 a = grid->toGrid(e.from_snap), b = grid->toGrid(e.to_snap);
-  std::vector<detail::Vec2> route = grid->lineOfSight(a, b) ? std::vector<detail::Vec2>{a, b} : grid->gridSearch(a, b);
+  if (grid->lineOfSight(a, b)) return detail::makePath(*grid, e, {a, b}).distance;
+  std::vector<detail::Vec2> route = grid->gridSearch(a, b);
   if (route.empty()) return std::numeric_limits<float>::infinity();
   // Length between the caller's points (their snap legs included).
-  return detail::makePath(*grid, e, grid->tighten(std::move(route))).distance;
+  float best = detail::makePath(*grid, e, grid->tighten(std::move(route))).distance;
+  if (hint.size() > 2) {
+    // The hint's bends, 2 pixels further from the inside of each turn.
+    std::vector<detail::Vec2> h{a};
+    for (size_t i = 1; i + 1 < hint.size(); ++i) {
+      const detail::Vec2 p = grid->toGrid(hint[i]), prev = grid->toGrid(hint[i - 1]), next = grid->toGrid(hint[i + 1]);
+      const detail::Vec2 in = (p - prev).normalized(), out = (next - p).normalized();
+      const detail::Vec2 turn = out - in;
+      h.push_back(turn.norm() > 1e-9 ? detail::Vec2(p - 2.0 * turn.normalized()) : p);
+    }
+    h.push_back(b);
+    bool free = true;
+    for (size_t i = 1; free && i < h.size(); ++i) free = grid->lineOfSight(h[i - 1], h[i]);
+    if (free) best = std::min(best, detail::makePath(*grid, e, grid->tighten(std::move(h))).distance);
+  }
+  return best;
 }
 
 }  // namespace navbench::nav
