@@ -118,8 +118,8 @@ void runGenerate(const GenerateOptions& o) {
     for (const auto& e : eps) n += e.split() == split ? 1 : 0;
     const int k = split.index();
     missing += generator.shortfall()[k];
-    splits.push_back({{"path_type", episodes::pathTypeName(split.path_type)},
-                      {"difficulty", episodes::difficultyName(split.difficulty)},
+    splits.push_back({{"path_type", pathTypeName(split.path_type)},
+                      {"difficulty", difficultyName(split.difficulty)},
                       {"file", fs::relative(episodes::splitPath(o.out_dir, split), o.out_dir).string()},
                       {"wanted", config.quotas[k]},
                       {"episodes", n},

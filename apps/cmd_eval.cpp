@@ -41,7 +41,7 @@ void registerEvalCommand(CLI::App& app) {
     opts->progress = parseProgressStyle(*progress);
     const EvalRunOutcome outcome = runEvalToDirectory(*opts);
     if (*json) {
-      std::printf("%s\n", metrics::summaryJson(outcome.records).dump(2).c_str());
+      std::printf("%s", metrics::summaryJson(outcome.records).c_str());
     } else {
       std::printf("%s", metrics::formatTable(outcome.table, metrics::TableFormat::Markdown).c_str());
     }

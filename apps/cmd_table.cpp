@@ -43,8 +43,8 @@ std::vector<metrics::TableRow> rowsOfRuns(const std::vector<std::string>& run_di
     if (log.records.empty()) fail("'{}' holds no episode records", log.file.string());
     for (metrics::TableRow& row : metrics::aggregate(log.records)) {
       int invalid = 0;
-      for (auto p : metrics::kPathTypes) {
-        for (auto d : metrics::kDifficulties) invalid += row.at(p, metrics::columnOf(d)).invalid;
+      for (auto p : kPathTypes) {
+        for (auto d : kDifficulties) invalid += row.at(p, metrics::columnOf(d)).invalid;
       }
       if (invalid > 0) {
         std::fprintf(stderr, "navbench: warning: %s: agent '%s': %d invalid episodes left out of the means\n",
@@ -76,8 +76,7 @@ void runTable(const TableOptions& options) {
   if (options.with_ablation) {
     for (auto& row : metrics::paperTableRows(2)) rows.push_back(std::move(row));
   }
-  const std::string text = options.json ? metrics::tableJson(rows).dump(2) + "\n"
-                                        : metrics::formatTable(rows, format);
+  const std::string text = options.json ? metrics::tableJson(rows) : metrics::formatTable(rows, format);
   std::fwrite(text.data(), 1, text.size(), stdout);
   std::fflush(stdout);
 }

@@ -21,7 +21,7 @@ using nlohmann::ordered_json;
 
 std::string splitPath(const std::string& dir, const Split& split, const std::string& prefix) {
   return (fs::path(dir) / pathTypeName(split.path_type) /
-          (prefix + "_" + difficultyName(split.difficulty) + ".json.gz"))
+          fmt::format("{}_{}.json.gz", prefix, difficultyName(split.difficulty)))
       .string();
 }
 

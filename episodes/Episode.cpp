@@ -6,34 +6,8 @@
 
 namespace navbench::episodes {
 
-const char* pathTypeName(PathType type) {
-  return type == PathType::Straight ? "straight" : "curved";
-}
-
-const char* difficultyName(Difficulty difficulty) {
-  switch (difficulty) {
-    case Difficulty::Easy: return "easy";
-    case Difficulty::Medium: return "medium";
-    case Difficulty::Hard: return "hard";
-  }
-  return "unknown";
-}
-
-PathType parsePathType(const std::string& text) {
-  if (text == "straight") return PathType::Straight;
-  if (text == "curved") return PathType::Curved;
-  fail("unknown path type '{}' (expected straight or curved)", text);
-}
-
-Difficulty parseDifficulty(const std::string& text) {
-  for (Difficulty d : {Difficulty::Easy, Difficulty::Medium, Difficulty::Hard}) {
-    if (text == difficultyName(d)) return d;
-  }
-  fail("unknown difficulty '{}' (expected easy, medium or hard)", text);
-}
-
 std::string Split::name() const {
-  return std::string(pathTypeName(path_type)) + "/" + difficultyName(difficulty);
+  return fmt::format("{}/{}", pathTypeName(path_type), difficultyName(difficulty));
 }
 
 std::optional<Difficulty> difficultyFor(double geodesic, const ClassificationRules& rules) {

@@ -4,6 +4,7 @@
 // the split it belongs to (path type x difficulty). Positions are meters in
 // Habitat's frame (Y up, feet on the floor); rotations are quaternions
 // [x, y, z, w] as stored in episode files.
+#include "core/Split.h"
 #include "sim/Pose.h"
 
 #include <array>
@@ -12,18 +13,8 @@
 
 namespace navbench::episodes {
 
-/// NRNS's path types: a straight path needs little turning and no detour.
-enum class PathType { Straight = 0, Curved = 1 };
-/// NRNS's difficulty levels, by geodesic distance.
-enum class Difficulty { Easy = 0, Medium = 1, Hard = 2 };
-
-/// "straight" / "curved".
-const char* pathTypeName(PathType type);
-/// "easy" / "medium" / "hard".
-const char* difficultyName(Difficulty difficulty);
-/// Parses the names above; throws navbench::Error naming the text otherwise.
-PathType parsePathType(const std::string& text);
-Difficulty parseDifficulty(const std::string& text);
+using navbench::Difficulty;
+using navbench::PathType;
 
 /// One of the six dataset splits.
 struct Split {

@@ -9,6 +9,8 @@
 #include "core/Error.h"
 #include "core/Hash.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -77,6 +79,15 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   return c;
 }
 
+/// YAML text of a node, block style, as written to config.yaml.
+std::string yamlText(const YAML::Node& node) {
+  YAML::Emitter out;
+  // 15 digits: 0.1 prints as 0.1 and still round-trips every option we write.
+  out.SetDoublePrecision(15);
+  out << node;
+  return std::string(out.c_str()) + "\n";
+}
+
 }  // namespace
 
 std::vector<EvalEpisode> loadEvalEpisodes(const std::string& episodes_dir, const std::string& scenes_dir,
@@ -127,7 +138,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   req.sim.camera.height = o.height;
   const YAML::Node config = resolvedConfig(o, spec, req, req.episodes);
 
-  RunDirectory dir(o.out, config, o.resume);
+  RunDirectory dir(o.out, yamlText(config), o.resume);
   metrics::RunLog::Options logOptions;
   logOptions.fsync_each = o.fsync_each;
   metrics::RunLog log(dir.path(), o.resume ? metrics::RunLog::Mode::Resume : metrics::RunLog::Mode::Create,
@@ -142,8 +153,8 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   std::vector<EvalEpisode> todo;
   for (EvalEpisode& e : req.episodes) {
     const auto& ep = e.episode;
-    const std::string key = metrics::episodeKey(spec.name(), toMetrics(ep.path_type), toMetrics(ep.difficulty),
-                                                ep.scene_id, ep.episode_id);
+    const std::string key = metrics::episodeKey(spec.name(), ep.path_type, ep.difficulty, ep.scene_id,
+                                                ep.episode_id);
     if (existing.finished(key)) {
       ++outcome.skipped;
     } else {
@@ -160,30 +171,24 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
     progress.episodeDone(r.success, r.steps);
   };
 
-  nlohmann::ordered_json extra;
-  extra["agent"] = spec.name();
-  extra["threads"] = o.threads;
-  extra["episodes_total"] = total;
-  extra["episodes_already_done"] = outcome.skipped;
-  extra["episode_seed"] = config["episode_seed"].as<std::string>();
-  if (spec.options()["seed"]) extra["agent_seed"] = spec.options()["seed"].as<int64_t>();
+  SessionProvenance session;
+  session.agent = spec.name();
+  session.threads = o.threads;
+  session.episodes_total = total;
+  session.episodes_already_done = outcome.skipped;
+  session.episode_seed = config["episode_seed"].as<std::string>();
+  if (spec.options()["seed"]) session.agent_seed = spec.options()["seed"].as<int64_t>();
   // Datasets made by reproduce/bench carry a stamp naming preset and seed.
   if (std::ifstream stamp(fs::path(o.episodes_dir) / "COMPLETE"); stamp) {
     std::string line;
     std::getline(stamp, line);
-    extra["dataset_generation"] = line;
+    session.dataset_generation = line;
   }
-  dir.writeProvenance(extra);
+  dir.writeProvenance(session);
 
   outcome.stats = runEvaluation(spec, req);
   progress.finish();
-  nlohmann::ordered_json after;
-  after["renderer"] = outcome.stats.renderer;
-  after["episodes_run"] = outcome.stats.episodes;
-  after["steps_run"] = outcome.stats.steps;
-  after["wall_seconds"] = outcome.stats.wall_seconds;
-  after["scene_load_seconds"] = outcome.stats.scene_load_seconds;
-  dir.updateProvenance(after);
+  dir.updateProvenance(outcome.stats);
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);

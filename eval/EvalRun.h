@@ -7,8 +7,6 @@
 #include "core/Progress.h"
 #include "metrics/Aggregate.h"
 
-#include <nlohmann/json.hpp>
-
 #include <string>
 #include <vector>
 

@@ -70,8 +70,8 @@ class Worker {
     metrics::EpisodeResult r;
     r.episode_id = ep.episode_id;
     r.scene_id = ep.scene_id;
-    r.path_type = toMetrics(ep.path_type);
-    r.difficulty = toMetrics(ep.difficulty);
+    r.path_type = ep.path_type;
+    r.difficulty = ep.difficulty;
     r.agent = spec_.name();
     r.length_shortest = ep.length_shortest;
 
@@ -157,7 +157,7 @@ class Worker {
 
  private:
   metrics::EpisodeResult invalid(const episodes::Episode& ep, std::string why) const {
-    return metrics::invalidEpisodeResult(spec_.name(), toMetrics(ep.path_type), toMetrics(ep.difficulty),
+    return metrics::invalidEpisodeResult(spec_.name(), ep.path_type, ep.difficulty,
                                          ep.scene_id, ep.episode_id, ep.length_shortest, std::move(why));
   }
 
@@ -200,21 +200,8 @@ class Worker {
 }  // namespace
 
 uint64_t episodeSeed(const episodes::Episode& e) {
-  return mixSeed(fnv1a(std::string(episodes::pathTypeName(e.path_type)) + "/" +
-                          episodes::difficultyName(e.difficulty) + "/" + e.scene_id + "/" + e.episode_id));
-}
-
-metrics::PathType toMetrics(episodes::PathType type) {
-  return type == episodes::PathType::Straight ? metrics::PathType::Straight : metrics::PathType::Curved;
-}
-
-metrics::Difficulty toMetrics(episodes::Difficulty d) {
-  switch (d) {
-    case episodes::Difficulty::Easy: return metrics::Difficulty::Easy;
-    case episodes::Difficulty::Medium: return metrics::Difficulty::Medium;
-    case episodes::Difficulty::Hard: return metrics::Difficulty::Hard;
-  }
-  return metrics::Difficulty::Easy;
+  return mixSeed(fnv1a(fmt::format("{}/{}/{}/{}", pathTypeName(e.path_type), difficultyName(e.difficulty),
+                                   e.scene_id, e.episode_id)));
 }
 
 EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& request) {

@@ -75,10 +75,6 @@ struct EvalStats {
 /// difficulty, scene id, episode id), independent of order and thread count.
 uint64_t episodeSeed(const episodes::Episode& episode);
 
-/// The agent's record name of an episodes:: split, in metrics' vocabulary.
-metrics::PathType toMetrics(episodes::PathType type);
-metrics::Difficulty toMetrics(episodes::Difficulty difficulty);
-
 /// Runs `agent` on every episode of `request`. Agent exceptions become
 /// AgentError records; an episode the simulator cannot run (start off the
 /// map, NaN pose) becomes an InvalidEpisode record. A scene that cannot be

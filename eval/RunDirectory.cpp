@@ -1,11 +1,14 @@
 #include "eval/RunDirectory.h"
 
+#include "eval/Evaluator.h"
 #include "metrics/Table.h"
 
 #include "core/Error.h"
 
 #include <fmt/chrono.h>
 #include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <cstdio>
@@ -64,7 +67,7 @@ std::string firstDifference(const YAML::Node& a, const YAML::Node& b) {
     const YAML::Node va = ca[k];
     const YAML::Node vb = cb[k];
     if (!va || !vb) return k;
-    if (yamlText(va) != yamlText(vb)) return k;
+    if (YAML::Dump(va) != YAML::Dump(vb)) return k;
   }
   return "";
 }
@@ -120,108 +123,9 @@ std::string utcNow() {
   return fmt::format("{:%Y-%m-%dT%H:%M:%SZ}", tm);
 }
 
-}  // namespace
-
-std::string yamlText(const YAML::Node& node) {
-  YAML::Emitter out;
-  // 15 digits: 0.1 prints as 0.1 and still round-trips every option we write.
-  out.SetDoublePrecision(15);
-  out << node;
-  return std::string(out.c_str()) + "\n";
-}
-
-void writeTables(const fs::path& dir, const std::vector<metrics::TableRow>& rows) {
-  writeFileAtomic(dir / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
-  writeFileAtomic(dir / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
-  writeFileAtomic(dir / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
-}
-
-void writeFileAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot write '{}'", tmp.string());
-    out << text;
-    out.flush();
-    if (!out) fail("cannot write '{}'", tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message());
-}
-
-RunDirectory::RunDirectory(fs::path dir, const YAML::Node& config, bool resume) : dir_(std::move(dir)) {
-  std::error_code ec;
-  const bool exists = fs::exists(dir_, ec);
-  if (exists && !fs::is_directory(dir_, ec)) fail("run directory '{}' exists and is not a directory", dir_.string());
-  const bool nonEmpty = exists && !fs::is_empty(dir_, ec);
-  if (nonEmpty && !resume) {
-    fail("run directory '{}' already holds results; pass --resume to continue it or choose another --out",
-         dir_.string());
-  }
-  const fs::path configPath = dir_ / kConfigFile;
-  if (nonEmpty && resume) {
-    if (!fs::exists(configPath)) {
-      fail("cannot resume '{}': it has no {} (not a navbench run directory?)", dir_.string(), kConfigFile);
-    }
-    YAML::Node old;
-    try {
-      old = YAML::LoadFile(configPath.string());
-    } catch (const YAML::Exception& e) {
-      fail("cannot resume '{}': {} is not valid YAML: {}", dir_.string(), configPath.string(), e.what());
-    }
-    const std::string diff = firstDifference(old, config);
-    if (!diff.empty()) {
-      fail("cannot resume '{}': '{}' in {} differs from this run's (was: {}, now: {}); use a new --out",
-           dir_.string(), diff, configPath.string(), flowText(old[diff]), flowText(config[diff]));
-    }
-    resumed_ = true;
-  }
-  fs::create_directories(dir_, ec);
-  if (ec) fail("cannot create run directory '{}': {}", dir_.string(), ec.message());
-  writeFileAtomic(configPath, yamlText(config));
-}
-
-void RunDirectory::writeProvenance(const nlohmann::ordered_json& extra) const {
-  nlohmann::ordered_json session = processProvenance();
-  for (auto it = extra.begin(); it != extra.end(); ++it) session[it.key()] = it.value();
-  const fs::path path = dir_ / kProvenanceFile;
-  nlohmann::ordered_json doc;
-  if (resumed_ && fs::exists(path)) {
-    try {
-      doc = nlohmann::ordered_json::parse(readText(path));
-    } catch (const nlohmann::json::exception&) {
-      doc = nlohmann::ordered_json();  // unreadable: start afresh, results are elsewhere
-    }
-  }
-  if (doc.is_object()) {
-    doc["resumed_sessions"].push_back(session);
-  } else {
-    doc = session;
-  }
-  writeFileAtomic(path, doc.dump(2) + "\n");
-}
-
-void RunDirectory::updateProvenance(const nlohmann::ordered_json& extra) const {
-  const fs::path path = dir_ / kProvenanceFile;
-  nlohmann::ordered_json doc;
-  try {
-    doc = nlohmann::ordered_json::parse(readText(path));
-  } catch (const std::exception&) {
-    return;  // missing or unreadable provenance is not worth failing a finished run for
-  }
-  nlohmann::ordered_json* session = &doc;
-  if (doc.contains("resumed_sessions") && doc["resumed_sessions"].is_array() && !doc["resumed_sessions"].empty()) {
-    session = &doc["resumed_sessions"].back();
-  }
-  for (auto it = extra.begin(); it != extra.end(); ++it) (*session)[it.key()] = it.value();
-  writeFileAtomic(path, doc.dump(2) + "\n");
-}
-
-void RunDirectory::writeFile(const std::string& name, const std::string& text) const {
-  writeFileAtomic(dir_ / name, text);
-}
-
+/// Provenance of this process: navbench version, git revision (asked of git at
+/// run time, falling back to the configure-time revision), library versions,
+/// host, CPU model, core count, command line (/proc/self/cmdline), UTC time.
 nlohmann::ordered_json processProvenance() {
   nlohmann::ordered_json p;
   p["navbench_version"] = "0.1.0";
@@ -261,6 +165,116 @@ nlohmann::ordered_json processProvenance() {
   p["command_line"] = commandLine();
   p["started_utc"] = utcNow();
   return p;
+}
+
+}  // namespace
+
+void writeTables(const fs::path& dir, const std::vector<metrics::TableRow>& rows) {
+  writeFileAtomic(dir / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
+  writeFileAtomic(dir / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
+  writeFileAtomic(dir / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
+}
+
+void writeFileAtomic(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) fail("cannot write '{}'", tmp.string());
+    out << text;
+    out.flush();
+    if (!out) fail("cannot write '{}'", tmp.string());
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message());
+}
+
+RunDirectory::RunDirectory(fs::path dir, const std::string& config_yaml, bool resume) : dir_(std::move(dir)) {
+  std::error_code ec;
+  const bool exists = fs::exists(dir_, ec);
+  if (exists && !fs::is_directory(dir_, ec)) fail("run directory '{}' exists and is not a directory", dir_.string());
+  const bool nonEmpty = exists && !fs::is_empty(dir_, ec);
+  if (nonEmpty && !resume) {
+    fail("run directory '{}' already holds results; pass --resume to continue it or choose another --out",
+         dir_.string());
+  }
+  const fs::path configPath = dir_ / kConfigFile;
+  if (nonEmpty && resume) {
+    if (!fs::exists(configPath)) {
+      fail("cannot resume '{}': it has no {} (not a navbench run directory?)", dir_.string(), kConfigFile);
+    }
+    YAML::Node old;
+    try {
+      old = YAML::LoadFile(configPath.string());
+    } catch (const YAML::Exception& e) {
+      fail("cannot resume '{}': {} is not valid YAML: {}", dir_.string(), configPath.string(), e.what());
+    }
+    YAML::Node config;
+    try {
+      config = YAML::Load(config_yaml);
+    } catch (const YAML::Exception& e) {
+      fail("the configuration of this run is not valid YAML: {}", e.what());
+    }
+    const std::string diff = firstDifference(old, config);
+    if (!diff.empty()) {
+      fail("cannot resume '{}': '{}' in {} differs from this run's (was: {}, now: {}); use a new --out",
+           dir_.string(), diff, configPath.string(), flowText(old[diff]), flowText(config[diff]));
+    }
+    resumed_ = true;
+  }
+  fs::create_directories(dir_, ec);
+  if (ec) fail("cannot create run directory '{}': {}", dir_.string(), ec.message());
+  writeFileAtomic(configPath, config_yaml);
+}
+
+void RunDirectory::writeProvenance(const SessionProvenance& s) const {
+  nlohmann::ordered_json session = processProvenance();
+  session["agent"] = s.agent;
+  session["threads"] = s.threads;
+  session["episodes_total"] = s.episodes_total;
+  session["episodes_already_done"] = s.episodes_already_done;
+  session["episode_seed"] = s.episode_seed;
+  if (s.agent_seed) session["agent_seed"] = *s.agent_seed;
+  if (s.dataset_generation) session["dataset_generation"] = *s.dataset_generation;
+  const fs::path path = dir_ / kProvenanceFile;
+  nlohmann::ordered_json doc;
+  if (resumed_ && fs::exists(path)) {
+    try {
+      doc = nlohmann::ordered_json::parse(readText(path));
+    } catch (const nlohmann::json::exception&) {
+      doc = nlohmann::ordered_json();  // unreadable: start afresh, results are elsewhere
+    }
+  }
+  if (doc.is_object()) {
+    doc["resumed_sessions"].push_back(session);
+  } else {
+    doc = session;
+  }
+  writeFileAtomic(path, doc.dump(2) + "\n");
+}
+
+void RunDirectory::updateProvenance(const EvalStats& stats) const {
+  const fs::path path = dir_ / kProvenanceFile;
+  nlohmann::ordered_json doc;
+  try {
+    doc = nlohmann::ordered_json::parse(readText(path));
+  } catch (const std::exception&) {
+    return;  // missing or unreadable provenance is not worth failing a finished run for
+  }
+  nlohmann::ordered_json* session = &doc;
+  if (doc.contains("resumed_sessions") && doc["resumed_sessions"].is_array() && !doc["resumed_sessions"].empty()) {
+    session = &doc["resumed_sessions"].back();
+  }
+  (*session)["renderer"] = stats.renderer;
+  (*session)["episodes_run"] = stats.episodes;
+  (*session)["steps_run"] = stats.steps;
+  (*session)["wall_seconds"] = stats.wall_seconds;
+  (*session)["scene_load_seconds"] = stats.scene_load_seconds;
+  writeFileAtomic(path, doc.dump(2) + "\n");
+}
+
+void RunDirectory::writeFile(const std::string& name, const std::string& text) const {
+  writeFileAtomic(dir_ / name, text);
 }
 
 }  // namespace navbench::eval

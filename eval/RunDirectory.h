@@ -9,37 +9,56 @@
 // missing directory, --resume needs the same config.yaml.
 #include "metrics/Aggregate.h"
 
-#include <nlohmann/json.hpp>
-#include <yaml-cpp/yaml.h>
-
+#include <cstddef>
+#include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 namespace navbench::eval {
 
+struct EvalStats;
+
+/// What a session records in provenance.json beside the process's own
+/// provenance (revision, libraries, host, command line, time).
+struct SessionProvenance {
+  std::string agent;                      ///< registered agent name
+  int threads = 1;                        ///< worker threads of this session
+  std::size_t episodes_total = 0;         ///< episodes of the run, finished or not
+  std::size_t episodes_already_done = 0;  ///< found finished in the run log (resume)
+  std::string episode_seed;               ///< how per-episode agent seeds are derived
+  std::optional<std::int64_t> agent_seed;         ///< the agent's "seed" option, when set
+  /// First line of the dataset's COMPLETE stamp (preset and seed of a
+  /// generated dataset), when it has one.
+  std::optional<std::string> dataset_generation;
+};
+
 class RunDirectory {
  public:
-  /// Prepares `dir` for a run whose resolved configuration is `config`.
+  /// Prepares `dir` for a run whose resolved configuration is `config_yaml`
+  /// (YAML text of a mapping, written verbatim as config.yaml).
   /// Without `resume`: `dir` must be missing or empty (else navbench::Error
   /// saying to pass --resume or pick another directory); it is created and
   /// config.yaml written. With `resume`: an existing config.yaml must match
-  /// `config` except for keys listed under `volatile_keys` (e.g. threads),
-  /// else navbench::Error naming the first differing key; a missing or empty
+  /// `config_yaml` except for the keys in kVolatileKeys (e.g. threads), else
+  /// navbench::Error naming the first differing key; a missing or empty
   /// directory just starts fresh.
-  RunDirectory(std::filesystem::path dir, const YAML::Node& config, bool resume);
+  RunDirectory(std::filesystem::path dir, const std::string& config_yaml, bool resume);
 
   const std::filesystem::path& path() const { return dir_; }
   /// True when resume found an existing run to continue.
   bool resumed() const { return resumed_; }
 
-  /// Writes provenance.json (`extra` merged in: seeds, renderer, ...). On
-  /// resume the earlier provenance is kept and this session is appended
-  /// under "resumed_sessions".
-  void writeProvenance(const nlohmann::ordered_json& extra) const;
-  /// Merges `extra` into this session's provenance entry (figures known only
-  /// after the run, e.g. the renderer backend).
-  void updateProvenance(const nlohmann::ordered_json& extra) const;
+  /// Writes provenance.json: the process's provenance (navbench version, git
+  /// revision asked of git at run time or else the configure-time one,
+  /// library versions, host, CPU model, core count, command line, UTC time)
+  /// followed by `session`. On resume the earlier provenance is kept and this
+  /// session is appended under "resumed_sessions".
+  void writeProvenance(const SessionProvenance& session) const;
+  /// Adds the figures of the finished session (renderer backend, episodes and
+  /// steps run, wall and scene-load seconds) to its provenance entry.
+  void updateProvenance(const EvalStats& stats) const;
 
   /// Writes `name` inside the directory atomically (temp file + rename), so a
   /// kill never leaves a half-written summary or table.
@@ -59,13 +78,5 @@ void writeFileAtomic(const std::filesystem::path& path, const std::string& text)
 
 /// Writes table.md, table.csv and table.tex of `rows` into `dir`, atomically.
 void writeTables(const std::filesystem::path& dir, const std::vector<metrics::TableRow>& rows);
-
-/// Provenance of this process: navbench version, git revision (asked of git at
-/// run time, falling back to the configure-time revision), library versions,
-/// host, CPU model, core count, command line (/proc/self/cmdline), UTC time.
-nlohmann::ordered_json processProvenance();
-
-/// YAML text of a node, block style, as written to config.yaml.
-std::string yamlText(const YAML::Node& node);
 
 }  // namespace navbench::eval

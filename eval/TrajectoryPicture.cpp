@@ -86,7 +86,7 @@ std::string trajectoryPicturePath(const std::string& dir, const episodes::Episod
   }
   if (id.empty() || id == "." || id == "..") id = "_" + id;
   const std::string split =
-      fmt::format("{}_{}", episodes::pathTypeName(episode.path_type), episodes::difficultyName(episode.difficulty));
+      fmt::format("{}_{}", pathTypeName(episode.path_type), difficultyName(episode.difficulty));
   return (std::filesystem::path(dir) / split / (id + ".png")).string();
 }
 

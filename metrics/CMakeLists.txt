@@ -19,5 +19,5 @@ add_library(navbench_metrics
 )
 navbench_include_root(navbench_metrics metrics)
 target_link_libraries(navbench_metrics
-  PUBLIC navbench_core nlohmann_json::nlohmann_json
-  PRIVATE navbench_warnings Threads::Threads)
+  PUBLIC navbench_core
+  PRIVATE navbench_warnings nlohmann_json::nlohmann_json Threads::Threads)

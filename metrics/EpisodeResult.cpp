@@ -2,14 +2,14 @@
 
 #include "core/Error.h"
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 
 namespace navbench::metrics {
 
 namespace {
 
-constexpr std::string_view kPathTypeNames[] = {"straight", "curved"};
-constexpr std::string_view kDifficultyNames[] = {"easy", "medium", "hard"};
 constexpr std::string_view kTerminationNames[] = {"success", "stopped_far", "timeout",
                                                   "agent_error", "invalid_episode"};
 
@@ -78,16 +78,8 @@ bool sameDouble(double a, double b) { return a == b || (std::isnan(a) && std::is
 
 }  // namespace
 
-std::string_view pathTypeName(PathType type) { return kPathTypeNames[static_cast<int>(type)]; }
-std::string_view difficultyName(Difficulty d) { return kDifficultyNames[static_cast<int>(d)]; }
 std::string_view terminationName(Termination t) { return kTerminationNames[static_cast<int>(t)]; }
 
-PathType parsePathType(std::string_view name) {
-  return parseName<PathType>(name, kPathTypeNames, "path type");
-}
-Difficulty parseDifficulty(std::string_view name) {
-  return parseName<Difficulty>(name, kDifficultyNames, "difficulty");
-}
 Termination parseTermination(std::string_view name) {
   return parseName<Termination>(name, kTerminationNames, "termination");
 }
@@ -102,7 +94,7 @@ std::string EpisodeResult::key() const {
   return episodeKey(agent, path_type, difficulty, scene_id, episode_id);
 }
 
-nlohmann::ordered_json toJson(const EpisodeResult& r) {
+std::string toJsonLine(const EpisodeResult& r) {
   nlohmann::ordered_json j;
   j["episode_id"] = r.episode_id;
   j["scene_id"] = r.scene_id;
@@ -121,10 +113,16 @@ nlohmann::ordered_json toJson(const EpisodeResult& r) {
   j["steps"] = r.steps;
   j["collisions"] = r.collisions;
   j["wall_seconds"] = number(r.wall_seconds);
-  return j;
+  return j.dump();
 }
 
-EpisodeResult episodeResultFromJson(const nlohmann::json& j) {
+EpisodeResult parseEpisodeResult(const std::string& line) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(line);
+  } catch (const nlohmann::json::exception& e) {
+    fail("malformed JSON: {}", e.what());
+  }
   if (!j.is_object()) fail("a record must be a JSON object, got {}", j.type_name());
   EpisodeResult r;
   r.episode_id = stringField(j, "episode_id");

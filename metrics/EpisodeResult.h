@@ -3,7 +3,7 @@
 // RUN_DIR/episodes.jsonl. The evaluator fills the identity and measured
 // fields, scores them with metrics::scoreEpisode (Spl.h) and appends the
 // record with metrics::RunLog.
-#include <nlohmann/json.hpp>
+#include "core/Split.h"
 
 #include <limits>
 #include <string>
@@ -11,12 +11,8 @@
 
 namespace navbench::metrics {
 
-/// NRNS path type of an episode: straight iff geodesic/euclidean < 1.2 and the
-/// start-to-goal heading difference <= 35 degrees, otherwise curved.
-enum class PathType { Straight, Curved };
-
-/// NRNS difficulty by geodesic distance: easy [1.5, 3), medium [3, 5), hard [5, 10] m.
-enum class Difficulty { Easy, Medium, Hard };
+using navbench::Difficulty;
+using navbench::PathType;
 
 /// How an episode ended (see Spl.h for the precedence rules).
 enum class Termination {
@@ -27,20 +23,9 @@ enum class Termination {
   InvalidEpisode,  ///< the episode itself is unusable (e.g. length_shortest <= 0); excluded from means.
 };
 
-inline constexpr PathType kPathTypes[] = {PathType::Straight, PathType::Curved};
-inline constexpr Difficulty kDifficulties[] = {Difficulty::Easy, Difficulty::Medium, Difficulty::Hard};
-
-/// Lower-case names used in files and on the CLI: "straight", "curved".
-std::string_view pathTypeName(PathType type);
-/// "easy", "medium", "hard".
-std::string_view difficultyName(Difficulty difficulty);
 /// "success", "stopped_far", "timeout", "agent_error", "invalid_episode".
 std::string_view terminationName(Termination termination);
 
-/// Inverse of pathTypeName; throws navbench::Error naming the value.
-PathType parsePathType(std::string_view name);
-/// Inverse of difficultyName; throws navbench::Error naming the value.
-Difficulty parseDifficulty(std::string_view name);
 /// Inverse of terminationName; throws navbench::Error naming the value.
 Termination parseTermination(std::string_view name);
 
@@ -85,14 +70,16 @@ struct EpisodeResult {
   bool countsInMetrics() const { return termination != Termination::InvalidEpisode; }
 };
 
-/// Serializes with a fixed field order (one JSONL line per record).
-nlohmann::ordered_json toJson(const EpisodeResult& result);
+/// The record as one JSON object on one line (no newline; newlines inside
+/// strings are escaped), fields in a fixed order: one line of a run log.
+std::string toJsonLine(const EpisodeResult& result);
 
-/// Parses and validates a record: every field present with the right type,
-/// known enum names, spl in [0, 1], spl == 0 unless success, success iff
+/// Parses and validates one JSON record: every field present with the right
+/// type, known enum names, spl in [0, 1], spl == 0 unless success, success iff
 /// termination == success, non-negative counts. Unknown extra fields are
-/// ignored (forward compatibility). Throws navbench::Error naming the field.
-EpisodeResult episodeResultFromJson(const nlohmann::json& json);
+/// ignored (forward compatibility). Throws navbench::Error for text that is
+/// not JSON, or naming the field.
+EpisodeResult parseEpisodeResult(const std::string& line);
 
 /// True if every field is equal (NaN equal to NaN); for tests and resume checks.
 bool sameRecord(const EpisodeResult& a, const EpisodeResult& b);

@@ -51,9 +51,7 @@ RunLogContents readRunLog(const fs::path& file, bool missing_ok) {
     }
     EpisodeResult record;
     try {
-      record = episodeResultFromJson(nlohmann::json::parse(line));
-    } catch (const nlohmann::json::exception& e) {
-      fail("{}:{}: malformed record: {}", file.string(), line_number, e.what());
+      record = parseEpisodeResult(line);
     } catch (const Error& e) {
       fail("{}:{}: bad record: {}", file.string(), line_number, e.what());
     }
@@ -107,7 +105,7 @@ RunLog::~RunLog() {
 
 bool RunLog::append(const EpisodeResult& record) {
   // Serialize outside the lock; the JSON never contains a raw newline.
-  const std::string line = toJson(record).dump() + "\n";
+  const std::string line = toJsonLine(record) + "\n";
   std::string key = record.key();
   std::lock_guard<std::mutex> lock(mutex_);
   if (!keys_.insert(std::move(key)).second) return false;

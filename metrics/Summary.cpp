@@ -2,6 +2,8 @@
 
 #include "core/Error.h"
 
+#include <nlohmann/json.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <fstream>
@@ -39,15 +41,17 @@ nlohmann::ordered_json rowJson(const TableRow& row) {
   return j;
 }
 
+std::string document(const nlohmann::ordered_json& j) { return j.dump(2) + "\n"; }
+
 }  // namespace
 
-nlohmann::ordered_json tableJson(const std::vector<TableRow>& rows) {
+std::string tableJson(const std::vector<TableRow>& rows) {
   nlohmann::ordered_json j = nlohmann::ordered_json::array();
   for (const TableRow& row : rows) j.push_back(rowJson(row));
-  return j;
+  return document(j);
 }
 
-nlohmann::ordered_json summaryJson(const std::vector<EpisodeResult>& records) {
+std::string summaryJson(const std::vector<EpisodeResult>& records) {
   const std::vector<TableRow> rows = aggregate(records);
   nlohmann::ordered_json j;
   j["records"] = records.size();
@@ -99,7 +103,7 @@ nlohmann::ordered_json summaryJson(const std::vector<EpisodeResult>& records) {
     a["table"] = rowJson(row);
     j["agents"].push_back(a);
   }
-  return j;
+  return document(j);
 }
 
 void writeSummary(const fs::path& run_dir, const std::vector<EpisodeResult>& records) {
@@ -108,7 +112,7 @@ void writeSummary(const fs::path& run_dir, const std::vector<EpisodeResult>& rec
   {
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
     if (!out) fail("cannot write '{}'", temp.string());
-    out << summaryJson(records).dump(2) << "\n";
+    out << summaryJson(records);
     if (!out) fail("cannot write '{}'", temp.string());
   }
   std::error_code ec;

@@ -36,8 +36,9 @@ navbench_add_test(test_home_views scenes/test_home_views.cpp LIBS navbench_sim n
 navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navbench_agents)
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp
-  LIBS navbench_metrics)
-navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp LIBS navbench_metrics)
+  LIBS navbench_metrics nlohmann_json::nlohmann_json)
+navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp
+  LIBS navbench_metrics nlohmann_json::nlohmann_json)
 navbench_add_test(test_dataset CLI episodes/test_dataset.cpp LIBS navbench_episodes)
 navbench_add_test(test_episode_generator episodes/test_episode_generator.cpp LIBS navbench_episodes navbench_scenes)
 navbench_add_test(test_shortest_path_follower nav/test_shortest_path_follower.cpp LIBS navbench_nav navbench_episodes navbench_scenes)
@@ -53,7 +54,8 @@ add_test(NAME eval_quick_data COMMAND ${CMAKE_COMMAND} -DNAVBENCH=$<TARGET_FILE:
 set_tests_properties(eval_quick_data PROPERTIES FIXTURES_SETUP eval_quick TIMEOUT 600)
 add_executable(test_eval eval/test_eval.cpp)
 target_include_directories(test_eval PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_eval PRIVATE navbench_warnings navbench_eval GTest::gtest_main Threads::Threads)
+target_link_libraries(test_eval PRIVATE navbench_warnings navbench_eval nlohmann_json::nlohmann_json
+  GTest::gtest_main Threads::Threads)
 target_compile_definitions(test_eval PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_eval navbench)

@@ -78,8 +78,8 @@ void expectSameRecords(const std::vector<metrics::EpisodeResult>& a, const std::
   const auto ca = canonical(a), cb = canonical(b);
   ASSERT_EQ(ca.size(), cb.size());
   for (size_t i = 0; i < ca.size(); ++i) {
-    EXPECT_TRUE(metrics::sameRecord(ca[i], cb[i])) << metrics::toJson(ca[i]).dump() << "\nvs\n"
-                                                    << metrics::toJson(cb[i]).dump();
+    EXPECT_TRUE(metrics::sameRecord(ca[i], cb[i])) << metrics::toJsonLine(ca[i]) << "\nvs\n"
+                                                    << metrics::toJsonLine(cb[i]);
   }
 }
 

@@ -10,6 +10,7 @@
 
 #include "eval/EvalTestData.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,7 +71,7 @@ TEST(Trajectories, EvalFlagWritesOnePicturePerEpisodeWithMarkers) {
     const auto& ep = item.episode;
     const fs::path png = eval::trajectoryPicturePath((out / "trajectories").string(), ep);
     EXPECT_EQ(png.parent_path().filename().string(),
-              std::string(episodes::pathTypeName(ep.path_type)) + "_" + episodes::difficultyName(ep.difficulty));
+              fmt::format("{}_{}", pathTypeName(ep.path_type), difficultyName(ep.difficulty)));
     ASSERT_TRUE(fs::is_regular_file(png)) << png;
     if (!transforms.count(item.scene_path)) {
       const sim::Scene scene = scenes::loadScene(item.scene_path);

@@ -7,6 +7,7 @@
 #include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdio>
 #include <fstream>

@@ -5,6 +5,7 @@
 #include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <limits>
@@ -15,7 +16,7 @@ using navbench::testing::record;
 namespace {
 std::string errorOf(const nlohmann::json& j) {
   try {
-    episodeResultFromJson(j);
+    parseEpisodeResult(j.dump());
   } catch (const navbench::Error& e) {
     return e.what();
   }
@@ -27,20 +28,21 @@ TEST(EpisodeResult, JsonRoundTripKeepsEveryField) {
   EpisodeResult r = record("oracle", PathType::Curved, Difficulty::Medium, "42", true, 0.75);
   r.message = "note with \"quotes\" and\nnewline";
   r.final_geodesic_to_goal = std::numeric_limits<double>::infinity();
-  const std::string line = toJson(r).dump();
+  const std::string line = toJsonLine(r);
   EXPECT_EQ(line.find('\n'), std::string::npos);  // one record, one line
-  const EpisodeResult back = episodeResultFromJson(nlohmann::json::parse(line));
+  const EpisodeResult back = parseEpisodeResult(line);
   EXPECT_TRUE(sameRecord(back, r));
   EXPECT_TRUE(std::isinf(back.final_geodesic_to_goal));
 
   r.final_geodesic_to_goal = std::nan("");
-  const nlohmann::json j = nlohmann::json::parse(toJson(r).dump());
+  const nlohmann::json j = nlohmann::json::parse(toJsonLine(r));
   EXPECT_TRUE(j["final_geodesic_to_goal"].is_null());
-  EXPECT_TRUE(std::isnan(episodeResultFromJson(j).final_geodesic_to_goal));
+  EXPECT_TRUE(std::isnan(parseEpisodeResult(j.dump()).final_geodesic_to_goal));
 }
 
 TEST(EpisodeResult, FieldOrderAndNamesAreStable) {
-  const auto j = toJson(record("random", PathType::Straight, Difficulty::Easy, "1", false, 0.0));
+  const auto j = nlohmann::ordered_json::parse(
+      toJsonLine(record("random", PathType::Straight, Difficulty::Easy, "1", false, 0.0)));
   std::vector<std::string> keys;
   for (auto it = j.begin(); it != j.end(); ++it) keys.push_back(it.key());
   const std::vector<std::string> expected{
@@ -56,22 +58,31 @@ TEST(EpisodeResult, EnumNames) {
   EXPECT_EQ(terminationName(Termination::StoppedFar), "stopped_far");
   EXPECT_EQ(terminationName(Termination::InvalidEpisode), "invalid_episode");
   EXPECT_EQ(parseTermination("agent_error"), Termination::AgentError);
-  EXPECT_EQ(parseDifficulty("hard"), Difficulty::Hard);
-  EXPECT_EQ(parsePathType("curved"), PathType::Curved);
-  EXPECT_THROW(parsePathType("Curved"), navbench::Error);
+  EXPECT_EQ(navbench::parseDifficulty("hard"), Difficulty::Hard);
+  EXPECT_EQ(navbench::parsePathType("curved"), PathType::Curved);
+  EXPECT_THROW(navbench::parsePathType("Curved"), navbench::Error);
+  for (PathType p : navbench::kPathTypes) EXPECT_EQ(navbench::parsePathType(pathTypeName(p)), p);
+  for (Difficulty d : navbench::kDifficulties) EXPECT_EQ(navbench::parseDifficulty(difficultyName(d)), d);
+  try {
+    navbench::parseDifficulty("extreme");
+    FAIL() << "no error for an unknown difficulty";
+  } catch (const navbench::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("'extreme' (expected one of: easy, medium, hard)"), std::string::npos)
+        << e.what();
+  }
   EXPECT_EQ(episodeKey("a", PathType::Curved, Difficulty::Easy, "s", "3"), "a|curved|easy|s|3");
 }
 
 TEST(EpisodeResult, IntegerEpisodeIdsAreAccepted) {
   auto j = nlohmann::json::parse(
-      toJson(record("a", PathType::Straight, Difficulty::Easy, "x", true, 1.0)).dump());
+      toJsonLine(record("a", PathType::Straight, Difficulty::Easy, "x", true, 1.0)));
   j["episode_id"] = 17;
-  EXPECT_EQ(episodeResultFromJson(j).episode_id, "17");
+  EXPECT_EQ(parseEpisodeResult(j.dump()).episode_id, "17");
 }
 
 TEST(EpisodeResult, ValidationNamesTheField) {
   const auto good = nlohmann::json::parse(
-      toJson(record("a", PathType::Straight, Difficulty::Easy, "1", true, 0.5)).dump());
+      toJsonLine(record("a", PathType::Straight, Difficulty::Easy, "1", true, 0.5)));
   auto j = good;
   j.erase("spl");
   EXPECT_NE(errorOf(j).find("missing field 'spl'"), std::string::npos) << errorOf(j);

@@ -5,6 +5,7 @@
 #include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <fstream>
@@ -92,7 +93,7 @@ TEST(RunLog, TruncatedLastLineIsReportedCutAndRedone) {
   const auto file = dir.path() / kRunLogFileName;
   const std::size_t good_size = slurp(file).size();
   // A kill in the middle of writing the third record.
-  const std::string third = toJson(records[2]).dump();
+  const std::string third = toJsonLine(records[2]);
   appendRaw(file, third.substr(0, third.size() / 2));
 
   const RunLogContents seen = readRunLog(file);
@@ -118,7 +119,7 @@ TEST(RunLog, TruncatedLastLineIsReportedCutAndRedone) {
 TEST(RunLog, CompleteRecordWithoutNewlineStillCountsAsInFlight) {
   ScratchDir dir("runlog_nonewline");
   const auto file = dir.path() / kRunLogFileName;
-  appendRaw(file, toJson(threeRecords()[0]).dump() + "\n" + toJson(threeRecords()[1]).dump());
+  appendRaw(file, toJsonLine(threeRecords()[0]) + "\n" + toJsonLine(threeRecords()[1]));
   const RunLogContents seen = readRunLog(file);
   EXPECT_EQ(seen.records.size(), 1u);
   EXPECT_TRUE(seen.truncated_tail);
@@ -128,16 +129,16 @@ TEST(RunLog, CorruptLineIsAnErrorNamingFileAndLine) {
   ScratchDir dir("runlog_corrupt");
   const auto file = dir.path() / kRunLogFileName;
   const auto records = threeRecords();
-  appendRaw(file, toJson(records[0]).dump() + "\n{\"episode_id\": \n" + toJson(records[1]).dump() + "\n");
+  appendRaw(file, toJsonLine(records[0]) + "\n{\"episode_id\": \n" + toJsonLine(records[1]) + "\n");
   const std::string message = errorOf(file);
   EXPECT_NE(message.find("episodes.jsonl:2"), std::string::npos) << message;
   // A complete (newline-terminated) bad last line is corruption too, not a kill.
   std::filesystem::remove(file);
-  appendRaw(file, toJson(records[0]).dump() + "\nnot json\n");
+  appendRaw(file, toJsonLine(records[0]) + "\nnot json\n");
   EXPECT_NE(errorOf(file).find("episodes.jsonl:2"), std::string::npos) << errorOf(file);
   // Valid JSON with a missing field: the line and the field are named.
   std::filesystem::remove(file);
-  auto j = nlohmann::json::parse(toJson(records[0]).dump());
+  auto j = nlohmann::json::parse(toJsonLine(records[0]));
   j.erase("steps");
   appendRaw(file, "\n" + j.dump() + "\n");
   const std::string missing = errorOf(file);
@@ -164,7 +165,7 @@ TEST(RunLog, DuplicatesKeepTheFirst) {
   auto first = record("a", PathType::Straight, Difficulty::Medium, "5", true, 0.7);
   auto second = first;
   second.spl = 0.2;
-  appendRaw(file, toJson(first).dump() + "\n" + toJson(second).dump() + "\n");
+  appendRaw(file, toJsonLine(first) + "\n" + toJsonLine(second) + "\n");
   const RunLogContents seen = readRunLog(file);
   ASSERT_EQ(seen.records.size(), 1u);
   EXPECT_DOUBLE_EQ(seen.records[0].spl, 0.7);

@@ -123,11 +123,11 @@ TEST(Spl, ApplyScoreMakesAConsistentRecord) {
   EXPECT_TRUE(r.stop_called);
   EXPECT_DOUBLE_EQ(r.path_length, 2.5);
   // What the evaluator writes must pass the reader's validation.
-  EXPECT_TRUE(sameRecord(episodeResultFromJson(nlohmann::json::parse(toJson(r).dump())), r));
+  EXPECT_TRUE(sameRecord(parseEpisodeResult(toJsonLine(r)), r));
 
   const EpisodeResult bad = invalidEpisodeResult("oracle", PathType::Curved, Difficulty::Hard,
                                                  "home_09", "12", 0.0, "scene not found");
   EXPECT_EQ(bad.termination, Termination::InvalidEpisode);
   EXPECT_FALSE(bad.countsInMetrics());
-  EXPECT_TRUE(sameRecord(episodeResultFromJson(nlohmann::json::parse(toJson(bad).dump())), bad));
+  EXPECT_TRUE(sameRecord(parseEpisodeResult(toJsonLine(bad)), bad));
 }

@@ -7,6 +7,7 @@
 #include "metrics/MetricsFixtures.h"
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -179,7 +180,7 @@ TEST(Summary, CountsTerminationsAndCells) {
   auto records = fixture();
   records[1].termination = Termination::StoppedFar;  // a straight easy #2
   records[1].stop_called = true;
-  const auto j = summaryJson(records);
+  const auto j = nlohmann::json::parse(summaryJson(records));
   EXPECT_EQ(j["records"], 12);
   ASSERT_EQ(j["agents"].size(), 2u);
   const auto& a = j["agents"][0];
