@@ -9,6 +9,8 @@
 #include "core/Error.h"
 #include "core/Hash.h"
 
+#include <yaml-cpp/yaml.h>
+
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -78,6 +80,15 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   return c;
 }
 
+/// YAML text of a node, block style, as written to config.yaml.
+std::string yamlText(const YAML::Node& node) {
+  YAML::Emitter out;
+  // 15 digits: 0.1 prints as 0.1 and still round-trips every option we write.
+  out.SetDoublePrecision(15);
+  out << node;
+  return std::string(out.c_str()) + "\n";
+}
+
 }  // namespace
 
 std::vector<EvalEpisode> loadEvalEpisodes(const std::string& episodes_dir, const std::string& scenes_dir,
@@ -131,7 +142,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   req.sim.camera.height = o.height;
   const YAML::Node config = resolvedConfig(o, spec, req, req.episodes);
 
-  RunDirectory dir(o.out, config, o.resume);
+  RunDirectory dir(o.out, yamlText(config), o.resume);
   metrics::RunLog::Options logOptions;
   logOptions.fsync_each = o.fsync_each;
   metrics::RunLog log(dir.path(), o.resume ? metrics::RunLog::Mode::Resume : metrics::RunLog::Mode::Create,
@@ -146,8 +157,8 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   std::vector<EvalEpisode> todo;
   for (EvalEpisode& e : req.episodes) {
     const auto& ep = e.episode;
-    const std::string key = metrics::episodeKey(spec.name(), toMetrics(ep.path_type), toMetrics(ep.difficulty),
-                                                ep.scene_id, ep.episode_id);
+    const std::string key = metrics::episodeKey(spec.name(), ep.path_type, ep.difficulty, ep.scene_id,
+                                                ep.episode_id);
     if (existing.finished(key)) {
       ++outcome.skipped;
     } else {
@@ -164,43 +175,33 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
     progress.episodeDone(r.success, r.steps);
   };
 
-  nlohmann::ordered_json extra;
-  extra["agent"] = spec.name();
-  extra["threads"] = o.threads;
-  extra["batch"] = o.batch;
+  SessionProvenance session;
+  session.agent = spec.name();
+  session.threads = o.threads;
+  session.batch = o.batch;
+  session.episodes_total = total;
+  session.episodes_already_done = outcome.skipped;
+  session.episode_seed = config["episode_seed"].as<std::string>();
+  if (const YAML::Node seed = YAML::Load(spec.optionsYaml())["seed"]) session.agent_seed = seed.as<int64_t>();
   // Every model file the agent's options name, with its size and hash, so a
   // row can always say which weights made it.
-  extra["model_files"] = nlohmann::ordered_json::array();
   for (const std::string& file : spec.modelFiles()) {
     std::ifstream in(file, std::ios::binary);
     if (!in) fail("model file '{}' cannot be read", file);
-    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    extra["model_files"].push_back(
-        {{"path", file}, {"bytes", bytes.size()}, {"fnv1a64", fmt::format("{:016x}", fnv1a(bytes))}});
+    const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    session.model_files.push_back({file, bytes.size(), fmt::format("{:016x}", fnv1a(bytes))});
   }
-  extra["episodes_total"] = total;
-  extra["episodes_already_done"] = outcome.skipped;
-  extra["episode_seed"] = config["episode_seed"].as<std::string>();
-  if (const YAML::Node seed = YAML::Load(spec.optionsYaml())["seed"]) extra["agent_seed"] = seed.as<int64_t>();
   // Datasets made by reproduce/bench carry a stamp naming preset and seed.
   if (std::ifstream stamp(fs::path(o.episodes_dir) / "COMPLETE"); stamp) {
     std::string line;
     std::getline(stamp, line);
-    extra["dataset_generation"] = line;
+    session.dataset_generation = line;
   }
-  dir.writeProvenance(extra);
+  dir.writeProvenance(session);
 
   outcome.stats = runEvaluation(spec, req);
   progress.finish();
-  nlohmann::ordered_json after;
-  after["renderer"] = outcome.stats.renderer;
-  after["episodes_run"] = outcome.stats.episodes;
-  after["steps_run"] = outcome.stats.steps;
-  after["wall_seconds"] = outcome.stats.wall_seconds;
-  after["scene_load_seconds"] = outcome.stats.scene_load_seconds;
-  after["workers"] = outcome.stats.workers;
-  after["compute_threads_per_worker"] = outcome.stats.compute_threads_per_worker;
-  dir.updateProvenance(after);
+  dir.updateProvenance(outcome.stats);
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);
