@@ -6,6 +6,7 @@
 #include "apps/Commands.h"
 #include "nav/Geodesic.h"
 #include "nav/NavigableSpace.h"
+#include "episodes/Dataset.h"
 #include "nav/RasterReference.h"
 #include "nav/VisibilityGraph.h"
 #include "scenes/MeshLoader.h"
@@ -19,6 +20,7 @@
 #include <limits>
 #include <map>
 #include <cstdio>
+#include <filesystem>
 #include <cstdlib>
 #include <iostream>
 #include <memory>
@@ -135,6 +137,8 @@ struct BenchOptions {
   uint64_t seed = 1;
   float min_island_radius = 1.0f;
   int reference_queries = 100;
+  std::string episodes;  ///< dataset whose episodes in this scene give the pairs
+
   float reference_resolution = 0.005f;
   bool json = false;
 };
@@ -156,9 +160,23 @@ void runBenchGeodesic(const BenchOptions& o) {
   // >= min_island_radius as episode generation uses.
   std::mt19937_64 rng(o.seed);
   std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> pairs;
-  for (int i = 0; i < o.queries; ++i) {
-    const Eigen::Vector3f a = p.space->sample(rng, o.min_island_radius);
-    pairs.push_back({a, p.space->sampleOnIsland(rng, p.space->islandOf(a))});
+  std::vector<float> stored;  // length_shortest of the dataset's episodes (--episodes)
+  if (!o.episodes.empty()) {
+    // The dataset's episodes in this scene (scene ids end in the file name).
+    const std::string file = std::filesystem::path(o.scene.scene).filename().string();
+    for (const episodes::Episode& e : episodes::readDataset(o.episodes)) {
+      const std::string id = e.scene_id;
+      if (id.size() < file.size() || id.compare(id.size() - file.size(), file.size(), file) != 0) continue;
+      if (static_cast<int>(pairs.size()) >= o.queries) break;
+      pairs.push_back({e.start.toPose().position, e.goal.toPose().position});
+      stored.push_back(static_cast<float>(e.length_shortest));
+    }
+    if (pairs.empty()) fail("--episodes {}: no episode in scene '{}'", o.episodes, file);
+  } else {
+    for (int i = 0; i < o.queries; ++i) {
+      const Eigen::Vector3f a = p.space->sample(rng, o.min_island_radius);
+      pairs.push_back({a, p.space->sampleOnIsland(rng, p.space->islandOf(a))});
+    }
   }
 
   std::vector<float> geo(pairs.size()), ref(pairs.size());
@@ -184,7 +202,7 @@ void runBenchGeodesic(const BenchOptions& o) {
   // nav/RasterReference.h) on the first --reference-queries pairs.
   const auto ti = Clock::now();
   std::map<long, std::unique_ptr<nav::RasterReference>> rasters;
-  std::vector<double> independent;
+  std::vector<double> independent, stored_vs_independent;
   nlohmann::json worst = nlohmann::json::array();  // the largest |error| pairs, for a look
   std::vector<std::pair<double, nlohmann::json>> cases;
   int shorter_than_independent = 0, independent_disagree = 0;
@@ -220,6 +238,7 @@ void runBenchGeodesic(const BenchOptions& o) {
     cases.push_back({std::fabs(e), pair_json(e)});
     if (e < -0.005) ++shorter_than_independent;
     independent.push_back(e);
+    if (!stored.empty()) stored_vs_independent.push_back(static_cast<double>(stored[i]) / r - 1.0);
     std::fprintf(stderr, "bench geodesic: independent reference %zu/%zu\r", i + 1, n_ref);
   }
   if (n_ref) std::fprintf(stderr, "\n");
@@ -284,6 +303,22 @@ void runBenchGeodesic(const BenchOptions& o) {
   j["reachability_disagrees_with_independent"] = independent_disagree;
   j["independent_worst"] = worst;
   j["independent_skipped_not_flat"] = independent_not_flat;
+  if (!stored.empty()) {
+    // How the dataset's stored length_shortest compares (signed: + = longer).
+    std::vector<double> change;
+    for (size_t i = 0; i < stored.size(); ++i)
+      if (std::isfinite(geo[i]) && geo[i] > 0) change.push_back(static_cast<double>(stored[i]) / geo[i] - 1.0);
+    std::sort(change.begin(), change.end());
+    std::sort(stored_vs_independent.begin(), stored_vs_independent.end());
+    j["episodes"] = o.episodes;
+    j["stored_vs_geodesic_median"] = quantile(change, 0.5);
+    j["stored_vs_geodesic_p95"] = quantile(change, 0.95);
+    j["stored_vs_geodesic_max"] = change.empty() ? 0.0 : change.back();
+    j["stored_vs_independent_median"] = quantile(stored_vs_independent, 0.5);
+    j["stored_vs_independent_p95"] = quantile(stored_vs_independent, 0.95);
+    j["stored_vs_independent_p99"] = quantile(stored_vs_independent, 0.99);
+    j["stored_vs_independent_max"] = stored_vs_independent.empty() ? 0.0 : stored_vs_independent.back();
+  }
   if (o.json) {
     std::cout << j.dump() << "\n";
   } else {
@@ -314,6 +349,8 @@ void registerBenchGeodesicCommand(CLI::App& bench) {
   cmd->add_option("--reference-queries", opts->reference_queries,
                   "pairs also checked against the independent raster reference (~0.1 s each at 5 mm)")
       ->capture_default_str();
+  cmd->add_option("--episodes", opts->episodes,
+                  "take the pairs from this dataset's episodes in the scene and compare their length_shortest");
   cmd->add_option("--reference-resolution", opts->reference_resolution, "raster reference pixel size, meters")
       ->capture_default_str();
   cmd->add_flag("--json", opts->json, "print one JSON line");
