@@ -1,5 +1,6 @@
 #include "core/Split.h"
 
+#include "core/EnumNames.h"
 #include "core/Error.h"
 
 #include <cstddef>
@@ -11,16 +12,6 @@ namespace {
 
 constexpr std::string_view kPathTypeNames[] = {"straight", "curved"};
 constexpr std::string_view kDifficultyNames[] = {"easy", "medium", "hard"};
-
-template <typename Enum, std::size_t N>
-Enum parseName(std::string_view name, const std::string_view (&names)[N], const char* what) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (names[i] == name) return static_cast<Enum>(i);
-  }
-  std::string known;
-  for (std::size_t i = 0; i < N; ++i) known += (i ? ", " : "") + std::string(names[i]);
-  fail("unknown {} '{}' (expected one of: {})", what, name, known);
-}
 
 }  // namespace
 

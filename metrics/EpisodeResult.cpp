@@ -1,5 +1,6 @@
 #include "metrics/EpisodeResult.h"
 
+#include "core/EnumNames.h"
 #include "core/Error.h"
 
 #include <nlohmann/json.hpp>
@@ -12,16 +13,6 @@ namespace {
 
 constexpr std::string_view kTerminationNames[] = {"success", "stopped_far", "timeout",
                                                   "agent_error", "invalid_episode"};
-
-template <typename Enum, std::size_t N>
-Enum parseName(std::string_view name, const std::string_view (&names)[N], const char* what) {
-  for (std::size_t i = 0; i < N; ++i) {
-    if (names[i] == name) return static_cast<Enum>(i);
-  }
-  std::string known;
-  for (std::size_t i = 0; i < N; ++i) known += (i ? ", " : "") + std::string(names[i]);
-  fail("unknown {} '{}' (expected one of: {})", what, name, known);
-}
 
 // JSON cannot hold NaN/inf: NaN -> null, +-inf -> "inf"/"-inf".
 nlohmann::ordered_json number(double value) {

@@ -1,5 +1,6 @@
 #include "nav/GridGeometry.h"
 
+#include "nav/PathPolyline.h"
 #include "nav/Tighten.h"
 
 #include "core/Error.h"
@@ -263,19 +264,9 @@ Endpoints resolveEndpoints(const NavigableSpace& space, const Eigen::Vector3f& f
 }
 
 GeodesicPath makePath(const IslandGrid& grid, const Endpoints& e, const std::vector<Vec2>& grid_path) {
-  GeodesicPath out;
-  auto horizontal = [](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
-    return std::hypot(p.x() - q.x(), p.z() - q.z());
-  };
-  if (horizontal(e.from, e.from_snap) > 1e-6f) out.points.push_back(e.from);
-  out.points.push_back(e.from_snap);
-  for (size_t i = 1; i + 1 < grid_path.size(); ++i) out.points.push_back(grid.toWorld(grid_path[i]));
-  if (horizontal(e.from_snap, e.to_snap) > 0.0f || grid_path.size() > 2) out.points.push_back(e.to_snap);
-  if (horizontal(e.to, e.to_snap) > 1e-6f) out.points.push_back(e.to);
-  double len = 0.0;
-  for (size_t i = 1; i < out.points.size(); ++i) len += (out.points[i] - out.points[i - 1]).cast<double>().norm();
-  out.distance = static_cast<float>(len);
-  return out;
+  std::vector<Eigen::Vector3f> bends;
+  for (size_t i = 1; i + 1 < grid_path.size(); ++i) bends.push_back(grid.toWorld(grid_path[i]));
+  return assemblePath(e.from, e.from_snap, bends, e.to_snap, e.to);
 }
 
 }  // namespace navbench::nav::detail

@@ -1,5 +1,6 @@
 #include "nav/RegionGeometry.h"
 
+#include "nav/PathPolyline.h"
 #include "nav/Tighten.h"
 #include "core/Error.h"
 #include "nav/Geodesic.h"
@@ -251,29 +252,21 @@ RegionEndpoints resolveRegionEndpoints(const NavigableSpace& space, const std::v
 
 GeodesicPath makeRegionPath(const NavigableSpace& space, const RegionGeometry& region, const RegionEndpoints& e,
                             const std::vector<Vec2>& path) {
-  GeodesicPath out;
-  auto horizontal = [](const Eigen::Vector3f& p, const Eigen::Vector3f& q) {
-    return std::hypot(p.x() - q.x(), p.z() - q.z());
-  };
-  if (horizontal(e.from, e.from_snap) > 1e-6f) out.points.push_back(e.from);
-  out.points.push_back(e.from_snap);
   const FreeRegion& r = region.region();
+  std::vector<Eigen::Vector3f> bends;
+  float last_y = e.from_snap.y();
   for (size_t i = 1; i + 1 < path.size(); ++i) {
     // Corners lie off the cells (by the obstacles): y from the region's
     // floor, or from the cell below when there is one, else the last y.
-    float y = r.exact ? r.floor_y : out.points.back().y();
+    float y = r.exact ? r.floor_y : last_y;
     if (!r.exact) {
       const int c = space.colOf(static_cast<float>(path[i].x())), row = space.rowOf(static_cast<float>(path[i].y()));
       if (space.islandAt(r.level, c, row) >= 0) y = space.cellCenter(r.level, c, row).y();
     }
-    out.points.emplace_back(static_cast<float>(path[i].x()), y, static_cast<float>(path[i].y()));
+    last_y = y;
+    bends.emplace_back(static_cast<float>(path[i].x()), y, static_cast<float>(path[i].y()));
   }
-  if (horizontal(e.from_snap, e.to_snap) > 0.0f || path.size() > 2) out.points.push_back(e.to_snap);
-  if (horizontal(e.to, e.to_snap) > 1e-6f) out.points.push_back(e.to);
-  double len = 0.0;
-  for (size_t i = 1; i < out.points.size(); ++i) len += (out.points[i] - out.points[i - 1]).cast<double>().norm();
-  out.distance = static_cast<float>(len);
-  return out;
+  return assemblePath(e.from, e.from_snap, bends, e.to_snap, e.to);
 }
 
 }  // namespace navbench::nav::detail
