@@ -181,6 +181,8 @@ void runBenchSim(const BenchSimOptions& o) {
     }
   };
 
+  // Not parallelFor: the start barrier needs all K simulators running at
+  // once, one per thread, which a shared work queue does not promise.
   std::vector<std::thread> threads;
   for (int t = 0; t < k; ++t) threads.emplace_back(worker, t);
   {
