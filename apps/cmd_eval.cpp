@@ -31,6 +31,9 @@ void registerEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--batch", opts->batch, "episodes per worker run in lockstep; the agent acts on all at once")
       ->capture_default_str();
+  cmd->add_option("--compute-threads", opts->compute_threads,
+                  "compute threads per worker (rasterizer); 0 = cores / --threads")
+      ->capture_default_str();
   cmd->add_option("--limit", opts->limit, "at most N episodes per split (0 = all)")->capture_default_str();
   cmd->add_flag("--resume", opts->resume, "continue RUN_DIR, skipping finished episodes");
   cmd->add_flag("--trajectories", opts->trajectories,

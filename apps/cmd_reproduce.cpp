@@ -40,6 +40,7 @@ struct ReproduceOptions {
   bool trajectories = false;  // each agent's eval writes trajectory pictures
   int threads = 1;
   int batch = 1;
+  int compute_threads = 0;
   int scene_count = -1;
   uint64_t seed = 0;
   int width = 640;
@@ -76,6 +77,7 @@ void reproduce(const ReproduceOptions& o) {
     e.agent = agent;
     e.registry = &agentCatalog();
     e.batch = o.batch;
+    e.compute_threads = o.compute_threads;
     e.episodes_dir = data.episodes_dir;
     e.scenes_dir = data.scenes_dir;
     e.out = (out / agent).string();
@@ -106,6 +108,7 @@ struct BenchEvalOptions {
   std::string data = "data";
   int threads = 1;
   int batch = 1;
+  int compute_threads = 0;
   int scene_count = -1;
   uint64_t seed = 0;
   int width = 640;
@@ -130,6 +133,7 @@ void benchEval(const BenchEvalOptions& o) {
   req.episodes = loadEvalEpisodes(data.episodes_dir, data.scenes_dir, o.limit);
   req.threads = o.threads;
   req.batch = o.batch;
+  req.compute_threads = o.compute_threads;
   req.sim.camera.width = o.width;
   req.sim.camera.height = o.height;
   req.cache = cache;
@@ -186,6 +190,8 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_flag("--trajectories", o->trajectories, "trajectory pictures in RUN_DIR/<agent>/trajectories/");
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   cmd->add_option("--batch", o->batch, "episodes per worker in lockstep")->capture_default_str();
+  cmd->add_option("--compute-threads", o->compute_threads, "compute threads per worker; 0 = cores / --threads")
+      ->capture_default_str();
   cmd->add_option("--data", o->data, "where scenes and episodes are generated/reused (default RUN_DIR/data)");
   cmd->add_option("--scene-count", o->scene_count, "homes of the test set to use (-1 = all 14)")
       ->capture_default_str();
@@ -204,6 +210,8 @@ void registerBenchEvalCommand(CLI::App& bench) {
   cmd->add_option("--preset", o->preset, "quick or paper")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   cmd->add_option("--batch", o->batch, "episodes per worker in lockstep")->capture_default_str();
+  cmd->add_option("--compute-threads", o->compute_threads, "compute threads per worker; 0 = cores / --threads")
+      ->capture_default_str();
   cmd->add_option("--data", o->data, "where preset data is generated/reused")->capture_default_str();
   cmd->add_option("--scene-count", o->scene_count, "homes of the test set (-1 = all 14)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "episode generation seed")->capture_default_str();

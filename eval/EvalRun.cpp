@@ -136,6 +136,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   req.episodes = loadEvalEpisodes(o.episodes_dir, o.scenes_dir, o.limit);
   req.threads = o.threads;
   req.batch = o.batch;
+  req.compute_threads = o.compute_threads;
   req.cache = o.cache;
   req.up = scenes::parseUpAxis(o.up);
   req.sim.camera.width = o.width;

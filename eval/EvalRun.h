@@ -20,6 +20,7 @@ struct EvalRunOptions {
   std::string out;            ///< RUN_DIR
   int threads = 1;
   int batch = 1;              ///< episodes per worker in lockstep (see EvalRequest::batch)
+  int compute_threads = 0;    ///< per worker; 0 = cores / threads (core/ThreadBudget.h)
   /// Where the agent is looked up; null = agents::AgentRegistry::builtin().
   /// The CLI passes its registry with every linked agent target.
   const agents::AgentRegistry* registry = nullptr;
