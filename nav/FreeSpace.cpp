@@ -229,13 +229,10 @@ FreeSpace buildFreeSpace(const sim::Scene* scene, const NavigableSpace& space) {
   for (const Island& island : islands) {
     if (!scene) continue;
     const Level& level = space.levels()[island.level];
-    float lo = std::numeric_limits<float>::infinity(), hi = -lo;
     std::vector<float> ys;
     for (int32_t ci : space.islandCells(island.id)) ys.push_back(level.floor[ci]);
     std::sort(ys.begin(), ys.end());
-    lo = ys.front();
-    hi = ys.back();
-    if (hi - lo > kFlatTolerance) continue;
+    if (ys.back() - ys.front() > kFlatTolerance) continue;
     by_height[std::lround(ys[ys.size() / 2] * 1000.0f)].push_back(island.id);
   }
   for (const auto& [mm, ids] : by_height) {

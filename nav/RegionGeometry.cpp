@@ -105,18 +105,9 @@ bool RegionGeometry::lineOfSight(const Vec2& a, const Vec2& b) const {
   if (len <= kEps) return true;
   // Parameters where the segment touches the boundary; a proper crossing
   // fails at once, and pieces between touches are decided by their midpoint.
-  double ts[64];
-  int nt = 0;
-  bool overflow = false;
-  std::vector<double> more;
+  std::vector<double> ts{0.0, 1.0};
   auto addT = [&](double t) {
-    if (t <= 0.0 || t >= 1.0) return;
-    if (nt < 64)
-      ts[nt++] = t;
-    else {
-      overflow = true;
-      more.push_back(t);
-    }
+    if (t > 0.0 && t < 1.0) ts.push_back(t);
   };
   // Walk the buckets the segment passes (Amanatides-Woo). Edges sit in every
   // bucket their box (grown by kEps) overlaps, so a segment through a bucket
@@ -156,14 +147,10 @@ bool RegionGeometry::lineOfSight(const Vec2& a, const Vec2& b) const {
     }
     if (c < 0 || r < 0 || c >= cols_ || r >= rows_) break;
   }
-  std::vector<double> all(ts, ts + nt);
-  if (overflow) all.insert(all.end(), more.begin(), more.end());
-  all.push_back(0.0);
-  all.push_back(1.0);
-  std::sort(all.begin(), all.end());
-  for (size_t i = 1; i < all.size(); ++i) {
-    if ((all[i] - all[i - 1]) * len <= kEps) continue;
-    if (!pointFree(a + d * (0.5 * (all[i - 1] + all[i])))) return false;
+  std::sort(ts.begin(), ts.end());
+  for (size_t i = 1; i < ts.size(); ++i) {
+    if ((ts[i] - ts[i - 1]) * len <= kEps) continue;
+    if (!pointFree(a + d * (0.5 * (ts[i - 1] + ts[i])))) return false;
   }
   return true;
 }
