@@ -41,13 +41,13 @@ namespace navbench::nav {
 /// Result of a geodesic query.
 struct GeodesicPath {
   /// Walking distance in meters: the 3-D length of `points`. +inf when no
-  /// path exists (different islands or levels, or an endpoint farther than
+  /// path exists (different regions or levels, or an endpoint farther than
   /// max_snap_distance from the navigable space).
   float distance = std::numeric_limits<float>::infinity();
   /// Polyline on the floor (meters, world frame), from the query's `from` to
-  /// its `to`. When an endpoint lies off the navigable cells (e.g. an agent
-  /// pressed against a wall) the polyline starts/ends with a short leg to the
-  /// snapped point. Empty when unreachable; one point when from == to.
+  /// its `to`. When an endpoint lies outside the free space (in a wall) the
+  /// polyline starts/ends with a short leg to the nearest navigable cell.
+  /// Empty when unreachable; one point when from == to.
   std::vector<Eigen::Vector3f> points;
 
   bool reachable() const { return distance < std::numeric_limits<float>::infinity(); }
@@ -55,9 +55,9 @@ struct GeodesicPath {
 
 /// Preparation settings.
 struct GeodesicConfig {
-  float roadmap_density = 20.0f;       ///< PRM* random milestones per m^2 of island area (plus one per obstacle corner)
-  int min_roadmap_vertices = 8;        ///< at least this many milestones per island that gets a roadmap
-  int max_roadmap_vertices = 3000;     ///< per island cap on random milestones (corners come on top)
+  float roadmap_density = 20.0f;       ///< PRM* random milestones per m^2 of region area (plus one per grown corner)
+  int min_roadmap_vertices = 8;        ///< at least this many milestones per region that gets a roadmap
+  int max_roadmap_vertices = 3000;     ///< per region cap on random milestones (corners come on top)
   int connect_neighbors = 16;          ///< nearest milestones tried when attaching a query endpoint
   float max_snap_distance = 0.5f;      ///< meters: farther endpoints are unreachable (+inf)
   uint64_t seed = 1;                   ///< seeds the roadmap sampler (same seed -> same answers)
@@ -65,7 +65,7 @@ struct GeodesicConfig {
 
 class Geodesic {
  public:
-  /// Prepares roadmaps for every island of `space` (see the file comment).
+  /// Prepares roadmaps for every free region of `space` (see the file comment).
   explicit Geodesic(std::shared_ptr<const NavigableSpace> space, GeodesicConfig config = {});
   ~Geodesic();
   Geodesic(const Geodesic&) = delete;
