@@ -7,6 +7,7 @@
 add_library(navbench_agents
   AgentOptions.cpp
   AgentRegistry.cpp
+  DetWorker.cpp
   RandomAgent.cpp
   OracleAgent.cpp
 )
