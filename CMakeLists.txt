@@ -17,6 +17,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(NAVBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NAVBENCH_WITH_TORCH "Build learn/ and the learned agents (Debian's libtorch-dev)" ON)
 
 # Third-party libraries, all from Debian packages (scripts/install-deps.sh).
 set(OpenGL_GL_PREFERENCE GLVND)
@@ -36,6 +37,16 @@ find_package(Threads REQUIRED)
 # Clipper (polygon offsetting for the exact free space); Debian ships no CMake config.
 find_path(POLYCLIPPING_INCLUDE_DIR polyclipping/clipper.hpp REQUIRED)
 find_library(POLYCLIPPING_LIBRARY polyclipping REQUIRED)
+
+# libtorch (CPU): optional, so the harness builds and tests without it.
+if(NAVBENCH_WITH_TORCH)
+  find_package(Torch QUIET)
+  if(NOT Torch_FOUND)
+    message(WARNING "libtorch not found: learn/ and the learned agents are not built "
+                    "(scripts/install-deps.sh installs libtorch-dev; -DNAVBENCH_WITH_TORCH=OFF silences this)")
+  endif()
+endif()
+set(NAVBENCH_TORCH ${Torch_FOUND})
 
 # Warnings for our own code only.
 add_library(navbench_warnings INTERFACE)
@@ -64,6 +75,9 @@ endfunction()
 foreach(dir core sim scenes nav episodes metrics agents eval apps)
   add_subdirectory(${dir})
 endforeach()
+if(NAVBENCH_TORCH)
+  add_subdirectory(learn)
+endif()
 
 if(NAVBENCH_BUILD_TESTS)
   enable_testing()

@@ -14,6 +14,7 @@ packages=(
   libompl-dev libboost-system-dev libboost-filesystem-dev libboost-serialization-dev
   nlohmann-json3-dev libyaml-cpp-dev libcli11-dev libfmt-dev
   libpolyclipping-dev
+  libtorch-dev
   zlib1g-dev libpng-dev
   libopenblas0-openmp
 )

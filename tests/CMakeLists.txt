@@ -52,6 +52,9 @@ navbench_add_test(test_cmd_scenes CLI scenes/test_cmd_scenes.cpp LIBS navbench_s
 navbench_add_test(test_home_views scenes/test_home_views.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navbench_agents)
 navbench_add_test(test_det_worker agents/test_det_worker.cpp LIBS navbench_agents)
+if(NAVBENCH_TORCH)
+  navbench_add_test(test_learn learn/test_learn.cpp LIBS navbench_learn)
+endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp
   LIBS navbench_metrics nlohmann_json::nlohmann_json)
