@@ -72,7 +72,7 @@ endfunction()
 
 # One library per top-level dir, in dependency order; apps/ links them into
 # the navbench CLI. See the layering table in README.md.
-foreach(dir core sim scenes nav episodes metrics agents eval apps)
+foreach(dir core sim scenes nav episodes metrics agents demos eval apps)
   add_subdirectory(${dir})
 endforeach()
 if(NAVBENCH_TORCH)

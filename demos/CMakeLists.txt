@@ -1,0 +1,11 @@
+# navbench_demos: point-click exploration demonstrations in the train homes
+# (the click expert, its seen map, trajectory files). Knows no episodes and
+# no scene files: callers hand it loaded scenes.
+add_library(navbench_demos
+  SeenMap.cpp
+  ClickExpert.cpp
+)
+navbench_include_root(navbench_demos demos)
+target_link_libraries(navbench_demos
+  PUBLIC navbench_nav navbench_agents navbench_sim
+  PRIVATE navbench_warnings)

@@ -1,0 +1,194 @@
+#include "demos/ClickExpert.h"
+
+#include "core/Error.h"
+#include "core/SeededRng.h"
+#include "demos/CameraModel.h"
+#include "demos/SeenMap.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+namespace navbench::demos {
+
+namespace {
+
+double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
+
+/// Standard normal from two uniforms (Box-Muller): the same on every platform.
+double gaussian(std::mt19937_64& rng) {
+  const double u1 = std::max(uniform01(rng), 1e-300), u2 = uniform01(rng);
+  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+}
+
+/// The point `s` meters along `path` (its end when shorter).
+Eigen::Vector3f along(const std::vector<Eigen::Vector3f>& path, double s) {
+  for (size_t i = 1; i < path.size(); ++i) {
+    const double leg = (path[i] - path[i - 1]).norm();
+    if (s <= leg) return path[i - 1] + (path[i] - path[i - 1]) * static_cast<float>(leg > 0 ? s / leg : 0.0);
+    s -= leg;
+  }
+  return path.back();
+}
+
+/// Frontier cells grouped into 8-connected clusters.
+std::vector<std::vector<int32_t>> clusters(const std::vector<int32_t>& frontier, int cols) {
+  std::map<int32_t, int> index;
+  for (size_t i = 0; i < frontier.size(); ++i) index[frontier[i]] = static_cast<int>(i);
+  std::vector<int> group(frontier.size(), -1);
+  std::vector<std::vector<int32_t>> out;
+  for (size_t s = 0; s < frontier.size(); ++s) {
+    if (group[s] >= 0) continue;
+    out.emplace_back();
+    std::vector<size_t> stack{s};
+    group[s] = static_cast<int>(out.size() - 1);
+    while (!stack.empty()) {
+      const int32_t ci = frontier[stack.back()];
+      stack.pop_back();
+      out.back().push_back(ci);
+      for (int dr = -1; dr <= 1; ++dr)
+        for (int dc = -1; dc <= 1; ++dc) {
+          auto it = index.find(ci + dr * cols + dc);
+          if (it == index.end() || group[static_cast<size_t>(it->second)] >= 0) continue;
+          group[static_cast<size_t>(it->second)] = group[s];
+          stack.push_back(static_cast<size_t>(it->second));
+        }
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+agents::Click expertClick(const std::vector<Eigen::Vector3f>& path, const sim::Pose& pose, float camera_height,
+                          const cv::Mat& depth, const ExpertConfig& c, std::mt19937_64& rng, bool* visible_point) {
+  const sim::CameraSpec& cam = c.click_camera;
+  const double sx = static_cast<double>(depth.cols) / cam.width, sy = static_cast<double>(depth.rows) / cam.height;
+  double s = uniform(rng, c.min_ahead, c.max_ahead);
+  const double eye = uniform(rng, c.min_eye, c.max_eye);
+  agents::Click click{0.5 * cam.width, 0.5 * cam.height};
+  bool visible = false, side = false;
+  double side_sign = 1.0;
+  for (int attempt = 0; attempt < 8 && !path.empty(); ++attempt, s *= 0.7) {
+    const Eigen::Vector3f p = along(path, s);
+    const Eigen::Vector3f lifted(p.x(), p.y() + static_cast<float>(eye), p.z());
+    const Projection q = project(lifted, pose, camera_height, cam);
+    if (!q.inImage(cam.width, cam.height)) {
+      // Off the field of view: turn towards it (the side the point is on).
+      const Eigen::Vector3f d = lifted - pose.position;
+      const Eigen::Vector3f fwd = pose.forward();
+      side_sign = -fwd.z() * d.x() + fwd.x() * d.z() > 0 ? 1.0 : -1.0;  // d . right: > 0 right of the heading
+      side = true;
+      break;
+    }
+    const int u = std::clamp(static_cast<int>(q.u * sx), 0, depth.cols - 1);
+    const int v = std::clamp(static_cast<int>(q.v * sy), 0, depth.rows - 1);
+    const float at = depth.at<float>(v, u);
+    if (at <= 0.0f || at >= q.z - c.visibility_slack) {
+      click = {q.u, q.v};
+      visible = true;
+      break;
+    }
+  }
+  if (!visible) {
+    if (!side) side_sign = 1.0;  // nothing visible ahead: turn right and look again
+    click = {side_sign > 0 ? 0.85 * cam.width : 0.15 * cam.width, 0.5 * cam.height};
+  }
+  if (visible_point) *visible_point = visible;
+  click.u = std::clamp(click.u + c.noise_px * gaussian(rng), 0.0, cam.width - 1.0);
+  click.v = std::clamp(click.v + c.noise_px * gaussian(rng), 0.0, cam.height - 1.0);
+  return click;
+}
+
+ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const nav::Geodesic& planning,
+                    const sim::Pose& start, uint64_t seed, const ExpertConfig& c,
+                    const std::function<std::string(const Eigen::Vector3f&)>& room_of) {
+  const int island = space.islandOf(start.position);
+  if (island < 0) fail("click expert: start ({}, {}, {}) is not navigable", start.position.x(), start.position.y(),
+                       start.position.z());
+  std::mt19937_64 rng(mixSeed(seed));
+  SeenMap seen(space, island, 6.0f, c.near_seen);
+  const sim::Observation* obs = &sim.reset(start);
+  if (obs->depth.empty()) fail("click expert: the simulator renders no depth");
+  seen.observe(sim.pose(), obs->depth, sim.config().camera);
+  const float cam_h = sim.config().camera_height;
+  std::map<int32_t, int> visits;  // decisions made per agent cell
+  std::vector<int32_t> dropped;   // targets given up on
+  int32_t target = -1;
+  int since_target = 0;
+  ExpertRun run;
+  const int cols = space.cols();
+  auto cellOf = [&](const Eigen::Vector3f& p) { return space.rowOf(p.z()) * cols + space.colOf(p.x()); };
+  const int level = space.islands()[static_cast<size_t>(island)].level;
+  auto centre = [&](int32_t ci) { return space.cellCenter(level, ci % cols, ci / cols); };
+
+  while (run.actions < c.max_actions && (c.max_decisions <= 0 || static_cast<int>(run.decisions.size()) < c.max_decisions)) {
+    if (seen.coverage() >= c.explored) break;
+    // Plans from the nearest point of the planning space (the agent may stand
+    // closer to a wall than the planning clearance).
+    const Eigen::Vector3f here = planning.space().snap(sim.pose().position, 3.0f).value_or(sim.pose().position);
+    // Keep the target while it is a frontier, unreached and not overdue.
+    const std::vector<int32_t> frontier = seen.frontier();
+    const bool still = target >= 0 && std::find(frontier.begin(), frontier.end(), target) != frontier.end();
+    if (!still || (centre(target) - here).norm() < 0.5f || since_target > c.patience) {
+      if (target >= 0 && since_target > c.patience) dropped.push_back(target);
+      target = -1;
+      since_target = 0;
+      // Far frontiers first; near ones only when nothing else is left.
+      const auto groups = clusters(frontier, cols);
+      for (const float min_d : {c.min_target_distance, 0.0f}) {
+        double best = -1.0;
+        for (const auto& cluster : groups) {
+          Eigen::Vector3f mean = Eigen::Vector3f::Zero();
+          for (int32_t ci : cluster) mean += centre(ci);
+          mean /= static_cast<float>(cluster.size());
+          int32_t rep = cluster.front();
+          for (int32_t ci : cluster)
+            if ((centre(ci) - mean).norm() < (centre(rep) - mean).norm()) rep = ci;
+          if (std::find(dropped.begin(), dropped.end(), rep) != dropped.end()) continue;
+          const float d = planning.distance(here, centre(rep));
+          if (!std::isfinite(d) || d < min_d) continue;
+          const auto v = visits.find(rep);
+          const double score =
+              static_cast<double>(cluster.size()) / (d + 1.0) / (1.0 + (v == visits.end() ? 0 : v->second));
+          if (score > best) {
+            best = score;
+            target = rep;
+          }
+        }
+        if (target >= 0) break;
+      }
+      if (target < 0) break;  // nothing left to explore
+    }
+    ++since_target;
+    ++visits[cellOf(sim.pose().position)];
+    const std::vector<Eigen::Vector3f> path = planning.path(here, centre(target)).points;
+    Decision d;
+    d.pose = sim.pose();
+    if (room_of) d.room = room_of(d.pose.position);
+    d.click = expertClick(path, d.pose, cam_h, obs->depth, c, rng);
+    const double sx = static_cast<double>(obs->depth.cols) / c.click_camera.width;
+    const double sy = static_cast<double>(obs->depth.rows) / c.click_camera.height;
+    d.actions = agents::detWorkerActions({d.click.u * sx, d.click.v * sy}, obs->depth);
+    if (d.actions.count == 0) {
+      // Blocked ahead and aimed at the centre: click the side edge to turn.
+      d.click = {0.85 * c.click_camera.width, 0.5 * c.click_camera.height};
+      d.actions = agents::detWorkerActions({d.click.u * sx, d.click.v * sy}, obs->depth);
+    }
+    for (int i = 0; i < d.actions.count && run.actions < c.max_actions; ++i) {
+      obs = &sim.step(d.actions[i]);
+      ++run.actions;
+      if (d.actions[i] == sim::Action::MoveForward) {
+        ++run.forward;
+        d.collided[static_cast<size_t>(i)] = obs->collided;
+        run.collisions += obs->collided ? 1 : 0;
+      }
+      seen.observe(sim.pose(), obs->depth, sim.config().camera);
+    }
+    run.decisions.push_back(d);
+  }
+  run.coverage = seen.coverage();
+  return run;
+}
+
+}  // namespace navbench::demos
