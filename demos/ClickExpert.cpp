@@ -121,6 +121,12 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
   auto cellOf = [&](const Eigen::Vector3f& p) { return space.rowOf(p.z()) * cols + space.colOf(p.x()); };
   const int level = space.islands()[static_cast<size_t>(island)].level;
   auto centre = [&](int32_t ci) { return space.cellCenter(level, ci % cols, ci / cols); };
+  // Where the expert walks to for a frontier cell: the nearest point of the
+  // planning space, off the walls the frontier often runs along.
+  auto goal = [&](int32_t ci) {
+    const Eigen::Vector3f p = centre(ci);
+    return planning.space().snap(p, 1.0f).value_or(p);
+  };
 
   while (run.actions < c.max_actions && (c.max_decisions <= 0 || static_cast<int>(run.decisions.size()) < c.max_decisions)) {
     if (seen.coverage() >= c.explored) break;
@@ -130,7 +136,7 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
     // Keep the target while it is a frontier, unreached and not overdue.
     const std::vector<int32_t> frontier = seen.frontier();
     const bool still = target >= 0 && std::find(frontier.begin(), frontier.end(), target) != frontier.end();
-    if (!still || (centre(target) - here).norm() < 0.5f || since_target > c.patience) {
+    if (!still || (goal(target) - here).norm() < c.reached || since_target > c.patience) {
       if (target >= 0 && since_target > c.patience) dropped.push_back(target);
       target = -1;
       since_target = 0;
@@ -146,7 +152,7 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
           for (int32_t ci : cluster)
             if ((centre(ci) - mean).norm() < (centre(rep) - mean).norm()) rep = ci;
           if (std::find(dropped.begin(), dropped.end(), rep) != dropped.end()) continue;
-          const float d = planning.distance(here, centre(rep));
+          const float d = planning.distance(here, goal(rep));
           if (!std::isfinite(d) || d < min_d) continue;
           const auto v = visits.find(rep);
           const double score =
@@ -162,18 +168,49 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
     }
     ++since_target;
     ++visits[cellOf(sim.pose().position)];
-    const std::vector<Eigen::Vector3f> path = planning.path(here, centre(target)).points;
+    const std::vector<Eigen::Vector3f> path = planning.path(here, goal(target)).points;
     Decision d;
     d.pose = sim.pose();
     if (room_of) d.room = room_of(d.pose.position);
     d.click = expertClick(path, d.pose, cam_h, obs->depth, c, rng);
     const double sx = static_cast<double>(obs->depth.cols) / c.click_camera.width;
     const double sy = static_cast<double>(obs->depth.rows) / c.click_camera.height;
-    d.actions = agents::detWorkerActions({d.click.u * sx, d.click.v * sy}, obs->depth);
+    auto det = [&](const agents::Click& k) { return agents::detWorkerActions({k.u * sx, k.v * sy}, obs->depth); };
+    d.actions = det(d.click);
+    // Which side the path goes: the turn a side-edge click should make.
+    const bool path_right = [&] {
+      const Eigen::Vector3f ahead = path.size() > 1 ? path[std::min<size_t>(2, path.size() - 1)] : here;
+      const Eigen::Vector3f fwd = d.pose.forward(), dir = ahead - d.pose.position;
+      return -fwd.z() * dir.x() + fwd.x() * dir.z() >= 0.0f;
+    }();
+    const double edge_u = (path_right ? 0.85 : 0.15) * c.click_camera.width;
     if (d.actions.count == 0) {
       // Blocked ahead and aimed at the centre: click the side edge to turn.
-      d.click = {0.85 * c.click_camera.width, 0.5 * c.click_camera.height};
-      d.actions = agents::detWorkerActions({d.click.u * sx, d.click.v * sy}, obs->depth);
+      d.click = {edge_u, 0.5 * c.click_camera.height};
+      d.actions = det(d.click);
+    }
+    // The expert sees the ground truth: a click whose forward step would
+    // bump (a low table the depth window misses, a door jamb at the side)
+    // becomes a side-edge click, first at mid height (turn, then forward if
+    // that is free), else below 0.6 H (turn only).
+    auto bumps = [&](const agents::DetActions& a) {
+      sim::Pose p = d.pose;
+      for (int i = 0; i < a.count; ++i) {
+        if (a[i] == sim::Action::TurnLeft) p.yaw += sim.config().turn_deg * static_cast<float>(M_PI / 180.0);
+        if (a[i] == sim::Action::TurnRight) p.yaw -= sim.config().turn_deg * static_cast<float>(M_PI / 180.0);
+        if (a[i] == sim::Action::MoveForward &&
+            sim.collision().move(p.position, p.forward() * sim.config().forward_step).collided)
+          return true;
+      }
+      return false;
+    };
+    if (c.avoid_bumps && bumps(d.actions)) {
+      d.click = {edge_u, 0.5 * c.click_camera.height};
+      d.actions = det(d.click);
+      if (bumps(d.actions)) {
+        d.click = {edge_u, 0.7 * c.click_camera.height};
+        d.actions = det(d.click);
+      }
     }
     for (int i = 0; i < d.actions.count && run.actions < c.max_actions; ++i) {
       obs = &sim.step(d.actions[i]);

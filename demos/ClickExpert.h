@@ -33,6 +33,8 @@ struct ExpertConfig {
   double explored = 0.95;                     ///< coverage at which the home counts as explored
   int patience = 40;                          ///< decisions without reaching a target before it is dropped
   float min_target_distance = 1.5f;           ///< meters: nearer frontiers are left to the view to sweep
+  float reached = 0.75f;                      ///< meters: a target this close is reached
+  bool avoid_bumps = true;                    ///< replace clicks whose forward step would collide (ground truth)
   float near_seen = 0.8f;                     ///< meters: cells this close to the agent count as seen
   /// Clearance the expert plans with (meters): a teleoperator keeps off the
   /// walls, so its paths use a fatter agent than the body's 0.1 m.

@@ -101,8 +101,13 @@ TEST(ClickExpert, ExploresATrainHome) {
               run.decisions.size(), run.actions, static_cast<double>(run.forward) / run.actions,
               static_cast<double>(run.collisions) / std::max(1, run.forward), run.coverage,
               run.decisions.size() / s);
-  // It explores: more than the first view, with every action from Det.
-  EXPECT_GT(run.coverage, 0.3);
+  // It explores most of the home without bumping (the targets:
+  // coverage >= 60%, collisions <= 5% of forward moves), every action from
+  // Det. Forward moves are 40-50% of the actions so far (the target is
+  // 50-75%): held to a looser floor here.
+  EXPECT_GE(run.coverage, 0.6);
+  EXPECT_LE(run.collisions, 0.05 * run.forward);
+  EXPECT_GE(run.forward, 0.35 * run.actions);
   ASSERT_GT(run.decisions.size(), 10u);
   int actions = 0;
   for (const Decision& d : run.decisions) {
