@@ -10,8 +10,9 @@ add_executable(navbench
   cmd_episodes.cpp
   cmd_scenes.cpp
   cmd_geodesic.cpp
+  cmd_demos.cpp
 )
 navbench_include_root(navbench apps)
-target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval CLI11::CLI11
+target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 

@@ -26,6 +26,8 @@ void registerScenesCommands(CLI::App& app);
 void registerGeodesicCommand(CLI::App& app);
 /// `navbench bench geodesic ...`: geodesic speed and error vs the exact reference (cmd_geodesic.cpp).
 void registerBenchGeodesicCommand(CLI::App& bench);
+/// `navbench demos generate|stats`: point-click demonstrations (cmd_demos.cpp).
+void registerDemosCommand(CLI::App& app);
 
 
 }  // namespace navbench::app

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   navbench::app::registerScenesCommands(app);
   navbench::app::registerGeodesicCommand(app);
   navbench::app::registerBenchGeodesicCommand(*bench);
+  navbench::app::registerDemosCommand(app);
 
   try {
     app.parse(argc, argv);

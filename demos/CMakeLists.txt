@@ -4,8 +4,10 @@
 add_library(navbench_demos
   SeenMap.cpp
   ClickExpert.cpp
+  Trajectory.cpp
+  DemoGenerator.cpp
 )
 navbench_include_root(navbench_demos demos)
 target_link_libraries(navbench_demos
   PUBLIC navbench_nav navbench_agents navbench_sim
-  PRIVATE navbench_warnings)
+  PRIVATE navbench_warnings nlohmann_json::nlohmann_json)

@@ -1,0 +1,147 @@
+// `navbench demos generate --scenes DIR --preset quick|paper [--seed S]
+//  [--threads K] --out DIR`: point-click exploration demonstrations in train
+// homes (demos/). `navbench demos stats DIR [--json]`: what a set holds.
+#include "apps/Commands.h"
+#include "core/Error.h"
+#include "core/Hash.h"
+#include "demos/DemoGenerator.h"
+#include "scenes/HomeGenerator.h"
+#include "scenes/MeshExporter.h"
+#include "scenes/MeshLoader.h"
+#include "scenes/SceneSet.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <set>
+
+namespace navbench::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string fileHash(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot read '{}'", path);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return fmt::format("{:016x}", fnv1a(bytes));
+}
+
+/// File hashes of the test homes as generated: a test home is refused
+/// whatever its file name.
+std::set<std::string> testHomeHashes() {
+  std::set<std::string> out;
+  for (const scenes::SceneSetEntry& e : scenes::sceneSet("test")) {
+    const std::vector<uint8_t> glb = scenes::encodeGlb(scenes::generateHome(e.seed, e.name).scene);
+    out.insert(fmt::format("{:016x}", fnv1a(std::string_view(reinterpret_cast<const char*>(glb.data()), glb.size()))));
+  }
+  return out;
+}
+
+struct GenerateOptions {
+  std::string scenes, preset = "quick", out;
+  uint64_t seed = 0;
+  int threads = 0;
+};
+
+void generate(const GenerateOptions& o) {
+  const demos::DemoPreset preset = demos::demoPreset(o.preset);
+  if (!fs::is_directory(o.scenes)) fail("--scenes '{}' is not a directory", o.scenes);
+  std::vector<std::string> files;
+  for (const auto& e : fs::directory_iterator(o.scenes))
+    if (e.path().extension() == ".glb") files.push_back(e.path().string());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) fail("--scenes '{}' holds no .glb homes", o.scenes);
+  if (preset.scenes > 0 && static_cast<int>(files.size()) > preset.scenes) files.resize(static_cast<size_t>(preset.scenes));
+  const std::set<std::string> test_hashes = testHomeHashes();
+  std::vector<demos::DemoScene> scenes;
+  for (const std::string& f : files) {
+    demos::DemoScene s;
+    s.id = fs::path(f).filename().string();
+    s.hash = fileHash(f);
+    if (test_hashes.count(s.hash))
+      fail("'{}' is a home of the test set (same mesh as one): demonstrations are made in train homes only", f);
+    std::fprintf(stderr, "navbench: demos: preparing %s\n", s.id.c_str());
+    s.scene = std::make_shared<const sim::Scene>(scenes::loadScene(f));
+    s.collision = std::make_shared<const sim::CollisionWorld>(*s.scene);
+    s.space = nav::NavigableSpace::build(*s.scene);
+    nav::NavigableConfig fat;
+    fat.agent.radius = demos::ExpertConfig().planning_radius;
+    s.planning = std::make_shared<const nav::Geodesic>(nav::NavigableSpace::build(*s.scene, fat));
+    const fs::path sidecar = fs::path(f).replace_extension(".json");
+    if (fs::exists(sidecar)) {
+      const scenes::Sidecar side = scenes::readSidecar(sidecar.string());
+      s.room_of = [rooms = side.rooms](const Eigen::Vector3f& p) {
+        for (const auto& r : rooms)
+          if (r.footprint.contains(p.x(), p.z())) return r.kind;
+        return std::string();
+      };
+    }
+    scenes.push_back(std::move(s));
+  }
+  demos::DemoRequest req;
+  req.out = o.out;
+  req.preset = preset;
+  req.seed = o.seed;
+  req.threads = o.threads;
+  const demos::DemoSummary sum = demos::generateDemos(scenes, req);
+  std::printf("wrote %d trajectories, %lld decisions, %lld actions (%s preset, seed %llu) to %s in %.1f s (%.0f decisions/s)\n",
+              sum.trajectories, sum.decisions, sum.actions, preset.name.c_str(),
+              static_cast<unsigned long long>(o.seed), o.out.c_str(), sum.seconds,
+              sum.seconds > 0 ? sum.decisions / sum.seconds : 0.0);
+}
+
+void stats(const std::string& dir, bool json) {
+  long long frames = 0, actions = 0, forward = 0, collisions = 0, left = 0, right = 0;
+  double coverage = 0.0;
+  const std::vector<std::string> files = demos::demoFiles(dir);
+  for (const std::string& f : files) {
+    const demos::Trajectory t = demos::readTrajectory(f);
+    coverage += t.coverage;
+    frames += static_cast<long long>(t.decisions.size());
+    for (const demos::Decision& d : t.decisions)
+      for (int i = 0; i < d.actions.count; ++i) {
+        ++actions;
+        forward += d.actions[i] == sim::Action::MoveForward;
+        left += d.actions[i] == sim::Action::TurnLeft;
+        right += d.actions[i] == sim::Action::TurnRight;
+        collisions += d.collided[static_cast<size_t>(i)];
+      }
+  }
+  nlohmann::ordered_json j;
+  j["trajectories"] = files.size();
+  j["frames"] = frames;
+  j["actions"] = {{"move_forward", forward}, {"turn_left", left}, {"turn_right", right}};
+  j["coverage_mean"] = files.empty() ? 0.0 : coverage / static_cast<double>(files.size());
+  j["collision_rate"] = forward ? static_cast<double>(collisions) / static_cast<double>(forward) : 0.0;
+  j["forward_fraction"] = actions ? static_cast<double>(forward) / static_cast<double>(actions) : 0.0;
+  std::printf("%s\n", json ? j.dump().c_str() : j.dump(2).c_str());
+}
+
+}  // namespace
+
+void registerDemosCommand(CLI::App& app) {
+  CLI::App* demos = app.add_subcommand("demos", "point-click exploration demonstrations in train homes");
+  demos->require_subcommand(1);
+  auto g = std::make_shared<GenerateOptions>();
+  CLI::App* gen = demos->add_subcommand("generate", "explore train homes with the click expert");
+  gen->add_option("--scenes", g->scenes, "directory of train homes (.glb; test homes are refused)")->required();
+  gen->add_option("--preset", g->preset, "quick (6 trajectories, 3 homes) or paper (117)")->capture_default_str();
+  gen->add_option("--seed", g->seed, "seed of starts and clicks")->capture_default_str();
+  gen->add_option("--threads", g->threads, "worker threads (0 = one per core)")->capture_default_str();
+  gen->add_option("--out", g->out, "output directory")->required();
+  gen->callback([g] { generate(*g); });
+  auto dir = std::make_shared<std::string>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* st = demos->add_subcommand("stats", "trajectories, frames, actions, coverage, collisions of a set");
+  st->add_option("DIR", *dir, "demonstration set")->required();
+  st->add_flag("--json", *json, "one JSON line");
+  st->callback([dir, json] { stats(*dir, *json); });
+}
+
+}  // namespace navbench::app

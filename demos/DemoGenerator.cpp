@@ -1,0 +1,97 @@
+#include "demos/DemoGenerator.h"
+
+#include "core/Error.h"
+#include "core/ParallelFor.h"
+#include "core/SeededRng.h"
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+
+namespace navbench::demos {
+
+namespace fs = std::filesystem;
+
+DemoPreset demoPreset(const std::string& name) {
+  if (name == "quick") return {"quick", 6, 3, 100};
+  if (name == "paper") return {"paper", 117, 0, 0};
+  fail("unknown demonstration preset '{}' (expected quick or paper)", name);
+}
+
+DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& r) {
+  if (all.empty()) fail("demos: no scenes to explore");
+  const size_t n_scenes = r.preset.scenes > 0 ? std::min<size_t>(all.size(), static_cast<size_t>(r.preset.scenes))
+                                              : all.size();
+  std::error_code ec;
+  fs::create_directories(r.out, ec);
+  if (ec) fail("demos: cannot create '{}': {}", r.out, ec.message());
+  fs::remove(fs::path(r.out) / "manifest.json", ec);  // incomplete until rewritten
+  const auto t0 = std::chrono::steady_clock::now();
+  ExpertConfig expert = r.expert;
+  expert.max_decisions = r.preset.max_decisions;
+  std::vector<Trajectory> done(static_cast<size_t>(r.preset.trajectories));
+  parallelFor(done.size(), r.threads, [&](size_t k) {
+    const DemoScene& s = all[k % n_scenes];
+    sim::SimulatorConfig config;
+    config.camera.width = r.width;
+    config.camera.height = r.height;
+    config.rgb = false;
+    sim::Simulator sim(s.scene, s.collision, config);
+    const uint64_t seed = mixSeed(r.seed ^ mixSeed(0x64656d6f73ull + k));
+    std::mt19937_64 rng(seed);
+    sim::Pose start;
+    start.position = s.space->sampleOnIsland(rng, s.space->largestIsland());
+    start.yaw = static_cast<float>(2.0 * M_PI * uniform01(rng));
+    const ExpertRun run = runExpert(sim, *s.space, *s.planning, start, seed, expert, s.room_of);
+    Trajectory& t = done[k];
+    t.scene_id = s.id;
+    t.scene_hash = s.hash;
+    t.seed = seed;
+    t.coverage = run.coverage;
+    t.decisions = run.decisions;
+    writeTrajectory((fs::path(r.out) / fmt::format("trajectory_{:04d}.json", k)).string(), t);
+  });
+  DemoSummary sum;
+  sum.trajectories = static_cast<int>(done.size());
+  nlohmann::ordered_json m;
+  m["preset"] = r.preset.name;
+  m["seed"] = r.seed;
+  m["generator_version"] = 1;
+  m["render_size"] = {r.width, r.height};
+  m["click_size"] = {expert.click_camera.width, expert.click_camera.height};
+  nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < n_scenes; ++i) hashes[all[i].id] = all[i].hash;
+  m["scenes"] = hashes;
+  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < done.size(); ++k) {
+    files.push_back(fmt::format("trajectory_{:04d}.json", k));
+    sum.decisions += static_cast<long long>(done[k].decisions.size());
+    for (const Decision& d : done[k].decisions) sum.actions += d.actions.count;
+  }
+  m["trajectories"] = files;
+  m["decisions"] = sum.decisions;
+  m["actions"] = sum.actions;
+  writeFileAtomic((fs::path(r.out) / "manifest.json").string(), m.dump(2) + "\n");
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return sum;
+}
+
+std::vector<std::string> demoFiles(const std::string& dir) {
+  const fs::path manifest = fs::path(dir) / "manifest.json";
+  std::ifstream in(manifest);
+  if (!in) fail("'{}' is not a complete demonstration set (no manifest.json)", dir);
+  nlohmann::json m;
+  try {
+    in >> m;
+    std::vector<std::string> out;
+    for (const auto& f : m.at("trajectories")) out.push_back((fs::path(dir) / f.get<std::string>()).string());
+    return out;
+  } catch (const nlohmann::json::exception& e) {
+    fail("'{}': malformed manifest: {}", manifest.string(), e.what());
+  }
+}
+
+}  // namespace navbench::demos

@@ -1,0 +1,67 @@
+#pragma once
+// A set of point-click demonstrations: trajectory k explores scene k mod N
+// from a seeded start with expert seed mix(seed, k); trajectories run on
+// `threads` workers (each with its own simulator) and the files are the same
+// for any thread count. manifest.json is written last: a set with one is
+// complete.
+#include "demos/ClickExpert.h"
+#include "demos/Trajectory.h"
+#include "nav/Geodesic.h"
+#include "nav/NavigableSpace.h"
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace navbench::demos {
+
+/// One train home, loaded by the caller.
+struct DemoScene {
+  std::string id;    ///< file name, e.g. "train_003.glb"
+  std::string hash;  ///< FNV-1a 64 of the file's bytes
+  std::shared_ptr<const sim::Scene> scene;
+  std::shared_ptr<const sim::CollisionWorld> collision;
+  std::shared_ptr<const nav::NavigableSpace> space;     ///< the body's (coverage)
+  std::shared_ptr<const nav::Geodesic> planning;        ///< built with ExpertConfig::planning_radius
+  std::function<std::string(const Eigen::Vector3f&)> room_of;  ///< room label, may be empty
+};
+
+struct DemoPreset {
+  std::string name;
+  int trajectories = 0;
+  int scenes = 0;          ///< homes used (the first N given); 0 = all
+  int max_decisions = 0;   ///< per trajectory; 0 = until explored or 500 actions
+};
+
+/// "quick": 6 trajectories of at most 100 decisions in 3 homes; "paper":
+/// 117 trajectories over every home given (LAVN's size). Throws
+/// navbench::Error naming the preset otherwise.
+DemoPreset demoPreset(const std::string& name);
+
+struct DemoRequest {
+  std::string out;      ///< directory, created
+  DemoPreset preset;
+  uint64_t seed = 0;
+  int threads = 0;      ///< 0 = one per core
+  int width = 160;      ///< depth render size of the expert (clicks are at 640x480)
+  int height = 120;
+  ExpertConfig expert;
+};
+
+struct DemoSummary {
+  int trajectories = 0;
+  long long decisions = 0;
+  long long actions = 0;
+  double seconds = 0.0;
+};
+
+/// Generates the set into request.out; throws navbench::Error for no scene,
+/// an unwritable directory or a scene the expert cannot start in.
+DemoSummary generateDemos(const std::vector<DemoScene>& scenes, const DemoRequest& request);
+
+/// The trajectory files of a complete set (manifest.json present), in order.
+/// Throws navbench::Error naming the directory when it is not one.
+std::vector<std::string> demoFiles(const std::string& dir);
+
+}  // namespace navbench::demos

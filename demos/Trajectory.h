@@ -1,0 +1,32 @@
+#pragma once
+// Demonstration files: one JSON file per trajectory and a manifest.json per
+// set, written under a temporary name and renamed, so a file that exists is
+// complete. Frames are not stored: the simulator re-renders them from the
+// poses at any resolution.
+#include "demos/ClickExpert.h"
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace navbench::demos {
+
+struct Trajectory {
+  std::string scene_id;    ///< scene file name, e.g. "train_003.glb"
+  std::string scene_hash;  ///< FNV-1a 64 of the scene file's bytes (16 hex digits)
+  uint64_t seed = 0;       ///< the expert's seed
+  double coverage = 0.0;   ///< seen fraction of the start island at the end
+  std::vector<Decision> decisions;
+};
+
+/// Writes `t` to `path` (temporary name, then rename). Throws navbench::Error
+/// naming the file when it cannot be written.
+void writeTrajectory(const std::string& path, const Trajectory& t);
+/// Reads a trajectory file; throws navbench::Error naming the file and the
+/// field when it is missing, truncated or malformed.
+Trajectory readTrajectory(const std::string& path);
+
+/// Writes `text` to `path` through a temporary file and a rename.
+void writeFileAtomic(const std::string& path, const std::string& text);
+
+}  // namespace navbench::demos
