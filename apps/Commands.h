@@ -28,6 +28,8 @@ void registerGeodesicCommand(CLI::App& app);
 void registerBenchGeodesicCommand(CLI::App& bench);
 /// `navbench demos generate|stats`: point-click demonstrations (cmd_demos.cpp).
 void registerDemosCommand(CLI::App& app);
+/// `navbench bench demos ...`: generation and frame-serving speed (cmd_demos.cpp).
+void registerBenchDemosCommand(CLI::App& bench);
 
 
 }  // namespace navbench::app

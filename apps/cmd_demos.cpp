@@ -14,6 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <map>
+#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -49,15 +52,16 @@ struct GenerateOptions {
   int threads = 0;
 };
 
-void generate(const GenerateOptions& o) {
-  const demos::DemoPreset preset = demos::demoPreset(o.preset);
-  if (!fs::is_directory(o.scenes)) fail("--scenes '{}' is not a directory", o.scenes);
+/// The train homes of `dir` (the first `count` when > 0), loaded and
+/// prepared for the expert; a home of the test set is an error.
+std::vector<demos::DemoScene> loadTrainHomes(const std::string& dir, int count) {
+  if (!fs::is_directory(dir)) fail("--scenes '{}' is not a directory", dir);
   std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(o.scenes))
+  for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".glb") files.push_back(e.path().string());
   std::sort(files.begin(), files.end());
-  if (files.empty()) fail("--scenes '{}' holds no .glb homes", o.scenes);
-  if (preset.scenes > 0 && static_cast<int>(files.size()) > preset.scenes) files.resize(static_cast<size_t>(preset.scenes));
+  if (files.empty()) fail("--scenes '{}' holds no .glb homes", dir);
+  if (count > 0 && static_cast<int>(files.size()) > count) files.resize(static_cast<size_t>(count));
   const std::set<std::string> test_hashes = testHomeHashes();
   std::vector<demos::DemoScene> scenes;
   for (const std::string& f : files) {
@@ -84,6 +88,12 @@ void generate(const GenerateOptions& o) {
     }
     scenes.push_back(std::move(s));
   }
+  return scenes;
+}
+
+void generate(const GenerateOptions& o) {
+  const demos::DemoPreset preset = demos::demoPreset(o.preset);
+  const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, preset.scenes);
   demos::DemoRequest req;
   req.out = o.out;
   req.preset = preset;
@@ -94,6 +104,57 @@ void generate(const GenerateOptions& o) {
               sum.trajectories, sum.decisions, sum.actions, preset.name.c_str(),
               static_cast<unsigned long long>(o.seed), o.out.c_str(), sum.seconds,
               sum.seconds > 0 ? sum.decisions / sum.seconds : 0.0);
+}
+
+struct BenchOptions {
+  std::string scenes, out = "demos-bench";
+  int threads = 0, width = 128, height = 96;
+  bool json = false;
+};
+
+/// Generation speed (quick preset) and how fast a trainer is served the
+/// set's frames: every decision re-rendered as RGB-D at width x height.
+void bench(const BenchOptions& o) {
+  const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, demos::demoPreset("quick").scenes);
+  demos::DemoRequest req;
+  req.out = o.out;
+  req.preset = demos::demoPreset("quick");
+  req.threads = o.threads;
+  const demos::DemoSummary sum = demos::generateDemos(scenes, req);
+  std::map<std::string, const demos::DemoScene*> by_id;
+  for (const auto& s : scenes) by_id[s.id] = &s;
+  sim::SimulatorConfig config;
+  config.camera.width = o.width;
+  config.camera.height = o.height;
+  long long frames = 0;
+  double checksum = 0.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  std::unique_ptr<sim::Simulator> simulator;
+  std::string current;
+  for (const std::string& f : demos::demoFiles(o.out)) {
+    const demos::Trajectory t = demos::readTrajectory(f);
+    if (t.scene_id != current) {
+      simulator.reset();
+      const demos::DemoScene& s = *by_id.at(t.scene_id);
+      simulator = std::make_unique<sim::Simulator>(s.scene, s.collision, config);
+      current = t.scene_id;
+    }
+    for (const demos::Decision& d : t.decisions) {
+      const sim::Observation& obs = simulator->reset(d.pose);
+      checksum += obs.depth.at<float>(o.height / 2, o.width / 2);
+      ++frames;
+    }
+  }
+  const double render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  nlohmann::ordered_json j;
+  j["trajectories"] = sum.trajectories;
+  j["decisions"] = sum.decisions;
+  j["decisions_per_second"] = sum.seconds > 0 ? sum.decisions / sum.seconds : 0.0;
+  j["frame_size"] = {o.width, o.height};
+  j["frames"] = frames;
+  j["frames_per_second"] = render_s > 0 ? frames / render_s : 0.0;
+  j["depth_checksum"] = checksum;
+  std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
 }
 
 void stats(const std::string& dir, bool json) {
@@ -124,6 +185,18 @@ void stats(const std::string& dir, bool json) {
 }
 
 }  // namespace
+
+void registerBenchDemosCommand(CLI::App& bench_group) {
+  auto o = std::make_shared<BenchOptions>();
+  CLI::App* cmd = bench_group.add_subcommand("demos", "demonstration generation decisions/s and frames served/s");
+  cmd->add_option("--scenes", o->scenes, "directory of train homes (.glb)")->required();
+  cmd->add_option("--out", o->out, "where the quick set is written")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "generation threads (0 = one per core)")->capture_default_str();
+  cmd->add_option("--width", o->width, "frame width served to a trainer")->capture_default_str();
+  cmd->add_option("--height", o->height, "frame height served to a trainer")->capture_default_str();
+  cmd->add_flag("--json", o->json, "one JSON line");
+  cmd->callback([o] { bench(*o); });
+}
 
 void registerDemosCommand(CLI::App& app) {
   CLI::App* demos = app.add_subcommand("demos", "point-click exploration demonstrations in train homes");
