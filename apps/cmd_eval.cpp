@@ -3,6 +3,7 @@
 // an episode dataset under the NRNS protocol into a run directory.
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
+#include "core/ParallelFor.h"
 #include "eval/EvalRun.h"
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
@@ -19,7 +20,7 @@ void registerEvalCommand(CLI::App& app) {
   auto opts = std::make_shared<EvalRunOptions>();
   auto progress = std::make_shared<std::string>("auto");
   auto json = std::make_shared<bool>(false);
-  opts->threads = defaultThreads();
+  opts->threads = hardwareThreads();
   opts->registry = &agentCatalog();
   CLI::App* cmd = app.add_subcommand("eval", "run an agent through an episode dataset into a run directory");
   cmd->add_option("--agent", opts->agent, "registered agent name (random, oracle, ...)")->required();

@@ -9,6 +9,7 @@
 #include "eval/BenchmarkData.h"
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
+#include "core/ParallelFor.h"
 #include "eval/EvalRun.h"
 #include "eval/RunDirectory.h"
 #include "episodes/EpisodeGenerator.h"
@@ -181,7 +182,7 @@ void benchEval(const BenchEvalOptions& o) {
 
 void registerReproduceCommand(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
-  o->threads = defaultThreads();
+  o->threads = hardwareThreads();
   CLI::App* cmd = app.add_subcommand("reproduce", "the main job: data, every baseline, the paper-layout table");
   cmd->add_option("--preset", o->preset, "quick (10 episodes per split) or paper (NRNS-sized)")
       ->capture_default_str();

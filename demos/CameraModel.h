@@ -40,4 +40,10 @@ inline Projection project(const Eigen::Vector3f& p, const sim::Pose& pose, float
   return out;
 }
 
+/// True when `p` lies right of the heading of `pose` (seen from above).
+inline bool rightOfHeading(const sim::Pose& pose, const Eigen::Vector3f& p) {
+  const Eigen::Vector3f f = pose.forward(), d = p - pose.position;
+  return -f.z() * d.x() + f.x() * d.z() >= 0.0f;  // d . right, right = (-f.z, f.x) in (x, z)
+}
+
 }  // namespace navbench::demos

@@ -75,9 +75,7 @@ agents::Click expertClick(const std::vector<Eigen::Vector3f>& path, const sim::P
     const Projection q = project(lifted, pose, camera_height, cam);
     if (!q.inImage(cam.width, cam.height)) {
       // Off the field of view: turn towards it (the side the point is on).
-      const Eigen::Vector3f d = lifted - pose.position;
-      const Eigen::Vector3f fwd = pose.forward();
-      side_sign = -fwd.z() * d.x() + fwd.x() * d.z() > 0 ? 1.0 : -1.0;  // d . right: > 0 right of the heading
+      side_sign = rightOfHeading(pose, lifted) ? 1.0 : -1.0;
       side = true;
       break;
     }
@@ -178,11 +176,8 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
     auto det = [&](const agents::Click& k) { return agents::detWorkerActions({k.u * sx, k.v * sy}, obs->depth); };
     d.actions = det(d.click);
     // Which side the path goes: the turn a side-edge click should make.
-    const bool path_right = [&] {
-      const Eigen::Vector3f ahead = path.size() > 1 ? path[std::min<size_t>(2, path.size() - 1)] : here;
-      const Eigen::Vector3f fwd = d.pose.forward(), dir = ahead - d.pose.position;
-      return -fwd.z() * dir.x() + fwd.x() * dir.z() >= 0.0f;
-    }();
+    const bool path_right =
+        rightOfHeading(d.pose, path.size() > 1 ? path[std::min<size_t>(2, path.size() - 1)] : here);
     const double edge_u = (path_right ? 0.85 : 0.15) * c.click_camera.width;
     if (d.actions.count == 0) {
       // Blocked ahead and aimed at the centre: click the side edge to turn.

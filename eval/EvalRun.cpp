@@ -15,7 +15,6 @@
 #include <fstream>
 #include <map>
 #include <mutex>
-#include <thread>
 
 namespace fs = std::filesystem;
 
@@ -120,7 +119,6 @@ Progress::Style parseProgressStyle(const std::string& s) {
   fail("--progress must be auto, live, log or quiet, got '{}'", s);
 }
 
-int defaultThreads() { return std::max(1u, std::thread::hardware_concurrency()); }
 
 EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   if (o.threads < 1) fail("--threads must be >= 1, got {}", o.threads);

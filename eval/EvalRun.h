@@ -54,8 +54,6 @@ std::vector<EvalEpisode> loadEvalEpisodes(const std::string& episodes_dir, const
 
 /// Parses auto|live|log|quiet; throws navbench::Error otherwise.
 Progress::Style parseProgressStyle(const std::string& text);
-/// Hardware threads (at least 1): the default --threads.
-int defaultThreads();
 
 /// Runs the evaluation into options.out and writes config.yaml,
 /// provenance.json, episodes.jsonl, summary.json, table.{md,csv,tex}.

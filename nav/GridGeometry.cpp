@@ -36,10 +36,6 @@ int closureCells(double x, int out[2]) {
 
 }  // namespace
 
-void requireFinite(const Eigen::Vector3f& p, const char* what) {
-  if (!p.allFinite()) fail("geodesic: {} point ({}, {}, {}) is not finite", what, p.x(), p.y(), p.z());
-}
-
 IslandGrid::IslandGrid(const NavigableSpace& space, int island)
     : space_(&space), island_(island), level_(space.islands().at(island).level), cols_(space.cols()),
       rows_(space.rows()), cells_(space.levels()[level_].island.data()) {

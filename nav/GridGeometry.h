@@ -96,7 +96,4 @@ Endpoints resolveEndpoints(const NavigableSpace& space, const Eigen::Vector3f& f
 /// the snapped ones, and its 3-D length.
 GeodesicPath makePath(const IslandGrid& grid, const Endpoints& e, const std::vector<Vec2>& grid_path);
 
-/// Throws navbench::Error when a query point is not finite.
-void requireFinite(const Eigen::Vector3f& p, const char* what);
-
 }  // namespace navbench::nav::detail

@@ -1,8 +1,10 @@
 #pragma once
-// The world polyline of a geodesic answer (internal to nav/): the caller's
-// points, the snap legs when an endpoint was moved onto the map, the bends
-// in between, and its 3-D length. Shared by the region geometry and the grid
-// reference so both report paths the same way.
+// Geodesic queries' common ends (internal to nav/): the check of the query
+// points, and the world polyline of an answer (the caller's points, the snap
+// legs when an endpoint was moved onto the map, the bends in between, and
+// its 3-D length). Shared by the region geometry and the grid reference so
+// both take and report paths the same way.
+#include "core/Error.h"
 #include "nav/Geodesic.h"
 
 #include <Eigen/Core>
@@ -11,6 +13,11 @@
 #include <vector>
 
 namespace navbench::nav::detail {
+
+/// Throws navbench::Error when a query point is not finite.
+inline void requireFinite(const Eigen::Vector3f& p, const char* what) {
+  if (!p.allFinite()) fail("geodesic: {} point ({}, {}, {}) is not finite", what, p.x(), p.y(), p.z());
+}
 
 inline GeodesicPath assemblePath(const Eigen::Vector3f& from, const Eigen::Vector3f& from_snap,
                                  const std::vector<Eigen::Vector3f>& bends, const Eigen::Vector3f& to_snap,

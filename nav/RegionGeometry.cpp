@@ -196,10 +196,6 @@ namespace navbench::nav::detail {
 
 namespace {
 
-void requireFinitePoint(const Eigen::Vector3f& p, const char* what) {
-  if (!p.allFinite()) fail("geodesic: {} point ({}, {}, {}) is not finite", what, p.x(), p.y(), p.z());
-}
-
 /// Resolves one point; false when it is off the map.
 bool resolvePoint(const NavigableSpace& space, const std::vector<RegionGeometry>& regions, const Eigen::Vector3f& p,
                   float max_snap, Eigen::Vector3f& out, int& region) {
@@ -223,8 +219,8 @@ bool resolvePoint(const NavigableSpace& space, const std::vector<RegionGeometry>
 
 RegionEndpoints resolveRegionEndpoints(const NavigableSpace& space, const std::vector<RegionGeometry>& regions,
                                        const Eigen::Vector3f& from, const Eigen::Vector3f& to, float max_snap) {
-  requireFinitePoint(from, "start");
-  requireFinitePoint(to, "goal");
+  requireFinite(from, "start");
+  requireFinite(to, "goal");
   RegionEndpoints e;
   e.from = from;
   e.to = to;

@@ -1,6 +1,7 @@
 #include "sim/EglContext.h"
 
 #include "core/Error.h"
+#include "core/ParallelFor.h"
 
 #define GL_GLEXT_PROTOTYPES 1
 #include <EGL/egl.h>
@@ -12,7 +13,6 @@
 #include <cstring>
 #include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace navbench::sim {
@@ -125,7 +125,7 @@ struct SharedDisplay {
   void open() {
     // One simulator unless planRendererThreads() said otherwise; never
     // overrides a value already set (by the user or by the plan).
-    if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 0).c_str(), 0);
+    if (!kUserLpNumThreads) setenv("LP_NUM_THREADS", lpNumThreadsFor(hardwareThreads(), 0).c_str(), 0);
 
     const char* client = eglQueryString(EGL_NO_DISPLAY, EGL_EXTENSIONS);
     auto getPlatformDisplay =
