@@ -2,25 +2,20 @@
 //  [--threads K] --out DIR`: point-click exploration demonstrations in train
 // homes (demos/). `navbench demos stats DIR [--json]`: what a set holds.
 #include "apps/Commands.h"
+#include "apps/TrainHomes.h"
 #include "core/Error.h"
-#include "core/Hash.h"
 #include "demos/DemoGenerator.h"
-#include "scenes/HomeGenerator.h"
-#include "scenes/MeshExporter.h"
-#include "scenes/MeshLoader.h"
-#include "scenes/SceneSet.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <chrono>
-#include <map>
-#include <memory>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <set>
+#include <map>
+#include <memory>
 
 namespace navbench::app {
 
@@ -28,68 +23,11 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("cannot read '{}'", path);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return fmt::format("{:016x}", fnv1a(bytes));
-}
-
-/// File hashes of the test homes as generated: a test home is refused
-/// whatever its file name.
-std::set<std::string> testHomeHashes() {
-  std::set<std::string> out;
-  for (const scenes::SceneSetEntry& e : scenes::sceneSet("test")) {
-    const std::vector<uint8_t> glb = scenes::encodeGlb(scenes::generateHome(e.seed, e.name).scene);
-    out.insert(fmt::format("{:016x}", fnv1a(std::string_view(reinterpret_cast<const char*>(glb.data()), glb.size()))));
-  }
-  return out;
-}
-
 struct GenerateOptions {
   std::string scenes, preset = "quick", out;
   uint64_t seed = 0;
   int threads = 0;
 };
-
-/// The train homes of `dir` (the first `count` when > 0), loaded and
-/// prepared for the expert; a home of the test set is an error.
-std::vector<demos::DemoScene> loadTrainHomes(const std::string& dir, int count) {
-  if (!fs::is_directory(dir)) fail("--scenes '{}' is not a directory", dir);
-  std::vector<std::string> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".glb") files.push_back(e.path().string());
-  std::sort(files.begin(), files.end());
-  if (files.empty()) fail("--scenes '{}' holds no .glb homes", dir);
-  if (count > 0 && static_cast<int>(files.size()) > count) files.resize(static_cast<size_t>(count));
-  const std::set<std::string> test_hashes = testHomeHashes();
-  std::vector<demos::DemoScene> scenes;
-  for (const std::string& f : files) {
-    demos::DemoScene s;
-    s.id = fs::path(f).filename().string();
-    s.hash = fileHash(f);
-    if (test_hashes.count(s.hash))
-      fail("'{}' is a home of the test set (same mesh as one): demonstrations are made in train homes only", f);
-    std::fprintf(stderr, "navbench: demos: preparing %s\n", s.id.c_str());
-    s.scene = std::make_shared<const sim::Scene>(scenes::loadScene(f));
-    s.collision = std::make_shared<const sim::CollisionWorld>(*s.scene);
-    s.space = nav::NavigableSpace::build(*s.scene);
-    nav::NavigableConfig fat;
-    fat.agent.radius = demos::ExpertConfig().planning_radius;
-    s.planning = std::make_shared<const nav::Geodesic>(nav::NavigableSpace::build(*s.scene, fat));
-    const fs::path sidecar = fs::path(f).replace_extension(".json");
-    if (fs::exists(sidecar)) {
-      const scenes::Sidecar side = scenes::readSidecar(sidecar.string());
-      s.room_of = [rooms = side.rooms](const Eigen::Vector3f& p) {
-        for (const auto& r : rooms)
-          if (r.footprint.contains(p.x(), p.z())) return r.kind;
-        return std::string();
-      };
-    }
-    scenes.push_back(std::move(s));
-  }
-  return scenes;
-}
 
 void generate(const GenerateOptions& o) {
   const demos::DemoPreset preset = demos::demoPreset(o.preset);

@@ -1,0 +1,23 @@
+#pragma once
+// The train homes a demonstration set is made in (or a trainer re-renders):
+// loaded from a directory of .glb files and prepared for the click expert.
+// A home of the built-in test set is refused whatever its file name, by the
+// hash of its mesh.
+#include "demos/DemoGenerator.h"
+
+#include <string>
+#include <vector>
+
+namespace navbench::app {
+
+/// FNV-1a 64 of a file's bytes, as 16 hex digits; throws navbench::Error
+/// naming the file when it cannot be read.
+std::string fileHash(const std::string& path);
+
+/// The .glb homes of `dir` in name order (the first `count` when > 0),
+/// loaded with collision, the body's navigable space, the expert's planning
+/// space and room labels (from the sidecar .json when there is one). Throws
+/// navbench::Error for a missing or empty directory and for a test home.
+std::vector<demos::DemoScene> loadTrainHomes(const std::string& dir, int count);
+
+}  // namespace navbench::app
