@@ -66,6 +66,10 @@ agents::Click expertClick(const std::vector<Eigen::Vector3f>& path, const sim::P
   const double sx = static_cast<double>(depth.cols) / cam.width, sy = static_cast<double>(depth.rows) / cam.height;
   double s = uniform(rng, c.min_ahead, c.max_ahead);
   const double eye = uniform(rng, c.min_eye, c.max_eye);
+  // A teleoperator clicks where it can walk straight: past the path's first
+  // bend the chord cuts the corner (or runs over a low table) and the Det
+  // step towards it bumps.
+  if (c.first_leg && path.size() > 1) s = std::min(s, std::max<double>((path[1] - path[0]).norm(), c.min_leg));
   agents::Click click{0.5 * cam.width, 0.5 * cam.height};
   bool visible = false, side = false;
   double side_sign = 1.0;
@@ -166,7 +170,11 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
     }
     ++since_target;
     ++visits[cellOf(sim.pose().position)];
-    const std::vector<Eigen::Vector3f> path = planning.path(here, goal(target)).points;
+    std::vector<Eigen::Vector3f> path = planning.path(here, goal(target)).points;
+    // Off the planning space (closer to a wall than its clearance) the path
+    // starts with the step away from the wall, not where the snap landed.
+    if (!path.empty() && (path.front() - sim.pose().position).norm() > 0.01f)
+      path.insert(path.begin(), sim.pose().position);
     Decision d;
     d.pose = sim.pose();
     if (room_of) d.room = room_of(d.pose.position);

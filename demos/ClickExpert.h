@@ -7,6 +7,9 @@
 //    target is replaced when reached, no longer a frontier, or unpaying.
 //  - Clicks: the point s ~ U[2, 4] m along the geodesic path, lifted to eye
 //    level (1.0-1.4 m above the floor) and projected into the 640x480 frame;
+//    s stops at the path's first bend (at least 1 m ahead), where a walker
+//    could still go straight, and the path starts at the agent even when it
+//    stands closer to a wall than the planning clearance;
 //    it must be visible (depth at the pixel >= its distance - 0.3 m), else s
 //    shrinks; off the field of view the click goes to the side edge (0.15 W
 //    or 0.85 W, mid height). Seeded Gaussian noise (15 px) is added. Floor
@@ -26,6 +29,8 @@ namespace navbench::demos {
 struct ExpertConfig {
   float min_ahead = 2.0f, max_ahead = 4.0f;   ///< meters along the path to the clicked point
   float min_eye = 1.0f, max_eye = 1.4f;       ///< meters above the floor of the clicked point
+  bool first_leg = true;                      ///< clicked point no farther than the path's first bend
+  float min_leg = 1.0f;                       ///< meters: ... unless that bend is nearer than this
   float visibility_slack = 0.3f;              ///< meters: depth at the pixel >= distance - this
   double noise_px = 15.0;                     ///< sigma of the click noise at 640x480
   int max_actions = 500;                      ///< LAVN's cap
@@ -38,7 +43,7 @@ struct ExpertConfig {
   float near_seen = 0.8f;                     ///< meters: cells this close to the agent count as seen
   /// Clearance the expert plans with (meters): a teleoperator keeps off the
   /// walls, so its paths use a fatter agent than the body's 0.1 m.
-  float planning_radius = 0.25f;
+  float planning_radius = 0.35f;
   sim::CameraSpec click_camera;               ///< the frame clicks are made in (640x480, HFOV 120)
 };
 

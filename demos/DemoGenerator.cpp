@@ -59,7 +59,7 @@ DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& 
   nlohmann::ordered_json m;
   m["preset"] = r.preset.name;
   m["seed"] = r.seed;
-  m["generator_version"] = 1;
+  m["generator_version"] = 2;  // 2: first-leg clicks, 0.35 m planning clearance
   m["render_size"] = {r.width, r.height};
   m["click_size"] = {expert.click_camera.width, expert.click_camera.height};
   nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
