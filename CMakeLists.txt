@@ -72,6 +72,10 @@ endfunction()
 
 # One library per top-level dir, in dependency order; apps/ links them into
 # the navbench CLI. See the layering table in README.md.
+# learn/'s torch-free headers (the plugin's entry table, learn/TorchEntry.h)
+# reach the CLI even when torch is absent.
+add_library(navbench_learn_headers INTERFACE)
+navbench_include_root(navbench_learn_headers learn)
 foreach(dir core sim scenes nav episodes metrics agents demos eval apps)
   add_subdirectory(${dir})
 endforeach()

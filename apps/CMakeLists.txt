@@ -17,3 +17,10 @@ navbench_include_root(navbench apps)
 target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 
+# Commands that need libtorch call it through a plugin loaded on demand
+# (TorchPlugin.h): the executable itself never links torch.
+target_sources(navbench PRIVATE cmd_train.cpp TorchPlugin.cpp)
+target_link_libraries(navbench PRIVATE navbench_learn_headers ${CMAKE_DL_LIBS})
+if(NAVBENCH_TORCH)
+  add_dependencies(navbench navbench_torch)
+endif()

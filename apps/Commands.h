@@ -30,6 +30,8 @@ void registerBenchGeodesicCommand(CLI::App& bench);
 void registerDemosCommand(CLI::App& app);
 /// `navbench bench demos ...`: generation and frame-serving speed (cmd_demos.cpp).
 void registerBenchDemosCommand(CLI::App& bench);
+/// `navbench train clicknet ...`: networks on demonstration sets (cmd_train.cpp; torch via the plugin).
+void registerTrainCommand(CLI::App& app);
 
 
 }  // namespace navbench::app

@@ -78,4 +78,17 @@ std::vector<demos::DemoScene> loadTrainHomes(const std::string& dir, int count) 
   return scenes;
 }
 
+std::map<std::string, demos::FrameScene> loadFrameScenes(const std::string& dir,
+                                                         const std::vector<demos::Trajectory>& trajectories) {
+  if (!fs::is_directory(dir)) fail("--scenes '{}' is not a directory", dir);
+  std::map<std::string, demos::FrameScene> out;
+  for (const demos::Trajectory& t : trajectories) {
+    if (out.count(t.scene_id)) continue;
+    const fs::path f = fs::path(dir) / t.scene_id;
+    if (!fs::exists(f)) fail("--scenes '{}' has no '{}', which the demonstrations were made in", dir, t.scene_id);
+    out[t.scene_id] = {fileHash(f.string()), std::make_shared<const sim::Scene>(scenes::loadScene(f.string()))};
+  }
+  return out;
+}
+
 }  // namespace navbench::app

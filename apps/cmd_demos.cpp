@@ -4,7 +4,11 @@
 #include "apps/Commands.h"
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
+#include "core/SeededRng.h"
+#include "core/ThreadBudget.h"
 #include "demos/DemoGenerator.h"
+#include "demos/FrameLoader.h"
+#include "sim/Renderer.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +20,7 @@
 #include <fstream>
 #include <map>
 #include <memory>
+#include <random>
 
 namespace navbench::app {
 
@@ -46,7 +51,7 @@ void generate(const GenerateOptions& o) {
 
 struct BenchOptions {
   std::string scenes, out = "demos-bench";
-  int threads = 0, width = 128, height = 96;
+  int threads = 0, workers = 0, passes = 5, width = 128, height = 96;
   bool json = false;
 };
 
@@ -59,28 +64,37 @@ void bench(const BenchOptions& o) {
   req.preset = demos::demoPreset("quick");
   req.threads = o.threads;
   const demos::DemoSummary sum = demos::generateDemos(scenes, req);
-  std::map<std::string, const demos::DemoScene*> by_id;
-  for (const auto& s : scenes) by_id[s.id] = &s;
-  sim::SimulatorConfig config;
-  config.camera.width = o.width;
-  config.camera.height = o.height;
+  // Served as a trainer reads them: shuffled batches of 32, rendered ahead
+  // on `workers` threads.
+  std::map<std::string, demos::FrameScene> frame_scenes;
+  for (const auto& s : scenes) frame_scenes[s.id] = {s.hash, s.scene};
+  const demos::DemoFrames data(demos::DemoFrames::readSet(o.out), frame_scenes);
+  std::vector<std::vector<size_t>> batches;
+  std::mt19937_64 rng(mixSeed(7));
+  for (int pass = 0; pass < o.passes; ++pass) {
+    std::vector<size_t> order(data.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+    for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[uniformIndex(rng, i)]);
+    for (size_t i = 0; i < order.size(); i += 32)
+      batches.emplace_back(order.begin() + static_cast<long>(i),
+                           order.begin() + static_cast<long>(std::min(order.size(), i + 32)));
+  }
+  const ThreadBudget budget = planThreadBudget(o.workers, 0);
+  sim::CameraSpec camera;
+  camera.width = o.width;
+  camera.height = o.height;
+  sim::Renderer::planThreads(budget.per_worker, camera);
   long long frames = 0;
   double checksum = 0.0;
   const auto t0 = std::chrono::steady_clock::now();
-  std::unique_ptr<sim::Simulator> simulator;
-  std::string current;
-  for (const std::string& f : demos::demoFiles(o.out)) {
-    const demos::Trajectory t = demos::readTrajectory(f);
-    if (t.scene_id != current) {
-      simulator.reset();
-      const demos::DemoScene& s = *by_id.at(t.scene_id);
-      simulator = std::make_unique<sim::Simulator>(s.scene, s.collision, config);
-      current = t.scene_id;
-    }
-    for (const demos::Decision& d : t.decisions) {
-      const sim::Observation& obs = simulator->reset(d.pose);
-      checksum += obs.depth.at<float>(o.height / 2, o.width / 2);
-      ++frames;
+  {
+    demos::FramePrefetcher loader(data, batches, o.width, o.height, budget.workers);
+    demos::FrameBatch batch;
+    const size_t plane = static_cast<size_t>(o.width) * static_cast<size_t>(o.height);
+    while (loader.next(batch)) {
+      frames += static_cast<long long>(batch.count());
+      for (size_t k = 0; k < batch.count(); ++k)
+        checksum += batch.rgbd[k * 4 * plane + 3 * plane + plane / 2 + static_cast<size_t>(o.width) / 2];
     }
   }
   const double render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -91,6 +105,8 @@ void bench(const BenchOptions& o) {
   j["frame_size"] = {o.width, o.height};
   j["frames"] = frames;
   j["frames_per_second"] = render_s > 0 ? frames / render_s : 0.0;
+  j["render_workers"] = budget.workers;
+  j["passes"] = o.passes;
   j["depth_checksum"] = checksum;
   std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
 }
@@ -130,6 +146,8 @@ void registerBenchDemosCommand(CLI::App& bench_group) {
   cmd->add_option("--scenes", o->scenes, "directory of train homes (.glb)")->required();
   cmd->add_option("--out", o->out, "where the quick set is written")->capture_default_str();
   cmd->add_option("--threads", o->threads, "generation threads (0 = one per core)")->capture_default_str();
+  cmd->add_option("--workers", o->workers, "frame-rendering threads of the loader (0 = one per core)")->capture_default_str();
+  cmd->add_option("--passes", o->passes, "epochs of the set served (renderers are made once)")->capture_default_str();
   cmd->add_option("--width", o->width, "frame width served to a trainer")->capture_default_str();
   cmd->add_option("--height", o->height, "frame height served to a trainer")->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON line");

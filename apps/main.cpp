@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   navbench::app::registerGeodesicCommand(app);
   navbench::app::registerBenchGeodesicCommand(*bench);
   navbench::app::registerDemosCommand(app);
+  navbench::app::registerTrainCommand(app);
   navbench::app::registerBenchDemosCommand(*bench);
 
   try {

@@ -6,6 +6,7 @@ add_library(navbench_demos
   ClickExpert.cpp
   Trajectory.cpp
   DemoGenerator.cpp
+  FrameLoader.cpp
 )
 navbench_include_root(navbench_demos demos)
 target_link_libraries(navbench_demos

@@ -169,6 +169,8 @@ nlohmann::ordered_json processProvenance() {
 
 }  // namespace
 
+std::string processProvenanceJson() { return processProvenance().dump(); }
+
 void writeTables(const fs::path& dir, const std::vector<metrics::TableRow>& rows) {
   writeFileAtomic(dir / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
   writeFileAtomic(dir / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));

@@ -43,6 +43,11 @@ struct SessionProvenance {
   std::optional<std::string> dataset_generation;
 };
 
+/// This process's provenance as a JSON object (navbench version, git
+/// revision, library versions, host, CPU, command line, UTC time): what
+/// provenance.json and model manifests record.
+std::string processProvenanceJson();
+
 class RunDirectory {
  public:
   /// Prepares `dir` for a run whose resolved configuration is `config_yaml`

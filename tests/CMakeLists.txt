@@ -1,12 +1,13 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# navbench_add_test(NAME [CLI] src... LIBS lib...) builds one gtest binary and
-# registers each of its tests with CTest. Tests find fixtures via
+# navbench_add_test(NAME [CLI] [FIXTURE F] src... LIBS lib...) builds one
+# gtest binary and registers each of its tests with CTest (requiring CTest
+# fixture F when given). Tests find fixtures via
 # NAVBENCH_TEST_DATA (tests/data) and the CLI via NAVBENCH_CLI; only tests
 # marked CLI depend on the navbench executable being built first.
 function(navbench_add_test name)
-  cmake_parse_arguments(ARG "CLI" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "CLI" "FIXTURE" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE navbench_warnings ${ARG_LIBS} GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -16,7 +17,11 @@ function(navbench_add_test name)
   if(ARG_CLI)
     add_dependencies(${name} navbench)
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600)
+  set(fixture)
+  if(ARG_FIXTURE)
+    set(fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${fixture})
 endfunction()
 
 navbench_add_test(test_core core/test_core.cpp LIBS navbench_core)
@@ -54,8 +59,20 @@ navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navben
 navbench_add_test(test_det_worker agents/test_det_worker.cpp LIBS navbench_agents)
 navbench_add_test(test_click_expert demos/test_click_expert.cpp LIBS navbench_demos navbench_scenes)
 navbench_add_test(test_demos CLI demos/test_demos.cpp LIBS navbench_demos nlohmann_json::nlohmann_json)
+# Frame loading and training read the quick demonstration set: the
+# demos_quick_data fixture generates it once, through the CLI, into the build tree.
+set(NAVBENCH_DEMOS_DATA ${CMAKE_CURRENT_BINARY_DIR}/demos_quick_data)
+add_test(NAME demos_quick_data COMMAND ${CMAKE_COMMAND} -DNAVBENCH=$<TARGET_FILE:navbench>
+  -DOUT=${NAVBENCH_DEMOS_DATA} -P ${CMAKE_CURRENT_SOURCE_DIR}/demos/make_quick_demos.cmake)
+set_tests_properties(demos_quick_data PROPERTIES FIXTURES_SETUP demos_quick TIMEOUT 600)
+function(navbench_add_demos_test name)
+  navbench_add_test(${name} CLI FIXTURE demos_quick ${ARGN})
+  target_compile_definitions(${name} PRIVATE NAVBENCH_DEMOS_DATA="${NAVBENCH_DEMOS_DATA}")
+endfunction()
+navbench_add_demos_test(test_frame_loader demos/test_frame_loader.cpp LIBS navbench_demos navbench_scenes)
 if(NAVBENCH_TORCH)
   navbench_add_test(test_learn learn/test_learn.cpp LIBS navbench_learn)
+  navbench_add_demos_test(test_trainer learn/test_trainer.cpp LIBS navbench_learn navbench_scenes)
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp

@@ -1,0 +1,180 @@
+#include "learn/ClickTraining.h"
+
+#include "core/Error.h"
+#include "core/Hash.h"
+#include "core/ParallelFor.h"
+#include "demos/Trajectory.h"
+#include "learn/ResNet.h"
+#include "learn/Trainer.h"
+#include "learn/TorchThreads.h"
+
+#include <fmt/format.h>
+#include <torch/torch.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace navbench::learn {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+/// Three strided convolutions and a small head: enough to learn where the
+/// free space is in a 64x48 frame, fast enough for tests.
+struct TinyClickNetImpl : torch::nn::Module {
+  TinyClickNetImpl() {
+    c1 = register_module("c1", torch::nn::Conv2d(torch::nn::Conv2dOptions(4, 16, 5).stride(2).padding(2)));
+    c2 = register_module("c2", torch::nn::Conv2d(torch::nn::Conv2dOptions(16, 32, 3).stride(2).padding(1)));
+    c3 = register_module("c3", torch::nn::Conv2d(torch::nn::Conv2dOptions(32, 64, 3).stride(2).padding(1)));
+    f1 = register_module("f1", torch::nn::Linear(64 * 3 * 4, 64));
+    f2 = register_module("f2", torch::nn::Linear(64, 2));
+  }
+  torch::Tensor forward(torch::Tensor x) {
+    x = torch::relu(c3(torch::relu(c2(torch::relu(c1(x))))));
+    x = torch::adaptive_avg_pool2d(x, {3, 4}).flatten(1);
+    return f2(torch::relu(f1(x)));
+  }
+  torch::nn::Conv2d c1{nullptr}, c2{nullptr}, c3{nullptr};
+  torch::nn::Linear f1{nullptr}, f2{nullptr};
+};
+TORCH_MODULE(TinyClickNet);
+
+/// The preset's network as one module with forward(N x 4 x H x W) -> N x 2.
+struct ClickNetImpl : torch::nn::Module {
+  explicit ClickNetImpl(const ClickNetPreset& p) {
+    if (p.arch == "tiny")
+      tiny = register_module("tiny", TinyClickNet());
+    else
+      resnet = register_module("resnet", ResNet18(ResNetConfig{4, p.resnet_width, 2}));
+  }
+  torch::Tensor forward(const torch::Tensor& x) {
+    return torch::sigmoid(tiny ? tiny->forward(x) : resnet->forward(x));
+  }
+  TinyClickNet tiny{nullptr};
+  ResNet18 resnet{nullptr};
+};
+TORCH_MODULE(ClickNet);
+
+/// RGB as rendered, depth / 10 m clipped to [0, 1].
+torch::Tensor inputOf(const demos::FrameBatch& b) {
+  const torch::Tensor x = torch::from_blob(const_cast<float*>(b.rgbd.data()),
+                                           {static_cast<int64_t>(b.count()), 4, b.height, b.width});
+  return torch::cat({x.slice(1, 0, 3), (x.slice(1, 3, 4) / 10.0f).clamp(0.0f, 1.0f)}, 1);
+}
+
+std::string fileHash(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  if (!in) fail("cannot read '{}'", p.string());
+  std::stringstream s;
+  s << in.rdbuf();
+  return fmt::format("{:016x}", fnv1a(s.str()));
+}
+
+}  // namespace
+
+ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRequest& r,
+                               const std::function<void(int)>& after_epoch) {
+  const ClickNetPreset& p = r.preset;
+  if (p.arch != "tiny" && p.arch != "resnet18") fail("click net: unknown arch '{}'", p.arch);
+  if (data.size() == 0) fail("click net: '{}' holds no decisions", r.demos_dir);
+  configureTorchThreads(r.threads > 0 ? r.threads : hardwareThreads());
+  torch::manual_seed(r.seed);
+  ClickNet net(p);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(p.lr));
+
+  // Targets: clicks at the click camera's size, as fractions of it.
+  const sim::CameraSpec click_camera;
+  std::vector<float> clicks(2 * data.size());
+  double mean_u = 0.0, mean_v = 0.0;
+  for (size_t i = 0; i < data.size(); ++i) {
+    clicks[2 * i] = static_cast<float>(data.decision(i).click.u / click_camera.width);
+    clicks[2 * i + 1] = static_cast<float>(data.decision(i).click.v / click_camera.height);
+    mean_u += clicks[2 * i];
+    mean_v += clicks[2 * i + 1];
+  }
+  mean_u /= static_cast<double>(data.size());
+  mean_v /= static_cast<double>(data.size());
+  double baseline = 0.0;  // mse_loss of the mean click: the mean of both squared errors
+  for (size_t i = 0; i < data.size(); ++i)
+    baseline += 0.5 * ((clicks[2 * i] - mean_u) * (clicks[2 * i] - mean_u) +
+                       (clicks[2 * i + 1] - mean_v) * (clicks[2 * i + 1] - mean_v));
+  baseline /= static_cast<double>(data.size());
+
+  TrainerConfig tc;
+  tc.out = r.out;
+  tc.epochs = p.epochs;
+  tc.batch_size = p.batch;
+  tc.width = p.width;
+  tc.height = p.height;
+  tc.render_workers = std::max(1, r.render_workers);
+  tc.seed = r.seed;
+  tc.resume = r.resume;
+  tc.label = "train clicknet";
+  tc.settings = {{"arch", p.arch}, {"resnet_width", p.resnet_width}, {"input", {p.width, p.height}},
+                 {"batch", p.batch},  {"lr", p.lr},                   {"seed", r.seed},
+                 {"decisions", data.size()}};
+  Trainer trainer(tc, *net, optimizer);
+  ClickTrainResult result;
+  result.resumed_epochs = trainer.restore();
+  result.baseline = baseline;
+  std::vector<float> target;
+  trainer.fit(
+      data,
+      [&](const demos::FrameBatch& b) {
+        target.resize(2 * b.count());
+        for (size_t k = 0; k < b.count(); ++k) {
+          target[2 * k] = clicks[2 * b.samples[k]];
+          target[2 * k + 1] = clicks[2 * b.samples[k] + 1];
+        }
+        const torch::Tensor y = torch::from_blob(target.data(), {static_cast<int64_t>(b.count()), 2});
+        const torch::Tensor loss = torch::mse_loss(net->forward(inputOf(b)), y);
+        optimizer.zero_grad();
+        loss.backward();
+        optimizer.step();
+        return loss.item<double>();
+      },
+      [&](const EpochRecord& e) {
+        if (after_epoch) after_epoch(e.epoch);
+      });
+  for (const EpochRecord& e : trainer.history()) result.losses.push_back(e.loss);
+  result.wall_seconds = trainer.wallSeconds();
+
+  // The model: weights, then the manifest (last, so a model.json means done).
+  const fs::path out(r.out);
+  try {
+    torch::serialize::OutputArchive archive;
+    net->save(archive);
+    archive.save_to((out / "model.pt.tmp").string());
+  } catch (const c10::Error& e) {
+    fail("cannot write '{}': {}", (out / "model.pt").string(), e.what_without_backtrace());
+  }
+  std::error_code ec;
+  fs::rename(out / "model.pt.tmp", out / "model.pt", ec);
+  if (ec) fail("cannot write '{}': {}", (out / "model.pt").string(), ec.message());
+  nlohmann::ordered_json m;
+  m["kind"] = "click_net";
+  m["format"] = 1;
+  m["weights"] = "model.pt";
+  m["weights_fnv1a64"] = fileHash(out / "model.pt");
+  m["config"] = {{"preset", p.name}, {"arch", p.arch},   {"resnet_width", p.resnet_width},
+                 {"input", {p.width, p.height}},   {"channels", "rgb [0,1], depth / 10 m clipped to [0,1]"},
+                 {"output", "click (u / 640, v / 480)"}, {"epochs", p.epochs}, {"batch", p.batch},
+                 {"lr", p.lr},         {"seed", r.seed}};
+  const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
+  m["data"] = {{"demos", fs::absolute(r.demos_dir).string()},
+               {"manifest_fnv1a64", fs::exists(manifest) ? fileHash(manifest) : std::string("none")},
+               {"trajectories", data.trajectories().size()},
+               {"decisions", data.size()}};
+  m["provenance"] = r.provenance;
+  m["wall_seconds"] = result.wall_seconds;
+  m["losses"] = {{"final", result.losses.empty() ? 0.0 : result.losses.back()},
+                 {"mean_click_baseline", baseline},
+                 {"per_epoch", result.losses}};
+  result.model_json = (out / "model.json").string();
+  demos::writeFileAtomic(result.model_json, m.dump(2) + "\n");
+  return result;
+}
+
+}  // namespace navbench::learn

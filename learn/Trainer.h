@@ -1,0 +1,88 @@
+#pragma once
+// The training loop every learned navbench model uses: seeded shuffling of a
+// demonstration set, batches rendered ahead by demos::FramePrefetcher, a
+// checkpoint after every epoch (model, optimizer, RNG states, epoch, loss
+// history) and --resume from the newest one, and a progress line (epoch,
+// iteration/total, loss, it/s, ETA).
+//
+// Layout of a model directory while it trains:
+//   checkpoints/epoch_NNNN/{checkpoint.pt, state.json}   the newest two kept;
+//                                                     written under .tmp, renamed
+// A run killed at any point resumes from the last complete checkpoint; the
+// epoch it was in is redone, and the result is the same as an uninterrupted
+// run (shuffles and torch's RNG come from the checkpointed state). Callers
+// seed torch (torch::manual_seed) before they build the model.
+#include "demos/FrameLoader.h"
+
+#include <nlohmann/json.hpp>
+#include <torch/nn/module.h>
+#include <torch/optim/optimizer.h>
+
+#include <cstdint>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace navbench::learn {
+
+struct TrainerConfig {
+  std::string out;             ///< model directory (created)
+  int epochs = 1;              ///< total epochs of the run, including resumed ones
+  int batch_size = 32;
+  int width = 128, height = 96;  ///< frame size rendered for the model
+  int render_workers = 1;      ///< FramePrefetcher threads
+  uint64_t seed = 0;           ///< seeds the shuffles
+  bool resume = false;         ///< continue from the newest checkpoint
+  std::string label = "train"; ///< prefixes progress lines
+  /// What must match on resume (the model's settings); a differing key is
+  /// an error naming it.
+  nlohmann::json settings = nlohmann::json::object();
+};
+
+struct EpochRecord {
+  int epoch = 0;          ///< 1-based
+  double loss = 0.0;      ///< mean batch loss
+  double seconds = 0.0;
+};
+
+class Trainer {
+ public:
+  /// One optimisation step on a batch: forward, loss, backward, optimizer
+  /// step; returns the batch loss.
+  using Step = std::function<double(const demos::FrameBatch&)>;
+
+  Trainer(TrainerConfig config, torch::nn::Module& model, torch::optim::Optimizer& optimizer);
+
+  /// Epochs already done: 0 for a fresh run; with resume, the newest
+  /// checkpoint's (model, optimizer and RNG restored). Throws navbench::Error
+  /// when the directory holds a run but resume is off, when the checkpoint
+  /// is unreadable, or when its settings differ from config.settings.
+  int restore();
+
+  /// Trains the epochs left after restore(); after_epoch(record) runs once
+  /// a checkpoint is written (tests interrupt there).
+  const std::vector<EpochRecord>& fit(const demos::DemoFrames& data, const Step& step,
+                                      const std::function<void(const EpochRecord&)>& after_epoch = {});
+
+  const std::vector<EpochRecord>& history() const { return history_; }
+  /// Seconds of training over every session of the run (resumed ones included).
+  double wallSeconds() const { return wall_seconds_; }
+
+ private:
+  void checkpoint(int epoch);
+  std::vector<std::vector<size_t>> epochBatches(size_t samples);
+
+  TrainerConfig config_;
+  torch::nn::Module& model_;
+  torch::optim::Optimizer& optimizer_;
+  std::mt19937_64 shuffle_;
+  std::vector<EpochRecord> history_;
+  double wall_seconds_ = 0.0;
+  bool restored_ = false;
+};
+
+/// The newest complete checkpoint directory of a model directory ("" if none).
+std::string latestCheckpoint(const std::string& model_dir);
+
+}  // namespace navbench::learn
