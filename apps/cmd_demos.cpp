@@ -1,15 +1,21 @@
 // `navbench demos generate --scenes DIR --preset quick|paper [--seed S]
 //  [--threads K] --out DIR`: point-click exploration demonstrations in train
-// homes (demos/). `navbench demos stats DIR [--json]`: what a set holds.
+// homes (demos/). `navbench demos stats DIR [--json] [--heatmap PNG]`: what a
+// set holds and where its clicks fall.
 #include "apps/Commands.h"
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
+#include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
+#include "demos/Trajectory.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -22,6 +28,15 @@ namespace navbench::app {
 namespace {
 
 namespace fs = std::filesystem;
+
+/// PNG through a temporary file and a rename: a heat map that exists is whole.
+void writePngAtomic(const std::string& path, const cv::Mat& rgb) {
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", bgr, bytes)) fail("cannot encode '{}' as PNG", path);
+  demos::writeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
+}
 
 struct GenerateOptions {
   std::string scenes, preset = "quick", out;
@@ -95,23 +110,43 @@ void bench(const BenchOptions& o) {
   std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
 }
 
-void stats(const std::string& dir, bool json) {
+struct StatsOptions {
+  std::string dir, heatmap;  ///< heatmap "" = DIR/click_heatmap.png
+  bool json = false;
+};
+
+void stats(const StatsOptions& o) {
   long long frames = 0, actions = 0, forward = 0, collisions = 0, left = 0, right = 0;
+  // Decisions by what the Det rule made of their click: the mix to tune the expert by.
+  long long only_forward = 0, turn_forward = 0, only_turn = 0, none = 0;
   double coverage = 0.0;
-  const std::vector<std::string> files = demos::demoFiles(dir);
+  std::vector<agents::Click> clicks;
+  const std::vector<std::string> files = demos::demoFiles(o.dir);
   for (const std::string& f : files) {
     const demos::Trajectory t = demos::readTrajectory(f);
     coverage += t.coverage;
     frames += static_cast<long long>(t.decisions.size());
-    for (const demos::Decision& d : t.decisions)
+    for (const demos::Decision& d : t.decisions) {
+      clicks.push_back(d.click);
+      bool turned = false, moved = false;
       for (int i = 0; i < d.actions.count; ++i) {
         ++actions;
         forward += d.actions[i] == sim::Action::MoveForward;
         left += d.actions[i] == sim::Action::TurnLeft;
         right += d.actions[i] == sim::Action::TurnRight;
         collisions += d.collided[static_cast<size_t>(i)];
+        turned |= d.actions[i] == sim::Action::TurnLeft || d.actions[i] == sim::Action::TurnRight;
+        moved |= d.actions[i] == sim::Action::MoveForward;
       }
+      if (moved)
+        ++(turned ? turn_forward : only_forward);
+      else
+        ++(turned ? only_turn : none);
+    }
   }
+  const std::array<int, 2> size = demos::demoClickSize(o.dir);
+  const std::string heatmap = o.heatmap.empty() ? (fs::path(o.dir) / "click_heatmap.png").string() : o.heatmap;
+  writePngAtomic(heatmap, demos::clickHeatmap(clicks, size[0], size[1]));
   nlohmann::ordered_json j;
   j["trajectories"] = files.size();
   j["frames"] = frames;
@@ -119,7 +154,10 @@ void stats(const std::string& dir, bool json) {
   j["coverage_mean"] = files.empty() ? 0.0 : coverage / static_cast<double>(files.size());
   j["collision_rate"] = forward ? static_cast<double>(collisions) / static_cast<double>(forward) : 0.0;
   j["forward_fraction"] = actions ? static_cast<double>(forward) / static_cast<double>(actions) : 0.0;
-  std::printf("%s\n", json ? j.dump().c_str() : j.dump(2).c_str());
+  j["decisions_by_actions"] = {
+      {"forward", only_forward}, {"turn_forward", turn_forward}, {"turn", only_turn}, {"none", none}};
+  j["heatmap"] = heatmap;
+  std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
 }
 
 }  // namespace
@@ -147,12 +185,13 @@ void registerDemosCommand(CLI::App& app) {
   gen->add_option("--threads", g->threads, "worker threads (0 = one per core)")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();
   gen->callback([g] { generate(*g); });
-  auto dir = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  CLI::App* st = demos->add_subcommand("stats", "trajectories, frames, actions, coverage, collisions of a set");
-  st->add_option("DIR", *dir, "demonstration set")->required();
-  st->add_flag("--json", *json, "one JSON line");
-  st->callback([dir, json] { stats(*dir, *json); });
+  auto so = std::make_shared<StatsOptions>();
+  CLI::App* st = demos->add_subcommand(
+      "stats", "trajectories, frames, actions, coverage, collisions of a set, and a heat map of its clicks");
+  st->add_option("DIR", so->dir, "demonstration set")->required();
+  st->add_option("--heatmap", so->heatmap, "click heat map PNG (default DIR/click_heatmap.png)");
+  st->add_flag("--json", so->json, "one JSON line");
+  st->callback([so] { stats(*so); });
 }
 
 }  // namespace navbench::app

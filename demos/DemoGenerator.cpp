@@ -79,18 +79,43 @@ DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& 
   return sum;
 }
 
-std::vector<std::string> demoFiles(const std::string& dir) {
+namespace {
+
+nlohmann::json readManifest(const std::string& dir) {
   const fs::path manifest = fs::path(dir) / "manifest.json";
   std::ifstream in(manifest);
   if (!in) fail("'{}' is not a complete demonstration set (no manifest.json)", dir);
-  nlohmann::json m;
   try {
+    nlohmann::json m;
     in >> m;
+    return m;
+  } catch (const nlohmann::json::exception& e) {
+    fail("'{}': malformed manifest: {}", manifest.string(), e.what());
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> demoFiles(const std::string& dir) {
+  const nlohmann::json m = readManifest(dir);
+  try {
     std::vector<std::string> out;
     for (const auto& f : m.at("trajectories")) out.push_back((fs::path(dir) / f.get<std::string>()).string());
     return out;
   } catch (const nlohmann::json::exception& e) {
-    fail("'{}': malformed manifest: {}", manifest.string(), e.what());
+    fail("'{}': malformed manifest: field 'trajectories': {}", (fs::path(dir) / "manifest.json").string(), e.what());
+  }
+}
+
+std::array<int, 2> demoClickSize(const std::string& dir) {
+  const nlohmann::json m = readManifest(dir);
+  if (!m.contains("click_size")) return {640, 480};
+  try {
+    const auto size = m.at("click_size").get<std::array<int, 2>>();
+    if (size[0] <= 0 || size[1] <= 0) fail("size {}x{} is not positive", size[0], size[1]);
+    return size;
+  } catch (const std::exception& e) {
+    fail("'{}': malformed manifest: field 'click_size': {}", (fs::path(dir) / "manifest.json").string(), e.what());
   }
 }
 

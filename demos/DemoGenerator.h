@@ -9,6 +9,7 @@
 #include "nav/Geodesic.h"
 #include "nav/NavigableSpace.h"
 
+#include <array>
 #include <functional>
 #include <memory>
 #include <string>
@@ -63,5 +64,9 @@ DemoSummary generateDemos(const std::vector<DemoScene>& scenes, const DemoReques
 /// The trajectory files of a complete set (manifest.json present), in order.
 /// Throws navbench::Error naming the directory when it is not one.
 std::vector<std::string> demoFiles(const std::string& dir);
+
+/// The click frame's size {width, height} recorded in the set's manifest
+/// (640x480 for sets written before it was recorded). Throws like demoFiles.
+std::array<int, 2> demoClickSize(const std::string& dir);
 
 }  // namespace navbench::demos

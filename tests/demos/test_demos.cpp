@@ -1,14 +1,18 @@
 // Demonstration sets through the CLI: deterministic for any thread count,
-// files that read back, clear errors for test homes and broken files, and the
-// quality figures of `demos stats`.
+// files that read back, clear errors for test homes and broken files, the
+// quality figures and click heat map of `demos stats`.
 #include "core/Error.h"
+#include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
 #include "demos/Trajectory.h"
 #include "support/RunCli.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -43,6 +47,24 @@ const fs::path& trainHomes() {
   return dir;
 }
 
+/// A quick set generated once per test process (2 threads).
+const fs::path& quickSet() {
+  static const fs::path dir = [] {
+    const fs::path d = tmp("quick");
+    const auto r = runCli("demos generate --scenes " + trainHomes().string() + " --preset quick --threads 2 --out " +
+                          d.string());
+    EXPECT_EQ(r.code, 0) << r.output;
+    return d;
+  }();
+  return dir;
+}
+
+int clicksWithin(const std::vector<agents::Click>& clicks, double u, double v, double radius) {
+  int n = 0;
+  for (const agents::Click& c : clicks) n += std::hypot(c.u - u, c.v - v) <= radius;
+  return n;
+}
+
 TEST(Demos, QuickSetIsTheSameOnOneAndTwoThreadsAndReadsBack) {
   const fs::path a = tmp("quick1"), b = tmp("quick2");
   auto r = runCli("demos generate --scenes " + trainHomes().string() + " --preset quick --threads 1 --out " + a.string());
@@ -70,6 +92,54 @@ TEST(Demos, QuickSetIsTheSameOnOneAndTwoThreadsAndReadsBack) {
   EXPECT_LE(j["collision_rate"].get<double>(), 0.05);
   EXPECT_GT(j["coverage_mean"].get<double>(), 0.3);
   EXPECT_GT(j["forward_fraction"].get<double>(), 0.3);
+  // Every decision falls in exactly one class of the action mix.
+  const auto& mix = j["decisions_by_actions"];
+  EXPECT_EQ(mix["forward"].get<long long>() + mix["turn_forward"].get<long long>() + mix["turn"].get<long long>() +
+                mix["none"].get<long long>(),
+            j["frames"].get<long long>());
+  EXPECT_GT(mix["forward"].get<long long>(), 0);
+  EXPECT_GT(mix["turn_forward"].get<long long>() + mix["turn"].get<long long>(), 0);
+  EXPECT_EQ(j["heatmap"], (a / "click_heatmap.png").string());
+}
+
+TEST(Demos, ClickHeatmapIsBrightestWhereTheClicksAre) {
+  const fs::path heat = tmp("heat") / "clicks.png";
+  fs::create_directories(heat.parent_path());
+  const auto r = runCli("demos stats " + quickSet().string() + " --json --heatmap " + heat.string(), false);
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_EQ(nlohmann::json::parse(r.output)["heatmap"], heat.string());
+  const cv::Mat bgr = cv::imread(heat.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(bgr.empty());
+  ASSERT_EQ(bgr.cols, 640);
+  ASSERT_EQ(bgr.rows, 480);
+  std::vector<agents::Click> clicks;
+  for (const std::string& f : demoFiles(quickSet().string()))
+    for (const Decision& d : readTrajectory(f).decisions) clicks.push_back(d.click);
+  ASSERT_GT(clicks.size(), 300u);
+
+  // The brightest pixel holds (nearly) as many clicks within 40 px as the
+  // fullest 40 px disc anywhere (counted directly from the files, no blur).
+  cv::Mat grey;
+  cv::cvtColor(bgr, grey, cv::COLOR_BGR2GRAY);
+  cv::Point peak;
+  cv::minMaxLoc(grey, nullptr, nullptr, nullptr, &peak);
+  int best = 0;
+  for (int v = 0; v < 480; v += 8)
+    for (int u = 0; u < 640; u += 8) best = std::max(best, clicksWithin(clicks, u, v, 40));
+  EXPECT_GE(clicksWithin(clicks, peak.x, peak.y, 40), 0.7 * best) << "peak at " << peak << ", best disc " << best;
+  // ... and a pixel with no click within 60 px is dark.
+  for (int v = 10; v < 480; v += 40)
+    for (int u = 10; u < 640; u += 40)
+      if (clicksWithin(clicks, u, v, 60) == 0 && std::abs(u - 256) > 2 && std::abs(u - 384) > 2 &&
+          std::abs(v - 288) > 2 && v > 30) {
+        EXPECT_LT(grey.at<uchar>(v, u), 40) << u << "," << v;
+      }
+  // The Det rule's guide lines: the turn band at u = 320 +- 64, forward line at v = 288.
+  const cv::Vec3b guide(static_cast<uchar>(kHeatmapGuideColor[2]), static_cast<uchar>(kHeatmapGuideColor[1]),
+                        static_cast<uchar>(kHeatmapGuideColor[0]));
+  EXPECT_EQ(bgr.at<cv::Vec3b>(470, 256), guide);
+  EXPECT_EQ(bgr.at<cv::Vec3b>(470, 384), guide);
+  EXPECT_EQ(bgr.at<cv::Vec3b>(288, 5), guide);
 }
 
 TEST(Demos, TestHomesAreRefusedWhateverTheirName) {
