@@ -12,6 +12,7 @@ add_executable(navbench
   cmd_geodesic.cpp
   cmd_demos.cpp
   TrainHomes.cpp
+  DemoSheet.cpp
 )
 navbench_include_root(navbench apps)
 target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos CLI11::CLI11

@@ -26,7 +26,7 @@ void registerScenesCommands(CLI::App& app);
 void registerGeodesicCommand(CLI::App& app);
 /// `navbench bench geodesic ...`: geodesic speed and error vs the exact reference (cmd_geodesic.cpp).
 void registerBenchGeodesicCommand(CLI::App& bench);
-/// `navbench demos generate|stats`: point-click demonstrations (cmd_demos.cpp).
+/// `navbench demos generate|stats|show`: point-click demonstrations (cmd_demos.cpp).
 void registerDemosCommand(CLI::App& app);
 /// `navbench bench demos ...`: generation and frame-serving speed (cmd_demos.cpp).
 void registerBenchDemosCommand(CLI::App& bench);

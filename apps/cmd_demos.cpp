@@ -1,8 +1,10 @@
 // `navbench demos generate --scenes DIR --preset quick|paper [--seed S]
 //  [--threads K] --out DIR`: point-click exploration demonstrations in train
 // homes (demos/). `navbench demos stats DIR [--json] [--heatmap PNG]`: what a
-// set holds and where its clicks fall.
+// set holds and where its clicks fall. `navbench demos show DIR --trajectory N
+// --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (DemoSheet.h).
 #include "apps/Commands.h"
+#include "apps/DemoSheet.h"
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
 #include "demos/ClickHeatmap.h"
@@ -192,6 +194,20 @@ void registerDemosCommand(CLI::App& app) {
   st->add_option("--heatmap", so->heatmap, "click heat map PNG (default DIR/click_heatmap.png)");
   st->add_flag("--json", so->json, "one JSON line");
   st->callback([so] { stats(*so); });
+  auto sh = std::make_shared<DemoSheetRequest>();
+  CLI::App* show = demos->add_subcommand(
+      "show", "contact sheet of every k-th frame of a trajectory with its click, next to the top-down path");
+  show->add_option("DIR", sh->set_dir, "demonstration set")->required();
+  show->add_option("--trajectory", sh->trajectory, "trajectory index in the manifest (0 = trajectory_0000.json)")
+      ->required();
+  show->add_option("--scenes", sh->scenes, "directory holding the trajectory's home (checked by file hash)")
+      ->required();
+  show->add_option("--out", sh->out, "sheet PNG")->required();
+  show->add_option("--every", sh->every, "show every k-th decision (default: about 24 frames)");
+  show->callback([sh] {
+    const int n = writeDemoSheet(*sh);
+    std::printf("wrote %s (%d frames)\n", sh->out.c_str(), n);
+  });
 }
 
 }  // namespace navbench::app

@@ -1,10 +1,13 @@
 // Demonstration sets through the CLI: deterministic for any thread count,
 // files that read back, clear errors for test homes and broken files, the
-// quality figures and click heat map of `demos stats`.
+// quality figures and click heat map of `demos stats` and the contact
+// sheet of `demos show`.
 #include "core/Error.h"
 #include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
 #include "demos/Trajectory.h"
+#include "scenes/MeshLoader.h"
+#include "sim/Simulator.h"
 #include "support/RunCli.h"
 
 #include <gtest/gtest.h>
@@ -15,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <memory>
 #include <sstream>
 
 #include <unistd.h>
@@ -57,6 +61,16 @@ const fs::path& quickSet() {
     return d;
   }();
   return dir;
+}
+
+/// A simulator in train home `scene_id` rendering width x height RGB-D.
+std::unique_ptr<sim::Simulator> simulatorIn(const std::string& scene_id, int width, int height) {
+  auto scene = std::make_shared<const sim::Scene>(scenes::loadScene((trainHomes() / scene_id).string()));
+  auto collision = std::make_shared<const sim::CollisionWorld>(*scene);
+  sim::SimulatorConfig config;
+  config.camera.width = width;
+  config.camera.height = height;
+  return std::make_unique<sim::Simulator>(scene, collision, config);
 }
 
 int clicksWithin(const std::vector<agents::Click>& clicks, double u, double v, double radius) {
@@ -140,6 +154,62 @@ TEST(Demos, ClickHeatmapIsBrightestWhereTheClicksAre) {
   EXPECT_EQ(bgr.at<cv::Vec3b>(470, 256), guide);
   EXPECT_EQ(bgr.at<cv::Vec3b>(470, 384), guide);
   EXPECT_EQ(bgr.at<cv::Vec3b>(288, 5), guide);
+}
+
+TEST(Demos, ShowDrawsAContactSheetOfTheTrajectorysFrames) {
+  const fs::path sheet = tmp("sheet") / "t1.png";
+  const std::string set = quickSet().string(), scenes = trainHomes().string();
+  auto r = runCli("demos show " + set + " --trajectory 1 --scenes " + scenes + " --out " + sheet.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const Trajectory t = readTrajectory(demoFiles(set)[1]);
+  const int d = static_cast<int>(t.decisions.size());
+  // About 24 frames by default: every ceil(d / 24)-th decision.
+  const int every = (d + 23) / 24, n = (d + every - 1) / every, cols = std::min(n, 6), rows = (n + cols - 1) / cols;
+  const int height = std::max(rows * 262, 480);
+  cv::Mat img = cv::imread(sheet.string(), cv::IMREAD_COLOR);
+  ASSERT_FALSE(img.empty());
+  EXPECT_EQ(img.rows, height);
+  EXPECT_EQ(img.cols, height + cols * 320);
+  EXPECT_NE(r.output.find(std::to_string(n) + " frames"), std::string::npos) << r.output;
+
+  // The second tile is decision `every` re-rendered at 320x240: compare the
+  // quarter of the frame farthest from its click (no marker there).
+  auto simulator = simulatorIn(t.scene_id, 320, 240);
+  cv::Mat want;
+  cv::cvtColor(simulator->reset(t.decisions[static_cast<size_t>(every)].pose).rgb, want, cv::COLOR_RGB2BGR);
+  const agents::Click c = t.decisions[static_cast<size_t>(every)].click;
+  const cv::Rect quarter(c.u < 320 ? 180 : 10, c.v < 240 ? 135 : 15, 130, 90);
+  const cv::Mat tile = img(cv::Rect(height + 320, 0, 320, 240));
+  EXPECT_LT(cv::norm(tile(quarter), want(quarter), cv::NORM_L1) / (quarter.area() * 3.0), 1.0);
+
+  r = runCli("demos show " + set + " --trajectory 1 --every 50 --scenes " + scenes + " --out " + sheet.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  img = cv::imread(sheet.string(), cv::IMREAD_COLOR);
+  const int n50 = (d + 49) / 50;
+  EXPECT_EQ(img.rows, 480);
+  EXPECT_EQ(img.cols, 480 + n50 * 320);
+}
+
+TEST(Demos, ShowNamesAWrongTrajectoryAMissingSceneAndAHashMismatch) {
+  const std::string set = quickSet().string(), out = (tmp("sheet_bad") / "x.png").string();
+  auto r = runCli("demos show " + set + " --trajectory 6 --scenes " + trainHomes().string() + " --out " + out);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("--trajectory 6"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("6 trajectories"), std::string::npos) << r.output;
+
+  const fs::path other = tmp("other_homes");
+  fs::create_directories(other);
+  r = runCli("demos show " + set + " --trajectory 0 --scenes " + other.string() + " --out " + out);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("'train_000.glb', which is not in --scenes"), std::string::npos) << r.output;
+
+  // Another home under the trajectory's file name.
+  fs::copy_file(trainHomes() / "train_001.glb", other / "train_000.glb", fs::copy_options::overwrite_existing);
+  r = runCli("demos show " + set + " --trajectory 0 --scenes " + other.string() + " --out " + out);
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("hash"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(readTrajectory(demoFiles(set)[0]).scene_hash), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
 }
 
 TEST(Demos, TestHomesAreRefusedWhateverTheirName) {
