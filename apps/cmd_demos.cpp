@@ -1,7 +1,8 @@
 // `navbench demos generate --scenes DIR --preset quick|paper [--seed S]
-//  [--threads K] --out DIR`: point-click exploration demonstrations in train
-// homes (demos/). `navbench demos stats DIR [--json] [--heatmap PNG]`: what a
-// set holds and where its clicks fall. `navbench demos show DIR --trajectory N
+//  [--threads K] [--export-images] --out DIR`: point-click exploration
+// demonstrations in train homes (demos/), optionally with LAVN-layout image
+// folders. `navbench demos stats DIR [--json] [--heatmap PNG]`: what a set
+// holds and where its clicks fall. `navbench demos show DIR --trajectory N
 // --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (DemoSheet.h).
 #include "apps/Commands.h"
 #include "apps/DemoSheet.h"
@@ -9,6 +10,7 @@
 #include "core/Error.h"
 #include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
+#include "demos/LavnExport.h"
 #include "demos/Trajectory.h"
 
 #include <fmt/format.h>
@@ -44,6 +46,7 @@ struct GenerateOptions {
   std::string scenes, preset = "quick", out;
   uint64_t seed = 0;
   int threads = 0;
+  bool export_images = false;
 };
 
 void generate(const GenerateOptions& o) {
@@ -59,6 +62,10 @@ void generate(const GenerateOptions& o) {
               sum.trajectories, sum.decisions, sum.actions, preset.name.c_str(),
               static_cast<unsigned long long>(o.seed), o.out.c_str(), sum.seconds,
               sum.seconds > 0 ? sum.decisions / sum.seconds : 0.0);
+  if (!o.export_images) return;
+  const demos::LavnExportSummary ex = demos::exportLavn(o.out, scenes, o.threads);
+  std::printf("exported %lld frames of %d trajectories (LAVN layout, traj_*/) in %.1f s (%.0f frames/s)\n", ex.frames,
+              ex.trajectories, ex.seconds, ex.seconds > 0 ? ex.frames / ex.seconds : 0.0);
 }
 
 struct BenchOptions {
@@ -186,6 +193,8 @@ void registerDemosCommand(CLI::App& app) {
   gen->add_option("--seed", g->seed, "seed of starts and clicks")->capture_default_str();
   gen->add_option("--threads", g->threads, "worker threads (0 = one per core)")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();
+  gen->add_flag("--export-images", g->export_images,
+                "also write LAVN-layout folders traj_<scene>_<k>/ (640x480 RGB jpg, 16-bit depth mm png, worker_graph.json)");
   gen->callback([g] { generate(*g); });
   auto so = std::make_shared<StatsOptions>();
   CLI::App* st = demos->add_subcommand(

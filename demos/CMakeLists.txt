@@ -1,5 +1,6 @@
 # navbench_demos: point-click exploration demonstrations in the train homes
-# (the click expert, its seen map, trajectory files, their click heat map). Knows no episodes and
+# (the click expert, its seen map, trajectory files, their click heat map
+# and LAVN-layout image export). Knows no episodes and
 # no scene files: callers hand it loaded scenes.
 add_library(navbench_demos
   SeenMap.cpp
@@ -7,6 +8,7 @@ add_library(navbench_demos
   Trajectory.cpp
   DemoGenerator.cpp
   ClickHeatmap.cpp
+  LavnExport.cpp
 )
 navbench_include_root(navbench_demos demos)
 target_link_libraries(navbench_demos

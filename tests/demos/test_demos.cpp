@@ -1,7 +1,7 @@
 // Demonstration sets through the CLI: deterministic for any thread count,
 // files that read back, clear errors for test homes and broken files, the
-// quality figures and click heat map of `demos stats` and the contact
-// sheet of `demos show`.
+// quality figures and click heat map of `demos stats`, the contact sheet of
+// `demos show` and the LAVN folders of `demos generate --export-images`.
 #include "core/Error.h"
 #include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
@@ -61,6 +61,12 @@ const fs::path& quickSet() {
     return d;
   }();
   return dir;
+}
+
+nlohmann::json readJson(const fs::path& p) {
+  std::ifstream in(p);
+  EXPECT_TRUE(in) << p;
+  return nlohmann::json::parse(in);
 }
 
 /// A simulator in train home `scene_id` rendering width x height RGB-D.
@@ -210,6 +216,97 @@ TEST(Demos, ShowNamesAWrongTrajectoryAMissingSceneAndAHashMismatch) {
   EXPECT_NE(r.output.find("hash"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find(readTrajectory(demoFiles(set)[0]).scene_hash), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(Demos, ExportImagesWritesLavnFoldersOfTheClickedFrames) {
+  const fs::path dir = tmp("lavn");
+  const auto r = runCli("demos generate --scenes " + trainHomes().string() +
+                        " --preset quick --threads 2 --export-images --out " + dir.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<std::string> files = demoFiles(dir.string());
+  ASSERT_EQ(files.size(), 6u);
+  for (const auto& e : fs::directory_iterator(dir))  // no temporary folder left behind
+    EXPECT_NE(e.path().filename().string()[0], '.') << e.path();
+  for (size_t k = 0; k < files.size(); ++k) {
+    SCOPED_TRACE(files[k]);
+    const Trajectory t = readTrajectory(files[k]);
+    const std::string env = fs::path(t.scene_id).stem().string();
+    const fs::path folder = dir / ("traj_" + env + "_" + std::to_string(k));
+    ASSERT_TRUE(fs::is_directory(folder));
+    const size_t n = t.decisions.size();
+    size_t jpgs = 0, pngs = 0;
+    for (const auto& e : fs::directory_iterator(folder)) {
+      jpgs += e.path().extension() == ".jpg";
+      pngs += e.path().extension() == ".png";
+    }
+    const nlohmann::json steps = readJson(folder / "trajectory.json");
+    EXPECT_EQ(steps["scene_id"], t.scene_id);
+    ASSERT_EQ(steps["steps"].size(), n);
+    EXPECT_EQ(jpgs, n);
+    EXPECT_EQ(pngs, n);
+    const nlohmann::json g = readJson(folder / "worker_graph.json");
+    size_t nodes = 0;
+    while (g.contains("node" + std::to_string(nodes))) ++nodes;
+    EXPECT_EQ(nodes, n);
+    for (const char* key : {"edges", "goal_location", "start_location", "landmarks", "actions", "env_name"})
+      EXPECT_TRUE(g.contains(key)) << key;
+    EXPECT_EQ(g.size(), n + 6);  // the nodes and the keys above, nothing else
+    EXPECT_TRUE(g["goal_location"].is_null());
+    EXPECT_TRUE(g["landmarks"].is_array());
+    EXPECT_EQ(g["env_name"], env);
+    EXPECT_EQ(g["actions"].size(), n);
+    EXPECT_NEAR(g["start_location"][0].get<double>(), t.decisions[0].pose.position.x(), 1e-5);
+    ASSERT_EQ(g["edges"].size(), n);
+    int ones = 0;
+    for (size_t i = 0; i < n; ++i) {
+      ASSERT_EQ(g["edges"][i].size(), n);
+      for (size_t j = 0; j < n; ++j) ones += g["edges"][i][j].get<int>();
+      if (i + 1 < n) {
+        EXPECT_EQ(g["edges"][i][i + 1], 1);
+      }
+    }
+    EXPECT_EQ(ones, 2 * (static_cast<int>(n) - 1));
+    for (size_t i = 0; i < n; ++i) {
+      const auto& node = g["node" + std::to_string(i)];
+      for (const char* key : {"img_path", "depth_path", "location", "orientation", "click_point", "reason"})
+        ASSERT_TRUE(node.contains(key)) << "node" << i << "." << key;
+      EXPECT_TRUE(fs::exists(folder / node["img_path"].get<std::string>()));
+      EXPECT_EQ(node["img_path"], steps["steps"][i]["rgb"]);
+      const double o = node["orientation"].get<double>();
+      EXPECT_GE(o, 0.0);
+      EXPECT_LT(o, 360.0);
+      EXPECT_NEAR(std::remainder(o - steps["steps"][i]["yaw_deg"].get<double>(), 360.0), 0.0, 1e-3);
+      EXPECT_NEAR(node["click_point"][0].get<double>(), t.decisions[i].click.u, 1e-9);
+      EXPECT_EQ(steps["steps"][i]["actions"].size(), static_cast<size_t>(t.decisions[i].actions.count));
+    }
+  }
+
+  // One frame against a fresh render at its pose: depth in millimetres, RGB in order.
+  const Trajectory t = readTrajectory(files[1]);
+  const size_t i = t.decisions.size() / 2;
+  const fs::path folder = dir / ("traj_" + fs::path(t.scene_id).stem().string() + "_1");
+  const nlohmann::json step = readJson(folder / "trajectory.json")["steps"][i];
+  const cv::Mat depth_mm = cv::imread((folder / step["depth"].get<std::string>()).string(), cv::IMREAD_UNCHANGED);
+  ASSERT_EQ(depth_mm.type(), CV_16UC1);
+  ASSERT_EQ(depth_mm.size(), cv::Size(640, 480));
+  auto simulator = simulatorIn(t.scene_id, 640, 480);
+  const sim::Observation& obs = simulator->reset(t.decisions[i].pose);
+  int checked = 0;
+  for (int v = 5; v < 480; v += 37)
+    for (int u = 5; u < 640; u += 41) {
+      const float m = obs.depth.at<float>(v, u);
+      EXPECT_LE(std::abs(depth_mm.at<uint16_t>(v, u) - std::lround(1000.0 * m)), 1) << u << "," << v << ": " << m;
+      checked += m > 0.0f;
+    }
+  EXPECT_GT(checked, 100);
+  const cv::Mat jpg = cv::imread((folder / step["rgb"].get<std::string>()).string(), cv::IMREAD_COLOR);
+  ASSERT_EQ(jpg.size(), cv::Size(640, 480));
+  cv::Mat want_bgr, swapped;
+  cv::cvtColor(obs.rgb, want_bgr, cv::COLOR_RGB2BGR);
+  const double err = cv::norm(jpg, want_bgr, cv::NORM_L1) / (640.0 * 480 * 3);
+  EXPECT_LT(err, 4.0);
+  EXPECT_LT(err, cv::norm(jpg, obs.rgb, cv::NORM_L1) / (640.0 * 480 * 3));  // not stored in RGB order
+  EXPECT_NEAR(step["position"][2].get<double>(), t.decisions[i].pose.position.z(), 1e-5);
 }
 
 TEST(Demos, TestHomesAreRefusedWhateverTheirName) {
