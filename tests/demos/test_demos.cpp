@@ -307,6 +307,7 @@ TEST(Demos, ExportImagesWritesLavnFoldersOfTheClickedFrames) {
   EXPECT_LT(err, 4.0);
   EXPECT_LT(err, cv::norm(jpg, obs.rgb, cv::NORM_L1) / (640.0 * 480 * 3));  // not stored in RGB order
   EXPECT_NEAR(step["position"][2].get<double>(), t.decisions[i].pose.position.z(), 1e-5);
+  fs::remove_all(dir);  // ~70 MB of images; kept when an assertion above stops the test
 }
 
 TEST(Demos, TestHomesAreRefusedWhateverTheirName) {
