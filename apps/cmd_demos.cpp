@@ -1,19 +1,29 @@
 // `navbench demos generate --scenes DIR --preset quick|paper [--seed S]
-//  [--threads K] --out DIR`: point-click exploration demonstrations in train
-// homes (demos/). `navbench demos stats DIR [--json]`: what a set holds.
+//  [--threads K] [--export-images] --out DIR`: point-click exploration
+// demonstrations in train homes (demos/), optionally with LAVN-layout image
+// folders. `navbench demos stats DIR [--json] [--heatmap PNG]`: what a set
+// holds and where its clicks fall. `navbench demos show DIR --trajectory N
+// --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (DemoSheet.h).
 #include "apps/Commands.h"
+#include "apps/DemoSheet.h"
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
 #include "core/SeededRng.h"
 #include "core/ThreadBudget.h"
+#include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
 #include "demos/FrameLoader.h"
+#include "demos/LavnExport.h"
+#include "demos/Trajectory.h"
 #include "sim/Renderer.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -28,10 +38,20 @@ namespace {
 
 namespace fs = std::filesystem;
 
+/// PNG through a temporary file and a rename: a heat map that exists is whole.
+void writePngAtomic(const std::string& path, const cv::Mat& rgb) {
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  std::vector<uchar> bytes;
+  if (!cv::imencode(".png", bgr, bytes)) fail("cannot encode '{}' as PNG", path);
+  demos::writeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
+}
+
 struct GenerateOptions {
   std::string scenes, preset = "quick", out;
   uint64_t seed = 0;
   int threads = 0;
+  bool export_images = false;
 };
 
 void generate(const GenerateOptions& o) {
@@ -47,6 +67,10 @@ void generate(const GenerateOptions& o) {
               sum.trajectories, sum.decisions, sum.actions, preset.name.c_str(),
               static_cast<unsigned long long>(o.seed), o.out.c_str(), sum.seconds,
               sum.seconds > 0 ? sum.decisions / sum.seconds : 0.0);
+  if (!o.export_images) return;
+  const demos::LavnExportSummary ex = demos::exportLavn(o.out, scenes, o.threads);
+  std::printf("exported %lld frames of %d trajectories (LAVN layout, traj_*/) in %.1f s (%.0f frames/s)\n", ex.frames,
+              ex.trajectories, ex.seconds, ex.seconds > 0 ? ex.frames / ex.seconds : 0.0);
 }
 
 struct BenchOptions {
@@ -111,23 +135,43 @@ void bench(const BenchOptions& o) {
   std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
 }
 
-void stats(const std::string& dir, bool json) {
+struct StatsOptions {
+  std::string dir, heatmap;  ///< heatmap "" = DIR/click_heatmap.png
+  bool json = false;
+};
+
+void stats(const StatsOptions& o) {
   long long frames = 0, actions = 0, forward = 0, collisions = 0, left = 0, right = 0;
+  // Decisions by what the Det rule made of their click: the mix to tune the expert by.
+  long long only_forward = 0, turn_forward = 0, only_turn = 0, none = 0;
   double coverage = 0.0;
-  const std::vector<std::string> files = demos::demoFiles(dir);
+  std::vector<agents::Click> clicks;
+  const std::vector<std::string> files = demos::demoFiles(o.dir);
   for (const std::string& f : files) {
     const demos::Trajectory t = demos::readTrajectory(f);
     coverage += t.coverage;
     frames += static_cast<long long>(t.decisions.size());
-    for (const demos::Decision& d : t.decisions)
+    for (const demos::Decision& d : t.decisions) {
+      clicks.push_back(d.click);
+      bool turned = false, moved = false;
       for (int i = 0; i < d.actions.count; ++i) {
         ++actions;
         forward += d.actions[i] == sim::Action::MoveForward;
         left += d.actions[i] == sim::Action::TurnLeft;
         right += d.actions[i] == sim::Action::TurnRight;
         collisions += d.collided[static_cast<size_t>(i)];
+        turned |= d.actions[i] == sim::Action::TurnLeft || d.actions[i] == sim::Action::TurnRight;
+        moved |= d.actions[i] == sim::Action::MoveForward;
       }
+      if (moved)
+        ++(turned ? turn_forward : only_forward);
+      else
+        ++(turned ? only_turn : none);
+    }
   }
+  const std::array<int, 2> size = demos::demoClickSize(o.dir);
+  const std::string heatmap = o.heatmap.empty() ? (fs::path(o.dir) / "click_heatmap.png").string() : o.heatmap;
+  writePngAtomic(heatmap, demos::clickHeatmap(clicks, size[0], size[1]));
   nlohmann::ordered_json j;
   j["trajectories"] = files.size();
   j["frames"] = frames;
@@ -135,7 +179,10 @@ void stats(const std::string& dir, bool json) {
   j["coverage_mean"] = files.empty() ? 0.0 : coverage / static_cast<double>(files.size());
   j["collision_rate"] = forward ? static_cast<double>(collisions) / static_cast<double>(forward) : 0.0;
   j["forward_fraction"] = actions ? static_cast<double>(forward) / static_cast<double>(actions) : 0.0;
-  std::printf("%s\n", json ? j.dump().c_str() : j.dump(2).c_str());
+  j["decisions_by_actions"] = {
+      {"forward", only_forward}, {"turn_forward", turn_forward}, {"turn", only_turn}, {"none", none}};
+  j["heatmap"] = heatmap;
+  std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
 }
 
 }  // namespace
@@ -164,13 +211,30 @@ void registerDemosCommand(CLI::App& app) {
   gen->add_option("--seed", g->seed, "seed of starts and clicks")->capture_default_str();
   gen->add_option("--threads", g->threads, "worker threads (0 = one per core)")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();
+  gen->add_flag("--export-images", g->export_images,
+                "also write LAVN-layout folders traj_<scene>_<k>/ (640x480 RGB jpg, 16-bit depth mm png, worker_graph.json)");
   gen->callback([g] { generate(*g); });
-  auto dir = std::make_shared<std::string>();
-  auto json = std::make_shared<bool>(false);
-  CLI::App* st = demos->add_subcommand("stats", "trajectories, frames, actions, coverage, collisions of a set");
-  st->add_option("DIR", *dir, "demonstration set")->required();
-  st->add_flag("--json", *json, "one JSON line");
-  st->callback([dir, json] { stats(*dir, *json); });
+  auto so = std::make_shared<StatsOptions>();
+  CLI::App* st = demos->add_subcommand(
+      "stats", "trajectories, frames, actions, coverage, collisions of a set, and a heat map of its clicks");
+  st->add_option("DIR", so->dir, "demonstration set")->required();
+  st->add_option("--heatmap", so->heatmap, "click heat map PNG (default DIR/click_heatmap.png)");
+  st->add_flag("--json", so->json, "one JSON line");
+  st->callback([so] { stats(*so); });
+  auto sh = std::make_shared<DemoSheetRequest>();
+  CLI::App* show = demos->add_subcommand(
+      "show", "contact sheet of every k-th frame of a trajectory with its click, next to the top-down path");
+  show->add_option("DIR", sh->set_dir, "demonstration set")->required();
+  show->add_option("--trajectory", sh->trajectory, "trajectory index in the manifest (0 = trajectory_0000.json)")
+      ->required();
+  show->add_option("--scenes", sh->scenes, "directory holding the trajectory's home (checked by file hash)")
+      ->required();
+  show->add_option("--out", sh->out, "sheet PNG")->required();
+  show->add_option("--every", sh->every, "show every k-th decision (default: about 24 frames)");
+  show->callback([sh] {
+    const int n = writeDemoSheet(*sh);
+    std::printf("wrote %s (%d frames)\n", sh->out.c_str(), n);
+  });
 }
 
 }  // namespace navbench::app
