@@ -118,6 +118,8 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
   std::vector<int32_t> dropped;   // targets given up on
   int32_t target = -1;
   int since_target = 0;
+  int turns_in_place = 0;  // decisions since the last forward step
+  int locked_side = 0;     // +1 right, -1 left while cornered
   ExpertRun run;
   const int cols = space.cols();
   auto cellOf = [&](const Eigen::Vector3f& p) { return space.rowOf(p.z()) * cols + space.colOf(p.x()); };
@@ -184,9 +186,19 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
     auto det = [&](const agents::Click& k) { return agents::detWorkerActions({k.u * sx, k.v * sy}, obs->depth); };
     d.actions = det(d.click);
     // Which side the path goes: the turn a side-edge click should make.
-    const bool path_right =
+    bool path_right =
         rightOfHeading(d.pose, path.size() > 1 ? path[std::min<size_t>(2, path.size() - 1)] : here);
+    // Turning in place for a while (cornered, every step would bump): keep
+    // turning one way until a step is free, instead of swinging back and
+    // forth as the path's side flips.
+    const bool cornered = turns_in_place >= c.stuck_turns;
+    if (cornered && locked_side == 0) locked_side = path_right ? 1 : -1;
+    if (cornered) path_right = locked_side > 0;
     const double edge_u = (path_right ? 0.85 : 0.15) * c.click_camera.width;
+    if (cornered) {
+      d.click = {edge_u, 0.5 * c.click_camera.height};
+      d.actions = det(d.click);
+    }
     if (d.actions.count == 0) {
       // Blocked ahead and aimed at the centre: click the side edge to turn.
       d.click = {edge_u, 0.5 * c.click_camera.height};
@@ -225,6 +237,10 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
       }
       seen.observe(sim.pose(), obs->depth, sim.config().camera);
     }
+    bool stepped = false;
+    for (int i = 0; i < d.actions.count; ++i) stepped |= d.actions[i] == sim::Action::MoveForward;
+    turns_in_place = stepped ? 0 : turns_in_place + 1;
+    if (stepped) locked_side = 0;
     run.decisions.push_back(d);
   }
   run.coverage = seen.coverage();

@@ -14,6 +14,8 @@
 //    shrinks; off the field of view the click goes to the side edge (0.15 W
 //    or 0.85 W, mid height). Seeded Gaussian noise (15 px) is added. Floor
 //    points are never clicked: Det would not move forward on them.
+//  - Cornered (several decisions without a step): it turns one way only
+//    until a step is free.
 #include "agents/DetWorker.h"
 #include "nav/Geodesic.h"
 #include "sim/Simulator.h"
@@ -39,6 +41,7 @@ struct ExpertConfig {
   int patience = 40;                          ///< decisions without reaching a target before it is dropped
   float min_target_distance = 1.5f;           ///< meters: nearer frontiers are left to the view to sweep
   float reached = 0.75f;                      ///< meters: a target this close is reached
+  int stuck_turns = 4;                        ///< decisions without a step before turning one way only
   bool avoid_bumps = true;                    ///< replace clicks whose forward step would collide (ground truth)
   float near_seen = 0.8f;                     ///< meters: cells this close to the agent count as seen
   /// Clearance the expert plans with (meters): a teleoperator keeps off the

@@ -43,7 +43,12 @@ DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& 
     const uint64_t seed = mixSeed(r.seed ^ mixSeed(0x64656d6f73ull + k));
     std::mt19937_64 rng(seed);
     sim::Pose start;
-    start.position = s.space->sampleOnIsland(rng, s.space->largestIsland());
+    // Start where the expert can plan from: the planning space's largest
+    // island (a pocket only the thin body fits in strands the expert).
+    const nav::NavigableSpace& plan = s.planning->space();
+    start.position = plan.sampleOnIsland(rng, plan.largestIsland());
+    if (s.space->islandOf(start.position) < 0)
+      start.position = s.space->snap(start.position, 0.5f).value_or(start.position);
     start.yaw = static_cast<float>(2.0 * M_PI * uniform01(rng));
     const ExpertRun run = runExpert(sim, *s.space, *s.planning, start, seed, expert, s.room_of);
     Trajectory& t = done[k];
@@ -59,7 +64,7 @@ DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& 
   nlohmann::ordered_json m;
   m["preset"] = r.preset.name;
   m["seed"] = r.seed;
-  m["generator_version"] = 2;  // 2: first-leg clicks, 0.35 m planning clearance
+  m["generator_version"] = 2;  // 2: first-leg clicks, 0.35 m planning clearance, starts where it can plan, one-way turns when cornered
   m["render_size"] = {r.width, r.height};
   m["click_size"] = {expert.click_camera.width, expert.click_camera.height};
   nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
