@@ -167,6 +167,7 @@ ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRe
                {"manifest_fnv1a64", fs::exists(manifest) ? fileHash(manifest) : std::string("none")},
                {"trajectories", data.trajectories().size()},
                {"decisions", data.size()}};
+  m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
   m["provenance"] = r.provenance;
   m["wall_seconds"] = result.wall_seconds;
   m["losses"] = {{"final", result.losses.empty() ? 0.0 : result.losses.back()},

@@ -8,7 +8,9 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 #include <vector>
 
 namespace navbench {
@@ -37,14 +39,26 @@ TEST(ParallelFor, VisitsEveryIndexOnceOnAnyThreadCount) {
 }
 
 TEST(ParallelFor, RethrowsTheFirstErrorAndStopsHandingOut) {
+  // Items after the failing one wait until it has thrown (and a little
+  // longer, for the hand-out to see it), so the check does not depend on
+  // how the threads are scheduled.
   std::atomic<int> ran{0};
+  std::atomic<bool> thrown{false};
   EXPECT_THROW(parallelFor(10000, 2,
                            [&](size_t i) {
                              ++ran;
-                             if (i == 3) throw std::runtime_error("boom");
+                             if (i == 3) {
+                               thrown = true;
+                               throw std::runtime_error("boom");
+                             }
+                             if (i < 3) return;
+                             const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+                             while (!thrown && std::chrono::steady_clock::now() < give_up)
+                               std::this_thread::sleep_for(std::chrono::milliseconds(1));
+                             std::this_thread::sleep_for(std::chrono::milliseconds(20));
                            }),
                std::runtime_error);
-  EXPECT_LT(ran.load(), 10000);
+  EXPECT_LT(ran.load(), 10);
 }
 
 TEST(ThreadBudget, WorkersTimesComputeThreadsFitTheCores) {
