@@ -69,7 +69,7 @@ TEST(ResNet18, LearnsWhereABrightSquareIs) {
   // Regress the (x, y) of a bright 8x8 square in a 32x32 image: after 80
   // Adam steps the error is well below always answering the mean position.
   torch::manual_seed(3);
-  configureTorchThreads(2);
+  configureTorchThreads(1);  // tests run side by side under ctest -j
   ResNet18 net(ResNetConfig{1, 8, 2});
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(3e-3));
   auto batch = [](int n) {

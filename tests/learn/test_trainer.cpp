@@ -60,7 +60,7 @@ ClickTrainRequest request(const fs::path& out, int epochs) {
   r.out = out.string();
   r.preset = clickNetPreset("quick");
   r.preset.epochs = epochs;
-  r.threads = 2;
+  r.threads = 1;  // ctest runs tests side by side: one torch thread each avoids oversubscription
   return r;
 }
 
@@ -109,7 +109,7 @@ TEST(Trainer, AnInterruptedRunResumesToTheSameLosses) {
 
 TEST(Trainer, AKilledCliRunResumesFromItsLastCheckpoint) {
   const fs::path out = tmp("killed");
-  const std::string args = fmt::format("train clicknet --demos {} --scenes {} --out {} --epochs 12 --threads 2",
+  const std::string args = fmt::format("train clicknet --demos {} --scenes {} --out {} --epochs 12 --threads 1",
                                        (kData / "quick").string(), (kData / "homes").string(), out.string());
   // Start, wait for the second checkpoint, kill -9.
   const std::string script = fmt::format(
