@@ -2,6 +2,7 @@
 
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
+#include "core/FileHash.h"
 #include "demos/DemoGenerator.h"
 #include "demos/Trajectory.h"
 #include "scenes/MeshLoader.h"
@@ -128,7 +129,7 @@ int writeDemoSheet(const DemoSheetRequest& r) {
   const fs::path scene_path = fs::path(r.scenes) / t.scene_id;
   if (!fs::is_regular_file(scene_path))
     fail("'{}' was made in '{}', which is not in --scenes '{}'", file, t.scene_id, r.scenes);
-  const std::string hash = fileHash(scene_path.string());
+  const std::string hash = fileFnv1aHex(scene_path.string());
   if (hash != t.scene_hash)
     fail("'{}' has hash {}, but '{}' was made in a file with hash {} (a different or regenerated home)",
          scene_path.string(), hash, file, t.scene_hash);

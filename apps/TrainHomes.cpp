@@ -1,6 +1,7 @@
 #include "apps/TrainHomes.h"
 
 #include "core/Error.h"
+#include "core/FileHash.h"
 #include "core/Hash.h"
 #include "scenes/HomeGenerator.h"
 #include "scenes/MeshExporter.h"
@@ -12,19 +13,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <set>
 
 namespace navbench::app {
 
 namespace fs = std::filesystem;
-
-std::string fileHash(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("cannot read '{}'", path);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return fmt::format("{:016x}", fnv1a(bytes));
-}
 
 namespace {
 
@@ -54,7 +47,7 @@ std::vector<demos::DemoScene> loadTrainHomes(const std::string& dir, int count) 
   for (const std::string& f : files) {
     demos::DemoScene s;
     s.id = fs::path(f).filename().string();
-    s.hash = fileHash(f);
+    s.hash = fileFnv1aHex(f);
     if (test_hashes.count(s.hash))
       fail("'{}' is a home of the test set (same mesh as one): demonstrations are made in train homes only", f);
     std::fprintf(stderr, "navbench: demos: preparing %s\n", s.id.c_str());
@@ -86,7 +79,7 @@ std::map<std::string, demos::FrameScene> loadFrameScenes(const std::string& dir,
     if (out.count(t.scene_id)) continue;
     const fs::path f = fs::path(dir) / t.scene_id;
     if (!fs::exists(f)) fail("--scenes '{}' has no '{}', which the demonstrations were made in", dir, t.scene_id);
-    out[t.scene_id] = {fileHash(f.string()), std::make_shared<const sim::Scene>(scenes::loadScene(f.string()))};
+    out[t.scene_id] = {fileFnv1aHex(f.string()), std::make_shared<const sim::Scene>(scenes::loadScene(f.string()))};
   }
   return out;
 }

@@ -13,10 +13,6 @@
 
 namespace navbench::app {
 
-/// FNV-1a 64 of a file's bytes, as 16 hex digits; throws navbench::Error
-/// naming the file when it cannot be read.
-std::string fileHash(const std::string& path);
-
 /// The .glb homes of `dir` in name order (the first `count` when > 0),
 /// loaded with collision, the body's navigable space, the expert's planning
 /// space and room labels (from the sidecar .json when there is one). Throws

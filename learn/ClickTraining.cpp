@@ -1,7 +1,7 @@
 #include "learn/ClickTraining.h"
 
 #include "core/Error.h"
-#include "core/Hash.h"
+#include "core/FileHash.h"
 #include "core/ParallelFor.h"
 #include "demos/Trajectory.h"
 #include "learn/ResNet.h"
@@ -12,8 +12,6 @@
 #include <torch/torch.h>
 
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace navbench::learn {
 
@@ -64,13 +62,6 @@ torch::Tensor inputOf(const demos::FrameBatch& b) {
   return torch::cat({x.slice(1, 0, 3), (x.slice(1, 3, 4) / 10.0f).clamp(0.0f, 1.0f)}, 1);
 }
 
-std::string fileHash(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) fail("cannot read '{}'", p.string());
-  std::stringstream s;
-  s << in.rdbuf();
-  return fmt::format("{:016x}", fnv1a(s.str()));
-}
 
 }  // namespace
 
@@ -157,14 +148,14 @@ ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRe
   m["kind"] = "click_net";
   m["format"] = 1;
   m["weights"] = "model.pt";
-  m["weights_fnv1a64"] = fileHash(out / "model.pt");
+  m["weights_fnv1a64"] = fileFnv1aHex((out / "model.pt").string());
   m["config"] = {{"preset", p.name}, {"arch", p.arch},   {"resnet_width", p.resnet_width},
                  {"input", {p.width, p.height}},   {"channels", "rgb [0,1], depth / 10 m clipped to [0,1]"},
                  {"output", "click (u / 640, v / 480)"}, {"epochs", p.epochs}, {"batch", p.batch},
                  {"lr", p.lr},         {"seed", r.seed}};
   const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
   m["data"] = {{"demos", fs::absolute(r.demos_dir).string()},
-               {"manifest_fnv1a64", fs::exists(manifest) ? fileHash(manifest) : std::string("none")},
+               {"manifest_fnv1a64", fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none")},
                {"trajectories", data.trajectories().size()},
                {"decisions", data.size()}};
   m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));

@@ -1,5 +1,7 @@
 // core/: hashing against published test vectors, the parallel-for and the
 // thread budget rule.
+#include "core/Error.h"
+#include "core/FileHash.h"
 #include "core/Hash.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"
@@ -9,6 +11,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -23,6 +26,18 @@ TEST(Hash, Fnv1aMatchesPublishedVectors) {
   EXPECT_EQ(fnv1a("foobar"), 0x85944171f73967e8ull);
   // Fields are separated: ("ab", "c") and ("a", "bc") differ.
   EXPECT_NE(Fnv1a().add("ab").add("c").value(), Fnv1a().add("a").add("bc").value());
+}
+
+TEST(Hash, FileFingerprintIsTheBytesHashInHex) {
+  const std::string path = ::testing::TempDir() + "navbench_filehash_a.txt";
+  std::ofstream(path, std::ios::binary) << "a";
+  EXPECT_EQ(fileFnv1aHex(path), "af63dc4c8601ec8c");  // FNV-1a 64 of "a", published vector
+  try {
+    fileFnv1aHex(path + ".missing");
+    FAIL() << "a missing file was hashed";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find(".missing"), std::string::npos) << e.what();
+  }
 }
 
 TEST(SeededRng, MixSeedIsSplitmix64) {
