@@ -39,10 +39,14 @@ void trainClickNet(const TrainOptions& o) {
   std::map<std::string, demos::FrameScene> scenes = loadFrameScenes(o.scenes, trajectories);
   const demos::DemoFrames data(std::move(trajectories), std::move(scenes));
   const learn::ClickTrainResult res = torchPlugin().trainClickNet(data, r, {});
-  std::printf("click net (%s): %zu epochs, final loss %.5f vs %.5f for the mean click (%.0f%%), %.1f s; wrote %s\n",
-              r.preset.name.c_str(), res.losses.size(), res.losses.empty() ? 0.0 : res.losses.back(), res.baseline,
-              res.baseline > 0 && !res.losses.empty() ? 100.0 * res.losses.back() / res.baseline : 0.0,
-              res.wall_seconds, res.model_json.c_str());
+  const double final_loss = res.losses.empty() ? 0.0 : res.losses.back();
+  std::printf("click net (%s): %zu epochs in %.1f s; loss %.5f vs %.5f for the mean click (%.0f%%)",
+              r.preset.name.c_str(), res.losses.size(), res.wall_seconds, final_loss, res.baseline,
+              res.baseline > 0 ? 100.0 * final_loss / res.baseline : 0.0);
+  if (!res.held_out_losses.empty())
+    std::printf("; held out %.5f vs %.5f (%.0f%%)", res.held_out_losses.back(), res.held_out_baseline,
+                res.held_out_baseline > 0 ? 100.0 * res.held_out_losses.back() / res.held_out_baseline : 0.0);
+  std::printf("; wrote %s\n", res.model_json.c_str());
 }
 
 }  // namespace

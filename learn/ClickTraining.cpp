@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 #include <torch/torch.h>
 
+#include <cmath>
 #include <filesystem>
 
 namespace navbench::learn {
@@ -65,33 +66,51 @@ torch::Tensor inputOf(const demos::FrameBatch& b) {
 
 }  // namespace
 
-ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRequest& r,
+/// Clicks at the click camera's size, as fractions of it: u0, v0, u1, v1, ...
+std::vector<float> clickTargets(const demos::DemoFrames& d) {
+  const sim::CameraSpec click_camera;
+  std::vector<float> out(2 * d.size());
+  for (size_t i = 0; i < d.size(); ++i) {
+    out[2 * i] = static_cast<float>(d.decision(i).click.u / click_camera.width);
+    out[2 * i + 1] = static_cast<float>(d.decision(i).click.v / click_camera.height);
+  }
+  return out;
+}
+
+/// mse_loss of always answering (u, v): the mean of both squared errors.
+double constantLoss(const std::vector<float>& clicks, double u, double v) {
+  double sum = 0.0;
+  for (size_t i = 0; i + 1 < clicks.size(); i += 2)
+    sum += 0.5 * ((clicks[i] - u) * (clicks[i] - u) + (clicks[i + 1] - v) * (clicks[i + 1] - v));
+  return clicks.empty() ? 0.0 : sum / static_cast<double>(clicks.size() / 2);
+}
+
+ClickTrainResult trainClickNet(const demos::DemoFrames& all, const ClickTrainRequest& r,
                                const std::function<void(int)>& after_epoch) {
   const ClickNetPreset& p = r.preset;
   if (p.arch != "tiny" && p.arch != "resnet18") fail("click net: unknown arch '{}'", p.arch);
-  if (data.size() == 0) fail("click net: '{}' holds no decisions", r.demos_dir);
+  if (all.size() == 0) fail("click net: '{}' holds no decisions", r.demos_dir);
+  // Every sixth trajectory is held out: the loss on frames never trained on.
+  std::vector<demos::Trajectory> train_set, held_set;
+  for (size_t k = 0; k < all.trajectories().size(); ++k)
+    (k % 6 == 5 ? held_set : train_set).push_back(all.trajectories()[k]);
+  const demos::DemoFrames data(std::move(train_set), all.scenes(), all.cameraHeight());
+  const demos::DemoFrames held(std::move(held_set), all.scenes(), all.cameraHeight());
   configureTorchThreads(r.threads > 0 ? r.threads : hardwareThreads());
   torch::manual_seed(r.seed);
   ClickNet net(p);
   torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(p.lr));
 
-  // Targets: clicks at the click camera's size, as fractions of it.
-  const sim::CameraSpec click_camera;
-  std::vector<float> clicks(2 * data.size());
+  const std::vector<float> clicks = clickTargets(data), held_clicks = clickTargets(held);
   double mean_u = 0.0, mean_v = 0.0;
-  for (size_t i = 0; i < data.size(); ++i) {
-    clicks[2 * i] = static_cast<float>(data.decision(i).click.u / click_camera.width);
-    clicks[2 * i + 1] = static_cast<float>(data.decision(i).click.v / click_camera.height);
-    mean_u += clicks[2 * i];
-    mean_v += clicks[2 * i + 1];
+  for (size_t i = 0; i + 1 < clicks.size(); i += 2) {
+    mean_u += clicks[i];
+    mean_v += clicks[i + 1];
   }
   mean_u /= static_cast<double>(data.size());
   mean_v /= static_cast<double>(data.size());
-  double baseline = 0.0;  // mse_loss of the mean click: the mean of both squared errors
-  for (size_t i = 0; i < data.size(); ++i)
-    baseline += 0.5 * ((clicks[2 * i] - mean_u) * (clicks[2 * i] - mean_u) +
-                       (clicks[2 * i + 1] - mean_v) * (clicks[2 * i + 1] - mean_v));
-  baseline /= static_cast<double>(data.size());
+  const double baseline = constantLoss(clicks, mean_u, mean_v);
+  const double held_baseline = constantLoss(held_clicks, mean_u, mean_v);
 
   TrainerConfig tc;
   tc.out = r.out;
@@ -105,31 +124,55 @@ ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRe
   tc.label = "train clicknet";
   tc.settings = {{"arch", p.arch}, {"resnet_width", p.resnet_width}, {"input", {p.width, p.height}},
                  {"batch", p.batch},  {"lr", p.lr},                   {"seed", r.seed},
-                 {"decisions", data.size()}};
+                 {"decisions", all.size()}};
   Trainer trainer(tc, *net, optimizer);
   ClickTrainResult result;
   result.resumed_epochs = trainer.restore();
   result.baseline = baseline;
   std::vector<float> target;
+  auto lossOf = [&](const demos::FrameBatch& b, const std::vector<float>& from) {
+    target.resize(2 * b.count());
+    for (size_t k = 0; k < b.count(); ++k) {
+      target[2 * k] = from[2 * b.samples[k]];
+      target[2 * k + 1] = from[2 * b.samples[k] + 1];
+    }
+    const torch::Tensor y = torch::from_blob(target.data(), {static_cast<int64_t>(b.count()), 2});
+    return torch::mse_loss(net->forward(inputOf(b)), y);
+  };
+  Trainer::Validate validate;
+  if (held.size() > 0)
+    validate = [&] {
+      torch::NoGradGuard no_grad;
+      net->eval();
+      std::vector<std::vector<size_t>> batches;
+      for (size_t i = 0; i < held.size(); i += static_cast<size_t>(p.batch)) {
+        batches.emplace_back();
+        for (size_t k = i; k < std::min(held.size(), i + static_cast<size_t>(p.batch)); ++k) batches.back().push_back(k);
+      }
+      demos::FramePrefetcher loader(held, std::move(batches), p.width, p.height, tc.render_workers);
+      demos::FrameBatch b;
+      double sum = 0.0;
+      while (loader.next(b)) sum += lossOf(b, held_clicks).item<double>() * static_cast<double>(b.count());
+      return sum / static_cast<double>(held.size());
+    };
   trainer.fit(
       data,
       [&](const demos::FrameBatch& b) {
-        target.resize(2 * b.count());
-        for (size_t k = 0; k < b.count(); ++k) {
-          target[2 * k] = clicks[2 * b.samples[k]];
-          target[2 * k + 1] = clicks[2 * b.samples[k] + 1];
-        }
-        const torch::Tensor y = torch::from_blob(target.data(), {static_cast<int64_t>(b.count()), 2});
-        const torch::Tensor loss = torch::mse_loss(net->forward(inputOf(b)), y);
+        const torch::Tensor loss = lossOf(b, clicks);
         optimizer.zero_grad();
         loss.backward();
         optimizer.step();
         return loss.item<double>();
       },
+      validate,
       [&](const EpochRecord& e) {
         if (after_epoch) after_epoch(e.epoch);
       });
-  for (const EpochRecord& e : trainer.history()) result.losses.push_back(e.loss);
+  for (const EpochRecord& e : trainer.history()) {
+    result.losses.push_back(e.loss);
+    if (std::isfinite(e.val_loss)) result.held_out_losses.push_back(e.val_loss);
+  }
+  result.held_out_baseline = held_baseline;
   result.wall_seconds = trainer.wallSeconds();
 
   // The model: weights, then the manifest (last, so a model.json means done).
@@ -156,14 +199,24 @@ ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRe
   const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
   m["data"] = {{"demos", fs::absolute(r.demos_dir).string()},
                {"manifest_fnv1a64", fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none")},
-               {"trajectories", data.trajectories().size()},
-               {"decisions", data.size()}};
+               {"trajectories", all.trajectories().size()},
+               {"decisions", all.size()},
+               {"held_out", "every sixth trajectory (index % 6 == 5)"},
+               {"train_decisions", data.size()},
+               {"held_out_decisions", held.size()}};
   m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
   m["provenance"] = r.provenance;
   m["wall_seconds"] = result.wall_seconds;
-  m["losses"] = {{"final", result.losses.empty() ? 0.0 : result.losses.back()},
-                 {"mean_click_baseline", baseline},
-                 {"per_epoch", result.losses}};
+  nlohmann::ordered_json losses;
+  losses["final"] = result.losses.empty() ? 0.0 : result.losses.back();
+  losses["mean_click_baseline"] = baseline;
+  losses["per_epoch"] = result.losses;
+  if (!result.held_out_losses.empty()) {
+    losses["held_out_final"] = result.held_out_losses.back();
+    losses["held_out_mean_click_baseline"] = held_baseline;  // the training set's mean click
+    losses["held_out_per_epoch"] = result.held_out_losses;
+  }
+  m["losses"] = losses;
   result.model_json = (out / "model.json").string();
   demos::writeFileAtomic(result.model_json, m.dump(2) + "\n");
   return result;

@@ -50,12 +50,15 @@ struct ClickTrainResult {
   int resumed_epochs = 0;        ///< epochs found done in a checkpoint
   std::vector<double> losses;    ///< mean training loss per epoch, all sessions
   double baseline = 0.0;         ///< loss of always answering the mean click
+  std::vector<double> held_out_losses;  ///< per epoch, on the held-out trajectories (every sixth)
+  double held_out_baseline = 0.0;       ///< the training mean click's loss on them
   double wall_seconds = 0.0;     ///< training time over all sessions
   std::string model_json;        ///< path of the manifest written
 };
 
-/// Trains (or resumes) the click network on every decision of `data` and
-/// writes model.pt and model.json into request.out. `after_epoch(epoch)`
+/// Trains (or resumes) the click network on `data` less every sixth
+/// trajectory, which is held out and measured after each epoch, and writes
+/// model.pt and model.json into request.out. `after_epoch(epoch)`
 /// runs after each checkpoint. Throws navbench::Error for a bad request, a
 /// directory holding another run, or a non-finite loss.
 ClickTrainResult trainClickNet(const demos::DemoFrames& data, const ClickTrainRequest& request,

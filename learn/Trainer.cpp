@@ -12,9 +12,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <mutex>
 #include <sstream>
 
@@ -69,7 +71,11 @@ class TrainProgress {
 
 nlohmann::json historyJson(const std::vector<EpochRecord>& h) {
   nlohmann::json out = nlohmann::json::array();
-  for (const EpochRecord& r : h) out.push_back({{"epoch", r.epoch}, {"loss", r.loss}, {"seconds", r.seconds}});
+  for (const EpochRecord& r : h) {
+    nlohmann::json e = {{"epoch", r.epoch}, {"loss", r.loss}, {"seconds", r.seconds}};
+    if (std::isfinite(r.val_loss)) e["val_loss"] = r.val_loss;
+    out.push_back(e);
+  }
   return out;
 }
 
@@ -121,7 +127,8 @@ int Trainer::restore() {
     }
     history_.clear();
     for (const auto& r : state.at("history"))
-      history_.push_back({r.at("epoch").get<int>(), r.at("loss").get<double>(), r.at("seconds").get<double>()});
+      history_.push_back({r.at("epoch").get<int>(), r.at("loss").get<double>(), r.at("seconds").get<double>(),
+                          r.value("val_loss", std::numeric_limits<double>::quiet_NaN())});
     wall_seconds_ = state.at("wall_seconds").get<double>();
     std::istringstream rng(state.at("shuffle_rng").get<std::string>());
     rng >> shuffle_;
@@ -202,6 +209,7 @@ std::vector<std::vector<size_t>> Trainer::epochBatches(size_t samples) {
 }
 
 const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, const Step& step,
+                                             const Validate& validate,
                                              const std::function<void(const EpochRecord&)>& after_epoch) {
   if (!restored_) restore();
   if (data.size() == 0) fail("trainer: the demonstration set has no decisions");
@@ -244,6 +252,11 @@ const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, cons
     EpochRecord r;
     r.epoch = e + 1;
     r.loss = sum / static_cast<double>(per_epoch);
+    if (validate) {
+      r.val_loss = validate();
+      model_.train();
+      std::fprintf(stderr, "%s: epoch %d held-out loss %.5f\n", config_.label.c_str(), r.epoch, r.val_loss);
+    }
     r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
     wall_seconds_ += r.seconds;
     history_.push_back(r);

@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -44,6 +45,7 @@ struct EpochRecord {
   int epoch = 0;          ///< 1-based
   double loss = 0.0;      ///< mean batch loss
   double seconds = 0.0;
+  double val_loss = std::numeric_limits<double>::quiet_NaN();  ///< held-out loss; NaN without validation
 };
 
 class Trainer {
@@ -60,9 +62,14 @@ class Trainer {
   /// is unreadable, or when its settings differ from config.settings.
   int restore();
 
-  /// Trains the epochs left after restore(); after_epoch(record) runs once
-  /// a checkpoint is written (tests interrupt there).
+  /// Held-out loss after an epoch (no gradient, must not draw from torch's RNG).
+  using Validate = std::function<double()>;
+
+  /// Trains the epochs left after restore(); `validate`, when given, runs
+  /// after each epoch; after_epoch(record) runs once a checkpoint is written
+  /// (tests interrupt there).
   const std::vector<EpochRecord>& fit(const demos::DemoFrames& data, const Step& step,
+                                      const Validate& validate = {},
                                       const std::function<void(const EpochRecord&)>& after_epoch = {});
 
   const std::vector<EpochRecord>& history() const { return history_; }
