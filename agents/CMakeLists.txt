@@ -15,3 +15,4 @@ navbench_include_root(navbench_agents agents)
 target_link_libraries(navbench_agents
   PUBLIC navbench_sim
   PRIVATE navbench_warnings yaml-cpp)
+add_subdirectory(feudalnav)
