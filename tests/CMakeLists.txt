@@ -58,6 +58,7 @@ navbench_add_test(test_home_views scenes/test_home_views.cpp LIBS navbench_sim n
 navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navbench_agents)
 navbench_add_test(test_det_worker agents/test_det_worker.cpp LIBS navbench_agents)
 navbench_add_test(test_isomap agents/test_landmark_isomap.cpp LIBS navbench_feudalnav_maps)
+navbench_add_test(test_memory_proxy_map agents/test_memory_proxy_map.cpp LIBS navbench_feudalnav_maps)
 navbench_add_test(test_click_expert demos/test_click_expert.cpp LIBS navbench_demos navbench_scenes)
 navbench_add_test(test_demos CLI demos/test_demos.cpp LIBS navbench_demos navbench_scenes nlohmann_json::nlohmann_json)
 # Frame loading and training read the quick demonstration set: the

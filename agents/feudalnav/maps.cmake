@@ -3,6 +3,7 @@
 add_library(navbench_feudalnav_maps
   ${CMAKE_CURRENT_LIST_DIR}/TopEigenpairs.cpp
   ${CMAKE_CURRENT_LIST_DIR}/LandmarkIsomap.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/MemoryProxyMap.cpp
 )
 target_link_libraries(navbench_feudalnav_maps
   PUBLIC navbench_agents Eigen3::Eigen ${OpenCV_LIBS}

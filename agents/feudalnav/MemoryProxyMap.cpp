@@ -1,0 +1,235 @@
+#include "agents/feudalnav/MemoryProxyMap.h"
+
+#include "core/Error.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+
+namespace navbench::agents::feudalnav {
+namespace {
+
+constexpr int kMaxSide = 16384;
+
+void requirePositive(double v, const char* field) {
+  if (!(std::isfinite(v) && v > 0.0)) fail("MemoryProxyMap: {} = {} must be a finite number > 0", field, v);
+}
+
+void validate(const MemoryProxyMapConfig& c) {
+  if (c.width < 1 || c.width > kMaxSide) fail("MemoryProxyMap: width = {} is outside [1, {}]", c.width, kMaxSide);
+  if (c.height < 1 || c.height > kMaxSide) fail("MemoryProxyMap: height = {} is outside [1, {}]", c.height, kMaxSide);
+  requirePositive(c.pixels_per_unit, "pixels_per_unit");
+  requirePositive(c.sigma_px, "sigma_px");
+  requirePositive(c.truncate_sigmas, "truncate_sigmas");
+  requirePositive(c.saturation, "saturation");
+  requirePositive(c.disc_radius_px, "disc_radius_px");
+  requirePositive(c.cluster_radius_px, "cluster_radius_px");
+  if (!(std::isfinite(c.cluster_growth_px) && c.cluster_growth_px >= 0.0))
+    fail("MemoryProxyMap: cluster_growth_px = {} must be a finite number >= 0", c.cluster_growth_px);
+  if (!(std::isfinite(c.cluster_max_radius_px) && c.cluster_max_radius_px >= c.cluster_radius_px))
+    fail("MemoryProxyMap: cluster_max_radius_px = {} must be finite and >= cluster_radius_px = {}",
+         c.cluster_max_radius_px, c.cluster_radius_px);
+}
+
+// Pixel range [lo, hi] within `reach` of centre, clipped to [0, size - 1];
+// empty (lo > hi) when it misses the canvas. Doubles first: the centre may be
+// far off the canvas.
+void span(double centre, double reach, int size, int& lo, int& hi) {
+  const double a = std::max(0.0, std::ceil(centre - reach)), b = std::min(size - 1.0, std::floor(centre + reach));
+  if (!(a <= b)) {
+    lo = 1, hi = 0;
+    return;
+  }
+  lo = static_cast<int>(a), hi = static_cast<int>(b);
+}
+
+}  // namespace
+
+const char* mpmVariantName(MpmVariant variant) {
+  switch (variant) {
+    case MpmVariant::Heat: return "H";
+    case MpmVariant::Clusters: return "C";
+    case MpmVariant::All: return "A";
+  }
+  return "?";
+}
+
+MpmVariant parseMpmVariant(const std::string& name) {
+  for (MpmVariant v : {MpmVariant::Heat, MpmVariant::Clusters, MpmVariant::All})
+    if (name == mpmVariantName(v)) return v;
+  fail("unknown memory proxy map variant \"{}\" (expected H, C or A)", name);
+}
+
+MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(config) {
+  validate(config_);
+  canvas_ = cv::Mat::zeros(config_.height, config_.width, CV_32FC1);
+  rendered_ = cv::Mat::zeros(config_.height, config_.width, CV_8UC3);
+  cv::Mat levels(1, 256, CV_8UC1), bgr;
+  for (int i = 0; i < 256; ++i) levels.at<uchar>(0, i) = static_cast<uchar>(i);
+  cv::applyColorMap(levels, bgr, cv::COLORMAP_INFERNO);
+  palette_.resize(256);
+  for (int i = 0; i < 256; ++i) {
+    const cv::Vec3b c = bgr.at<cv::Vec3b>(0, i);
+    palette_[static_cast<size_t>(i)] = {c[2], c[1], c[0]};
+  }
+  palette_[0] = {0, 0, 0};
+  const size_t window = static_cast<size_t>(2.0 * std::ceil(config_.truncate_sigmas * config_.sigma_px)) + 3;
+  weights_x_.resize(window);
+  weights_y_.resize(window);
+}
+
+void MemoryProxyMap::reset() {
+  canvas_.setTo(0.0f);
+  rendered_.setTo(cv::Scalar::all(0));
+  centres_.clear();
+  last_ = {0.0f, 0.0f};
+  observations_ = 0;
+  outside_ = 0;
+}
+
+Eigen::Vector2f MemoryProxyMap::toPixel(const Eigen::Vector2f& location) const {
+  const float s = static_cast<float>(config_.pixels_per_unit);
+  return {static_cast<float>(config_.width / 2) + location.x() * s, static_cast<float>(config_.height / 2) - location.y() * s};
+}
+
+bool MemoryProxyMap::onCanvas(const Eigen::Vector2f& pixel) const {
+  const double u = std::floor(static_cast<double>(pixel.x()) + 0.5), v = std::floor(static_cast<double>(pixel.y()) + 0.5);
+  return u >= 0.0 && u < config_.width && v >= 0.0 && v < config_.height;
+}
+
+void MemoryProxyMap::render(int row, int col) {
+  const float m = canvas_.at<float>(row, col);
+  int level;
+  if (config_.variant == MpmVariant::Heat) {
+    level = static_cast<int>(std::lround(255.0 * (1.0 - std::exp(-static_cast<double>(m) / config_.saturation))));
+  } else {
+    level = m > 0.5f ? 255 : 0;
+  }
+  rendered_.at<cv::Vec3b>(row, col) = palette_[static_cast<size_t>(std::clamp(level, 0, 255))];
+}
+
+void MemoryProxyMap::addGaussian(const Eigen::Vector2f& pixel) {
+  const double reach = config_.truncate_sigmas * config_.sigma_px, u = pixel.x(), v = pixel.y();
+  int c0, c1, r0, r1;
+  span(u, reach, config_.width, c0, c1);
+  span(v, reach, config_.height, r0, r1);
+  if (c0 > c1 || r0 > r1) return;
+  // exp(-(dx^2 + dy^2) / 2 sigma^2) = exp(-dx^2 / 2 sigma^2) exp(-dy^2 / 2 sigma^2).
+  const double k = -0.5 / (config_.sigma_px * config_.sigma_px);
+  for (int c = c0; c <= c1; ++c) weights_x_[static_cast<size_t>(c - c0)] = static_cast<float>(std::exp(k * (c - u) * (c - u)));
+  for (int r = r0; r <= r1; ++r) weights_y_[static_cast<size_t>(r - r0)] = static_cast<float>(std::exp(k * (r - v) * (r - v)));
+  const double reach2 = reach * reach;
+  for (int r = r0; r <= r1; ++r) {
+    float* row = canvas_.ptr<float>(r);
+    const double dy2 = (r - v) * (r - v);
+    for (int c = c0; c <= c1; ++c) {
+      if ((c - u) * (c - u) + dy2 > reach2) continue;  // a round window
+      row[c] += weights_y_[static_cast<size_t>(r - r0)] * weights_x_[static_cast<size_t>(c - c0)];
+      render(r, c);
+    }
+  }
+}
+
+void MemoryProxyMap::addDisc(const Eigen::Vector2f& pixel, double radius) {
+  const double u = pixel.x(), v = pixel.y();
+  int c0, c1, r0, r1;
+  span(u, radius, config_.width, c0, c1);
+  span(v, radius, config_.height, r0, r1);
+  const double radius2 = radius * radius;
+  for (int r = r0; r <= r1 && c0 <= c1; ++r) {
+    float* row = canvas_.ptr<float>(r);
+    const double dy2 = (r - v) * (r - v);
+    for (int c = c0; c <= c1; ++c)
+      if ((c - u) * (c - u) + dy2 <= radius2 && row[c] == 0.0f) {
+        row[c] = 1.0f;
+        render(r, c);
+      }
+  }
+}
+
+bool MemoryProxyMap::add(const Eigen::Vector2f& location, int cluster) {
+  if (!location.allFinite()) fail("MemoryProxyMap::add: location ({}, {}) is not finite", location.x(), location.y());
+  Eigen::Vector2f drawn = location;
+  switch (config_.variant) {
+    case MpmVariant::Heat:
+      addGaussian(toPixel(location));
+      break;
+    case MpmVariant::All:
+      addDisc(toPixel(location), config_.disc_radius_px);
+      break;
+    case MpmVariant::Clusters: {
+      if (cluster < 0 || cluster > clusters())
+        fail("MemoryProxyMap::add: cluster id {} is outside [0, {}] (existing centres, or the next id for a new one)",
+             cluster, clusters());
+      if (cluster == clusters()) centres_.push_back({location, 0});
+      Centre& centre = centres_[static_cast<size_t>(cluster)];
+      ++centre.visits;
+      drawn = centre.location;
+      // The disc only grows, so drawing the larger one over the old suffices.
+      const double radius = std::min(config_.cluster_max_radius_px,
+                                     config_.cluster_radius_px + config_.cluster_growth_px * centre.visits);
+      addDisc(toPixel(drawn), radius);
+      break;
+    }
+  }
+  last_ = location;
+  ++observations_;
+  const bool inside = onCanvas(toPixel(drawn));
+  if (!inside) ++outside_;
+  return inside;
+}
+
+float MemoryProxyMap::value(const Eigen::Vector2f& location) const {
+  const Eigen::Vector2f p = toPixel(location);
+  const double u = p.x(), v = p.y();
+  if (!(u > -1.0 && u < config_.width && v > -1.0 && v < config_.height)) return 0.0f;  // also NaN
+  const int c = static_cast<int>(std::floor(u)), r = static_cast<int>(std::floor(v));
+  const double fx = u - c, fy = v - r;
+  auto at = [&](int row, int col) {
+    return row >= 0 && row < config_.height && col >= 0 && col < config_.width ? canvas_.at<float>(row, col) : 0.0f;
+  };
+  return static_cast<float>((1 - fy) * ((1 - fx) * at(r, c) + fx * at(r, c + 1)) +
+                            fy * ((1 - fx) * at(r + 1, c) + fx * at(r + 1, c + 1)));
+}
+
+void MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height, cv::Mat& out) const {
+  if (width < 1 || height < 1) fail("MemoryProxyMap::crop: size {}x{} must be positive", width, height);
+  if (!centre.allFinite()) fail("MemoryProxyMap::crop: centre ({}, {}) is not finite", centre.x(), centre.y());
+  out.create(height, width, CV_8UC3);
+  out.setTo(cv::Scalar::all(0));
+  const Eigen::Vector2f p = toPixel(centre);
+  // The view's top-left corner on the canvas, and the overlap (doubles: the
+  // centre may be far off the canvas).
+  const double x0 = std::floor(static_cast<double>(p.x()) + 0.5) - width / 2;
+  const double y0 = std::floor(static_cast<double>(p.y()) + 0.5) - height / 2;
+  const double ax = std::max(0.0, x0), bx = std::min<double>(config_.width, x0 + width);
+  const double ay = std::max(0.0, y0), by = std::min<double>(config_.height, y0 + height);
+  if (!(ax < bx && ay < by)) return;
+  const cv::Rect from(static_cast<int>(ax), static_cast<int>(ay), static_cast<int>(bx - ax), static_cast<int>(by - ay));
+  rendered_(from).copyTo(out(cv::Rect(static_cast<int>(ax - x0), static_cast<int>(ay - y0), from.width, from.height)));
+}
+
+cv::Mat MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height) const {
+  cv::Mat out;
+  crop(centre, width, height, out);
+  return out;
+}
+
+cv::Mat MemoryProxyMap::picture() const {
+  cv::Mat out = rendered_.clone();
+  const Eigen::Vector2f p = toPixel(last_);
+  if (observations_ > 0 && onCanvas(p)) {
+    const int radius = std::max(4, static_cast<int>(std::lround(config_.variant == MpmVariant::Heat ? config_.sigma_px : config_.disc_radius_px)));
+    cv::circle(out, {static_cast<int>(std::lround(p.x())), static_cast<int>(std::lround(p.y()))}, radius,
+               cv::Scalar(0, 255, 255), 1, cv::LINE_AA);
+  }
+  return out;
+}
+
+int MemoryProxyMap::visits(int cluster) const {
+  if (cluster < 0 || cluster >= clusters()) fail("MemoryProxyMap::visits: no cluster {} ({} so far)", cluster, clusters());
+  return centres_[static_cast<size_t>(cluster)].visits;
+}
+
+}  // namespace navbench::agents::feudalnav
