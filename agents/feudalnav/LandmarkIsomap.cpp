@@ -205,9 +205,14 @@ int joinComponents(const Eigen::MatrixXf& x, const Eigen::VectorXf& norms, const
     for (size_t b = 0; b < c; ++b) {
       if (b == a) continue;
       const float* first = d2 + start[b];
-      const float* last = d2 + start[b + 1];
-      const float* at = std::min_element(first, last);  // the first minimum: lowest original index
-      if (*at < row[b].d2) row[b] = {*at, i, order[static_cast<size_t>(at - d2)]};
+      const Eigen::Index length = start[b + 1] - start[b];
+      // A vectorised minimum; the scalar search for its place only when it
+      // improves the table, which soon becomes rare.
+      const float best = Eigen::Map<const Eigen::VectorXf>(first, length).minCoeff();
+      if (best < row[b].d2) {
+        const float* at = std::find(first, first + length, best);  // the first: lowest original index
+        row[b] = {best, i, order[static_cast<size_t>(at - d2)]};
+      }
     }
   });
   // Candidates a < b, the lexicographic minimum over threads and both
