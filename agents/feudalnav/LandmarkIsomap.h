@@ -35,7 +35,7 @@ struct LandmarkIsomapConfig {
   int landmarks = 2000;  ///< m; clamped to N, fewer when the remaining points coincide with landmarks
   int dimensions = 2;    ///< d, the output dimensions, in [1, m - 1]
   uint64_t seed = 0;     ///< picks the first landmark (and the eigen solver's start vector)
-  int threads = 0;       ///< kNN and triangulation threads; 0 = one per hardware thread
+  int threads = 0;       ///< kNN and triangulation threads, 0 = one per hardware thread; results do not depend on it
 };
 
 /// Wall seconds per stage, for benchmarks and logs.
