@@ -23,7 +23,7 @@ option(NAVBENCH_WITH_TORCH "Build learn/ and the learned agents (Debian's libtor
 set(OpenGL_GL_PREFERENCE GLVND)
 find_package(OpenGL REQUIRED COMPONENTS OpenGL EGL)
 find_package(Bullet REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(assimp REQUIRED)
 find_package(ompl REQUIRED)

@@ -15,3 +15,6 @@ navbench_include_root(navbench_agents agents)
 target_link_libraries(navbench_agents
   PUBLIC navbench_sim
   PRIVATE navbench_warnings yaml-cpp)
+
+# Learned agents, one directory each.
+add_subdirectory(feudalnav)

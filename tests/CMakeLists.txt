@@ -57,6 +57,7 @@ navbench_add_test(test_cmd_scenes CLI scenes/test_cmd_scenes.cpp LIBS navbench_s
 navbench_add_test(test_home_views scenes/test_home_views.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navbench_agents)
 navbench_add_test(test_det_worker agents/test_det_worker.cpp LIBS navbench_agents)
+navbench_add_test(test_keypoint_matcher agents/test_keypoint_matcher.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_click_expert demos/test_click_expert.cpp LIBS navbench_demos navbench_scenes)
 navbench_add_test(test_demos CLI demos/test_demos.cpp LIBS navbench_demos navbench_scenes nlohmann_json::nlohmann_json)
 # Frame loading and training read the quick demonstration set: the

@@ -1,0 +1,9 @@
+# navbench_feudalnav: FeudalNav's torch-free parts (keypoint matching and the
+# high-level manager's clusters). Torch-based tiers go in a target of their own.
+add_library(navbench_feudalnav
+  KeypointMatcher.cpp
+  KeypointClusters.cpp
+)
+target_link_libraries(navbench_feudalnav
+  PUBLIC navbench_agents navbench_sim ${OpenCV_LIBS} Eigen3::Eigen
+  PRIVATE navbench_warnings)

@@ -1,0 +1,176 @@
+#include "agents/feudalnav/KeypointMatcher.h"
+
+#include "core/Error.h"
+
+#include <opencv2/calib3d.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cstdint>
+#include <limits>
+
+namespace navbench::feudalnav {
+
+namespace {
+
+cv::Mat toGrey(const cv::Mat& image) {
+  if (image.empty()) fail("KeypointMatcher::describe: empty image");
+  if (image.depth() != CV_8U) fail("KeypointMatcher::describe: image depth {} is not 8-bit", image.depth());
+  cv::Mat grey;
+  switch (image.channels()) {
+    case 1: return image;
+    case 3: cv::cvtColor(image, grey, cv::COLOR_RGB2GRAY); return grey;
+    case 4: cv::cvtColor(image, grey, cv::COLOR_RGBA2GRAY); return grey;
+    default: fail("KeypointMatcher::describe: {} channels (want 1, 3 or 4)", image.channels());
+  }
+}
+
+cv::Ptr<cv::Feature2D> makeDetector(const KeypointMatcherConfig& c) {
+  // Made per call: OpenCV does not promise that one detector may run on
+  // several threads, and making one costs microseconds.
+  if (c.detector == Detector::Sift)
+    return cv::SIFT::create(c.max_features, 3, 0.04, 10, 1.6, CV_8U);  // 8-bit: 4x less to store and to compare
+  return cv::ORB::create(c.max_features);
+}
+
+/// Mutual nearest neighbours that pass the ratio test in both directions,
+/// from one full distance matrix (squared L2 for SIFT, Hamming for ORB).
+void mutualRatioMatches(const Features& a, const Features& b, const KeypointMatcherConfig& c,
+                        std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
+  pa.clear();
+  pb.clear();
+  const int na = a.descriptors.rows, nb = b.descriptors.rows;
+  if (na == 0 || nb == 0) return;
+  const bool hamming = c.detector == Detector::Orb;
+  cv::Mat dist;  // na x nb, CV_32S
+  cv::batchDistance(a.descriptors, b.descriptors, dist, CV_32S, cv::noArray(), hamming ? cv::NORM_HAMMING : cv::NORM_L2SQR);
+  // The ratio applies to distances; the matrix holds squared ones for L2.
+  const double ratio = hamming ? c.ratio : c.ratio * c.ratio;
+  constexpr int64_t kNone = std::numeric_limits<int32_t>::max();
+  std::vector<int64_t> row_best(static_cast<size_t>(na), kNone), row_second(static_cast<size_t>(na), kNone);
+  std::vector<int64_t> col_best(static_cast<size_t>(nb), kNone), col_second(static_cast<size_t>(nb), kNone);
+  std::vector<int> row_arg(static_cast<size_t>(na), -1), col_arg(static_cast<size_t>(nb), -1);
+  for (int i = 0; i < na; ++i) {
+    const int32_t* d = dist.ptr<int32_t>(i);
+    int64_t best = kNone, second = kNone;
+    int arg = -1;
+    for (int j = 0; j < nb; ++j) {
+      const int64_t v = d[j];
+      if (v < best) {
+        second = best;
+        best = v;
+        arg = j;
+      } else if (v < second) {
+        second = v;
+      }
+      const size_t sj = static_cast<size_t>(j);
+      if (v < col_best[sj]) {
+        col_second[sj] = col_best[sj];
+        col_best[sj] = v;
+        col_arg[sj] = i;
+      } else if (v < col_second[sj]) {
+        col_second[sj] = v;
+      }
+    }
+    row_best[static_cast<size_t>(i)] = best;
+    row_second[static_cast<size_t>(i)] = second;
+    row_arg[static_cast<size_t>(i)] = arg;
+  }
+  // A lone candidate (second == kNone) passes: there is nothing to confuse it with.
+  auto passes = [&](int64_t best, int64_t second) {
+    return second == kNone || static_cast<double>(best) < ratio * static_cast<double>(second);
+  };
+  for (int i = 0; i < na; ++i) {
+    const size_t si = static_cast<size_t>(i);
+    const int j = row_arg[si];
+    if (j < 0 || col_arg[static_cast<size_t>(j)] != i) continue;
+    if (!passes(row_best[si], row_second[si])) continue;
+    if (!passes(col_best[static_cast<size_t>(j)], col_second[static_cast<size_t>(j)])) continue;
+    pa.push_back(a.keypoints[si].pt);
+    pb.push_back(b.keypoints[static_cast<size_t>(j)].pt);
+  }
+}
+
+int countMask(const cv::Mat& mask) { return mask.empty() ? 0 : cv::countNonZero(mask); }
+
+}  // namespace
+
+Detector detectorFromName(const std::string& name, const std::string& field) {
+  if (name == "sift") return Detector::Sift;
+  if (name == "orb") return Detector::Orb;
+  fail("{}: unknown detector '{}' (want sift or orb)", field, name);
+}
+
+const char* detectorName(Detector d) { return d == Detector::Sift ? "sift" : "orb"; }
+
+double matchConfidence(int tentative, int inliers, const KeypointMatcherConfig& config) {
+  if (tentative < config.min_tentative || tentative <= 0 || inliers <= 0) return 0.0;
+  const double n_in = std::min(inliers, tentative);
+  return n_in / tentative * std::min(1.0, n_in / config.inlier_saturation);
+}
+
+KeypointMatcher::KeypointMatcher(KeypointMatcherConfig config) : config_(config) {
+  const KeypointMatcherConfig& c = config_;
+  if (c.max_features < 8) fail("KeypointMatcherConfig.max_features: {} (want >= 8)", c.max_features);
+  if (!(c.ratio > 0.0 && c.ratio <= 1.0)) fail("KeypointMatcherConfig.ratio: {} (want in (0, 1])", c.ratio);
+  // The fundamental matrix needs 8 correspondences (7 give up to three).
+  if (c.min_tentative < 8) fail("KeypointMatcherConfig.min_tentative: {} (want >= 8)", c.min_tentative);
+  if (!(c.f_threshold_px > 0.0)) fail("KeypointMatcherConfig.f_threshold_px: {} (want > 0)", c.f_threshold_px);
+  if (!(c.h_threshold_px > 0.0)) fail("KeypointMatcherConfig.h_threshold_px: {} (want > 0)", c.h_threshold_px);
+  if (c.inlier_saturation < 1) fail("KeypointMatcherConfig.inlier_saturation: {} (want >= 1)", c.inlier_saturation);
+  if (c.ransac_iterations < 1) fail("KeypointMatcherConfig.ransac_iterations: {} (want >= 1)", c.ransac_iterations);
+  if (!(c.ransac_confidence > 0.0 && c.ransac_confidence < 1.0))
+    fail("KeypointMatcherConfig.ransac_confidence: {} (want in (0, 1))", c.ransac_confidence);
+}
+
+Features KeypointMatcher::describe(const cv::Mat& image) const {
+  const cv::Mat grey = toGrey(image);
+  Features f;
+  f.image_size = grey.size();
+  makeDetector(config_)->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
+  if (f.descriptors.empty()) f.keypoints.clear();
+  NAVBENCH_ASSERT(f.descriptors.rows == static_cast<int>(f.keypoints.size()));
+  NAVBENCH_ASSERT(f.descriptors.empty() || f.descriptors.type() == CV_8U);
+  return f;
+}
+
+MatchResult KeypointMatcher::match(const Features& a, const Features& b) const {
+  MatchResult r;
+  if (!a.descriptors.empty() && !b.descriptors.empty() && a.descriptors.cols != b.descriptors.cols)
+    fail("KeypointMatcher::match: descriptors of {} and {} bytes (features from different detectors?)",
+         a.descriptors.cols, b.descriptors.cols);
+  std::vector<cv::Point2f> pa, pb;
+  mutualRatioMatches(a, b, config_, pa, pb);
+  r.tentative = static_cast<int>(pa.size());
+  if (r.tentative < config_.min_tentative) return r;
+
+  cv::Mat f_mask, h_mask;
+  const cv::Mat F = cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, config_.f_threshold_px, config_.ransac_confidence,
+                                           config_.ransac_iterations, f_mask);
+  const cv::Mat H = cv::findHomography(pa, pb, cv::RANSAC, config_.h_threshold_px, h_mask, config_.ransac_iterations,
+                                       config_.ransac_confidence);
+  // A failed estimate returns an empty (or, for F from 7 points, stacked) matrix: no inliers.
+  const int f_in = F.rows == 3 && F.cols == 3 ? countMask(f_mask) : 0;
+  const int h_in = H.rows == 3 && H.cols == 3 ? countMask(h_mask) : 0;
+  if (f_in == 0 && h_in == 0) return r;
+  // Ties go to H: it is the tighter model (a point-to-point error, not point-to-line).
+  const bool use_h = h_in >= f_in;
+  const cv::Mat& mask = use_h ? h_mask : f_mask;
+  r.model = use_h ? MatchModel::Homography : MatchModel::Fundamental;
+  cv::Mat g;
+  (use_h ? H : F).convertTo(g, CV_64F);
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) r.geometry(i, j) = g.at<double>(i, j);
+  r.inliers = use_h ? h_in : f_in;
+  r.points_a.reserve(static_cast<size_t>(r.inliers));
+  r.points_b.reserve(static_cast<size_t>(r.inliers));
+  for (int k = 0; k < r.tentative; ++k) {
+    if (!mask.at<uchar>(k)) continue;
+    r.points_a.push_back(pa[static_cast<size_t>(k)]);
+    r.points_b.push_back(pb[static_cast<size_t>(k)]);
+  }
+  r.confidence = matchConfidence(r.tentative, r.inliers, config_);
+  return r;
+}
+
+}  // namespace navbench::feudalnav
