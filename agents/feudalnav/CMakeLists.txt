@@ -1,6 +1,7 @@
 # navbench_feudalnav: FeudalNav's torch-free parts (keypoint matching and the
 # high-level manager's clusters). Torch-based tiers go in a target of their own.
 add_library(navbench_feudalnav
+  DescriptorDistance.cpp
   KeypointMatcher.cpp
   KeypointClusters.cpp
 )

@@ -34,7 +34,8 @@ int KeypointClusters::add(size_t frame, const ClusterConfidence& confidence) {
 KeypointClusters clusterSequence(const std::vector<Features>& sequence, const KeypointMatcher& matcher, double alpha) {
   KeypointClusters clusters(alpha);
   const ClusterConfidence conf = [&](size_t frame, size_t centre) {
-    return matcher.match(sequence[frame], sequence[centre]).confidence;
+    // Confidences below alpha never decide anything: skip their geometry.
+    return matcher.match(sequence[frame], sequence[centre], alpha).confidence;
   };
   for (size_t i = 0; i < sequence.size(); ++i) clusters.add(i, conf);
   return clusters;

@@ -42,7 +42,8 @@ class KeypointClusters {
   std::vector<int> cluster_of_;
 };
 
-/// Clusters `sequence` in order with `matcher`'s confidence; frame ids are
+/// Clusters `sequence` in order with `matcher`'s confidence (its
+/// min_confidence = alpha, which changes no decision); frame ids are
 /// indices into `sequence`.
 KeypointClusters clusterSequence(const std::vector<Features>& sequence, const KeypointMatcher& matcher, double alpha);
 

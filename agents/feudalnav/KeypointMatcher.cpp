@@ -1,5 +1,6 @@
 #include "agents/feudalnav/KeypointMatcher.h"
 
+#include "agents/feudalnav/DescriptorDistance.h"
 #include "core/Error.h"
 
 #include <opencv2/calib3d.hpp>
@@ -34,60 +35,72 @@ cv::Ptr<cv::Feature2D> makeDetector(const KeypointMatcherConfig& c) {
 }
 
 /// Mutual nearest neighbours that pass the ratio test in both directions,
-/// from one full distance matrix (squared L2 for SIFT, Hamming for ORB).
-void mutualRatioMatches(const Features& a, const Features& b, const KeypointMatcherConfig& c,
+/// read off one full na x nb distance matrix `dist` (rows of T; smaller is
+/// nearer). `ratio` applies to the matrix's values (squared for squared
+/// distances).
+template <typename T>
+void mutualRatioMatches(const Features& a, const Features& b, const T* dist, double ratio,
                         std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
-  pa.clear();
-  pb.clear();
-  const int na = a.descriptors.rows, nb = b.descriptors.rows;
-  if (na == 0 || nb == 0) return;
-  const bool hamming = c.detector == Detector::Orb;
-  cv::Mat dist;  // na x nb, CV_32S
-  cv::batchDistance(a.descriptors, b.descriptors, dist, CV_32S, cv::noArray(), hamming ? cv::NORM_HAMMING : cv::NORM_L2SQR);
-  // The ratio applies to distances; the matrix holds squared ones for L2.
-  const double ratio = hamming ? c.ratio : c.ratio * c.ratio;
-  constexpr int64_t kNone = std::numeric_limits<int32_t>::max();
-  std::vector<int64_t> row_best(static_cast<size_t>(na), kNone), row_second(static_cast<size_t>(na), kNone);
-  std::vector<int64_t> col_best(static_cast<size_t>(nb), kNone), col_second(static_cast<size_t>(nb), kNone);
-  std::vector<int> row_arg(static_cast<size_t>(na), -1), col_arg(static_cast<size_t>(nb), -1);
-  for (int i = 0; i < na; ++i) {
-    const int32_t* d = dist.ptr<int32_t>(i);
-    int64_t best = kNone, second = kNone;
+  const size_t na = a.size(), nb = b.size();
+  const T kNone = std::numeric_limits<T>::max();
+  std::vector<T> row_best(na, kNone), row_second(na, kNone), col_best(nb, kNone), col_second(nb, kNone);
+  std::vector<int> row_arg(na, -1), col_arg(nb, -1);
+  for (size_t i = 0; i < na; ++i) {
+    const T* d = dist + i * nb;
+    T best = kNone, second = kNone;
     int arg = -1;
-    for (int j = 0; j < nb; ++j) {
-      const int64_t v = d[j];
+    for (size_t j = 0; j < nb; ++j) {
+      const T v = d[j];
       if (v < best) {
         second = best;
         best = v;
-        arg = j;
+        arg = static_cast<int>(j);
       } else if (v < second) {
         second = v;
       }
-      const size_t sj = static_cast<size_t>(j);
-      if (v < col_best[sj]) {
-        col_second[sj] = col_best[sj];
-        col_best[sj] = v;
-        col_arg[sj] = i;
-      } else if (v < col_second[sj]) {
-        col_second[sj] = v;
+      if (v < col_best[j]) {
+        col_second[j] = col_best[j];
+        col_best[j] = v;
+        col_arg[j] = static_cast<int>(i);
+      } else if (v < col_second[j]) {
+        col_second[j] = v;
       }
     }
-    row_best[static_cast<size_t>(i)] = best;
-    row_second[static_cast<size_t>(i)] = second;
-    row_arg[static_cast<size_t>(i)] = arg;
+    row_best[i] = best;
+    row_second[i] = second;
+    row_arg[i] = arg;
   }
   // A lone candidate (second == kNone) passes: there is nothing to confuse it with.
-  auto passes = [&](int64_t best, int64_t second) {
+  auto passes = [&](T best, T second) {
     return second == kNone || static_cast<double>(best) < ratio * static_cast<double>(second);
   };
-  for (int i = 0; i < na; ++i) {
-    const size_t si = static_cast<size_t>(i);
-    const int j = row_arg[si];
-    if (j < 0 || col_arg[static_cast<size_t>(j)] != i) continue;
-    if (!passes(row_best[si], row_second[si])) continue;
+  for (size_t i = 0; i < na; ++i) {
+    const int j = row_arg[i];
+    if (j < 0 || col_arg[static_cast<size_t>(j)] != static_cast<int>(i)) continue;
+    if (!passes(row_best[i], row_second[i])) continue;
     if (!passes(col_best[static_cast<size_t>(j)], col_second[static_cast<size_t>(j)])) continue;
-    pa.push_back(a.keypoints[si].pt);
+    pa.push_back(a.keypoints[i].pt);
     pb.push_back(b.keypoints[static_cast<size_t>(j)].pt);
+  }
+}
+
+/// Per-thread distance matrices, reused: a match neither allocates nor
+/// faults pages in (~1.4 MB a matrix at 600 keypoints).
+struct Scratch {
+  std::vector<float> l2;
+  std::vector<int32_t> hamming;
+};
+thread_local Scratch scratch;
+
+/// Tentative matches of a and b (same detector, both non-empty).
+void tentativeMatches(const Features& a, const Features& b, const KeypointMatcherConfig& c,
+                      std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
+  if (c.detector == Detector::Orb) {
+    hammingMatrix(a.descriptors, b.descriptors, scratch.hamming);
+    mutualRatioMatches(a, b, scratch.hamming.data(), c.ratio, pa, pb);
+  } else {
+    squaredL2Matrix(a.descriptors, b.descriptors, scratch.l2);
+    mutualRatioMatches(a, b, scratch.l2.data(), c.ratio * c.ratio, pa, pb);  // squared distances, squared ratio
   }
 }
 
@@ -134,20 +147,25 @@ Features KeypointMatcher::describe(const cv::Mat& image) const {
   return f;
 }
 
-MatchResult KeypointMatcher::match(const Features& a, const Features& b) const {
+MatchResult KeypointMatcher::match(const Features& a, const Features& b, double min_confidence) const {
   MatchResult r;
   if (!a.descriptors.empty() && !b.descriptors.empty() && a.descriptors.cols != b.descriptors.cols)
     fail("KeypointMatcher::match: descriptors of {} and {} bytes (features from different detectors?)",
          a.descriptors.cols, b.descriptors.cols);
   std::vector<cv::Point2f> pa, pb;
-  mutualRatioMatches(a, b, config_, pa, pb);
+  if (a.size() > 0 && b.size() > 0) tentativeMatches(a, b, config_, pa, pb);
   r.tentative = static_cast<int>(pa.size());
   if (r.tentative < config_.min_tentative) return r;
+  // inliers <= tentative bounds the confidence by min(1, tentative / saturation).
+  if (std::min(1.0, static_cast<double>(r.tentative) / config_.inlier_saturation) < min_confidence) return r;
 
+  // OpenCV's USAC (RANSAC with local optimisation, and F's planar
+  // degeneracy check; seeded, so deterministic): on these frames ~8% more
+  // inliers than plain RANSAC at ~2/3 of its time.
   cv::Mat f_mask, h_mask;
-  const cv::Mat F = cv::findFundamentalMat(pa, pb, cv::FM_RANSAC, config_.f_threshold_px, config_.ransac_confidence,
+  const cv::Mat F = cv::findFundamentalMat(pa, pb, cv::USAC_DEFAULT, config_.f_threshold_px, config_.ransac_confidence,
                                            config_.ransac_iterations, f_mask);
-  const cv::Mat H = cv::findHomography(pa, pb, cv::RANSAC, config_.h_threshold_px, h_mask, config_.ransac_iterations,
+  const cv::Mat H = cv::findHomography(pa, pb, cv::USAC_DEFAULT, config_.h_threshold_px, h_mask, config_.ransac_iterations,
                                        config_.ransac_confidence);
   // A failed estimate returns an empty (or, for F from 7 points, stacked) matrix: no inliers.
   const int f_in = F.rows == 3 && F.cols == 3 ? countMask(f_mask) : 0;

@@ -6,8 +6,9 @@
 //    greyscale), computed once per frame;
 //  - match(): mutual nearest neighbours that pass Lowe's ratio test both
 //    ways, then a fundamental matrix (1 px) and a homography (3 px) by
-//    RANSAC; the larger inlier set wins (a turn in place is a pure rotation,
-//    which H models exactly and F only degenerately; a step forward needs F);
+//    RANSAC (OpenCV's USAC); the larger inlier set wins (a turn in place is
+//    a pure rotation, which H models exactly and F only degenerately; a
+//    step forward needs F);
 //  - confidence c = (inliers / tentative) * min(1, inliers / saturation),
 //    0 below min_tentative tentative matches.
 // Unlike SuperGlue's learned per-match score, c is geometry-verified and
@@ -68,8 +69,13 @@ class KeypointMatcher {
   Features describe(const cv::Mat& image) const;
 
   /// Matches a against b (their detectors must agree). Thread-safe;
-  /// deterministic (OpenCV's RANSAC seeds its own generator).
-  MatchResult match(const Features& a, const Features& b) const;
+  /// deterministic (OpenCV's RANSAC seeds its own generator). A pair whose
+  /// tentative count alone caps its confidence below `min_confidence`
+  /// (min(1, tentative / saturation) < min_confidence) skips the geometry
+  /// and comes back unverified (confidence 0, no inliers): a caller that
+  /// acts only on confidences >= min_confidence loses nothing, and most
+  /// pairs clustering meets are such pairs.
+  MatchResult match(const Features& a, const Features& b, double min_confidence = 0.0) const;
 
   const KeypointMatcherConfig& config() const { return config_; }
 

@@ -1,6 +1,7 @@
 // The keypoint matcher on synthetic images with a known answer: a texture
 // warped by a known homography, an unrelated texture, a blank image; and the
 // high-level manager's clusters on a sequence with known revisits.
+#include "agents/feudalnav/DescriptorDistance.h"
 #include "agents/feudalnav/KeypointClusters.h"
 #include "agents/feudalnav/KeypointMatcher.h"
 
@@ -179,6 +180,58 @@ TEST(KeypointMatcher, BadConfigAndInputsAreNamed) {
   orb.detector = Detector::Orb;
   const KeypointMatcher mo(orb);
   EXPECT_THROW(m.match(m.describe(texture(9)), mo.describe(texture(9))), Error);
+}
+
+/// Random 8-bit descriptors, rows x cols.
+cv::Mat randomDescriptors(uint64_t seed, int rows, int cols) {
+  SeededRng rng(seed);
+  cv::Mat m(rows, cols, CV_8U);
+  for (int i = 0; i < rows; ++i)
+    for (int k = 0; k < cols; ++k) m.at<uint8_t>(i, k) = static_cast<uint8_t>(rng.range(0, 255));
+  return m;
+}
+
+// Sizes off the kernels' blocks (4 rows, 16 columns), and SIFT's and ORB's lengths.
+TEST(KeypointDistance, SquaredL2KernelsEqualTheIntegerReference) {
+  for (const auto& [na, nb] : {std::pair{1, 1}, {5, 17}, {37, 53}, {64, 48}}) {
+    const cv::Mat a = randomDescriptors(30, na, 128), b = randomDescriptors(31, nb, 128);
+    std::vector<float> best, portable;
+    squaredL2Matrix(a, b, best, DistanceKernel::Best);
+    squaredL2Matrix(a, b, portable, DistanceKernel::Portable);
+    ASSERT_EQ(best.size(), static_cast<size_t>(na * nb));
+    ASSERT_EQ(portable.size(), best.size());
+    for (int i = 0; i < na; ++i)
+      for (int j = 0; j < nb; ++j) {
+        int64_t ref = 0;
+        for (int k = 0; k < 128; ++k) {
+          const int d = static_cast<int>(a.at<uint8_t>(i, k)) - b.at<uint8_t>(j, k);
+          ref += d * d;
+        }
+        const size_t at = static_cast<size_t>(i * nb + j);
+        ASSERT_EQ(best[at], static_cast<float>(ref)) << i << "," << j;
+        ASSERT_EQ(portable[at], static_cast<float>(ref)) << i << "," << j;
+      }
+  }
+}
+
+TEST(KeypointDistance, HammingKernelsEqualTheBitCount) {
+  for (const int cols : {32, 24, 13}) {
+    const cv::Mat a = randomDescriptors(32, 19, cols), b = randomDescriptors(33, 23, cols);
+    std::vector<int32_t> best, portable;
+    hammingMatrix(a, b, best, DistanceKernel::Best);
+    hammingMatrix(a, b, portable, DistanceKernel::Portable);
+    for (int i = 0; i < a.rows; ++i)
+      for (int j = 0; j < b.rows; ++j) {
+        int ref = 0;
+        for (int k = 0; k < cols; ++k)
+          for (int bit = 0; bit < 8; ++bit) ref += ((a.at<uint8_t>(i, k) ^ b.at<uint8_t>(j, k)) >> bit) & 1;
+        const size_t at = static_cast<size_t>(i * b.rows + j);
+        ASSERT_EQ(best[at], ref) << cols << " bytes, " << i << "," << j;
+        ASSERT_EQ(portable[at], ref) << cols << " bytes, " << i << "," << j;
+      }
+  }
+  std::vector<int32_t> out;
+  EXPECT_THROW(hammingMatrix(randomDescriptors(1, 2, 32), randomDescriptors(2, 2, 16), out), Error);
 }
 
 /// Views of two places: crops of two big textures, seen again after small
