@@ -11,11 +11,12 @@ add_executable(navbench
   cmd_scenes.cpp
   cmd_geodesic.cpp
   cmd_demos.cpp
+  cmd_hlm.cpp
   TrainHomes.cpp
   DemoSheet.cpp
 )
 navbench_include_root(navbench apps)
-target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos CLI11::CLI11
+target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 
 # Commands that need libtorch call it through a plugin loaded on demand

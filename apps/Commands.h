@@ -32,6 +32,10 @@ void registerDemosCommand(CLI::App& app);
 void registerBenchDemosCommand(CLI::App& bench);
 /// `navbench train clicknet ...`: networks on demonstration sets (cmd_train.cpp; torch via the plugin).
 void registerTrainCommand(CLI::App& app);
+/// `navbench hlm clusters ...`: FeudalNav's high-level manager clusters (cmd_hlm.cpp).
+void registerHlmCommand(CLI::App& app);
+/// `navbench bench hlm-match ...`: keypoint describe and match speed, SIFT and ORB (cmd_hlm.cpp).
+void registerBenchHlmMatchCommand(CLI::App& bench);
 
 
 }  // namespace navbench::app

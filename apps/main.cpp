@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   navbench::app::registerDemosCommand(app);
   navbench::app::registerTrainCommand(app);
   navbench::app::registerBenchDemosCommand(*bench);
+  navbench::app::registerHlmCommand(app);
+  navbench::app::registerBenchHlmMatchCommand(*bench);
 
   try {
     app.parse(argc, argv);

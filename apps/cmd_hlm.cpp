@@ -1,0 +1,616 @@
+// `navbench hlm clusters --demos DIR --scenes TRAIN_DIR --out MODEL_DIR
+//  [--alpha A | --calibrate [--alphas LIST]] [--detector sift|orb]
+//  [--max-features N] [--width W --height H] [--share-per-home]
+//  [--limit-trajectories N] [--threads K] [--json]`: FeudalNav's high-level
+// manager clusters (agents/feudalnav/KeypointClusters.h) of a demonstration
+// set's frames, re-rendered from the poses, scored against the simulator's
+// poses; writes MODEL_DIR/clusters.json. `navbench bench hlm-match ...`:
+// describe_ms and match_ms of SIFT and ORB on a set's frames.
+#include "agents/feudalnav/KeypointClusters.h"
+#include "agents/feudalnav/KeypointMatcher.h"
+#include "apps/Commands.h"
+#include "apps/TrainHomes.h"
+#include "core/Error.h"
+#include "core/ParallelFor.h"
+#include "core/SeededRng.h"
+#include "demos/DemoGenerator.h"
+#include "demos/FrameLoader.h"
+#include "demos/Trajectory.h"
+#include "eval/RunDirectory.h"
+#include "sim/Renderer.h"
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <memory>
+#include <random>
+#include <unordered_map>
+
+namespace navbench::app {
+
+namespace {
+
+namespace fs = std::filesystem;
+using feudalnav::Features;
+using feudalnav::KeypointClusters;
+using feudalnav::KeypointMatcher;
+
+// The paper's figures (§3): 23 clusters per trajectory of 315 frames on
+// average; and our purity target for a cluster's pairs.
+constexpr double kTargetClustersPer315 = 23.0;
+constexpr double kFramesPerTrajectory = 315.0;
+constexpr double kMinPurity = 0.9;
+constexpr double kPairMeters = 1.5;
+constexpr double kPairDegrees = 45.0;
+// The calibrated threshold (SIFT, 320x240; see README), used without --calibrate.
+constexpr double kDefaultAlpha = 0.5;
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+/// CPU time of the whole process (all threads), ms: on a shared machine
+/// the figure that other users' load does not inflate.
+double processCpuMs() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return 1e3 * static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_nsec);
+}
+
+/// The 1-minute load average (-1 when unknown), printed beside timings.
+double loadAverage() {
+  double load = -1.0;
+  if (FILE* f = std::fopen("/proc/loadavg", "r")) {
+    if (std::fscanf(f, "%lf", &load) != 1) load = -1.0;
+    std::fclose(f);
+  }
+  return load;
+}
+
+/// Frame k of a batch as an 8-bit RGB image (the loader hands floats in [0, 1]).
+cv::Mat batchRgb(const demos::FrameBatch& b, size_t k) {
+  const size_t plane = static_cast<size_t>(b.width) * static_cast<size_t>(b.height);
+  const float* src = b.rgbd.data() + k * 4 * plane;
+  cv::Mat rgb(b.height, b.width, CV_8UC3);
+  for (int y = 0; y < b.height; ++y) {
+    cv::Vec3b* row = rgb.ptr<cv::Vec3b>(y);
+    const size_t off = static_cast<size_t>(y) * static_cast<size_t>(b.width);
+    for (int x = 0; x < b.width; ++x)
+      for (int c = 0; c < 3; ++c)
+        row[x][c] = static_cast<uchar>(std::lround(src[static_cast<size_t>(c) * plane + off + static_cast<size_t>(x)] * 255.0f));
+  }
+  return rgb;
+}
+
+/// The demonstration set, cut to its first `limit` trajectories (0 = all),
+/// with the homes it was made in.
+struct LoadedSet {
+  std::vector<std::string> files;
+  size_t total = 0;  ///< trajectories in the whole set
+  std::unique_ptr<demos::DemoFrames> frames;
+  std::vector<size_t> offset;  ///< decision index of each trajectory's first decision
+};
+
+LoadedSet loadSet(const std::string& dir, const std::string& scenes_dir, int limit) {
+  if (limit < 0) fail("--limit-trajectories must be >= 0, got {}", limit);
+  LoadedSet s;
+  s.files = demos::demoFiles(dir);
+  s.total = s.files.size();
+  if (limit > 0 && static_cast<size_t>(limit) < s.files.size()) s.files.resize(static_cast<size_t>(limit));
+  std::vector<demos::Trajectory> trajectories;
+  for (const std::string& f : s.files) trajectories.push_back(demos::readTrajectory(f));
+  if (trajectories.empty()) fail("demonstration set '{}' has no trajectories", dir);
+  std::map<std::string, demos::FrameScene> homes = loadFrameScenes(scenes_dir, trajectories);
+  s.frames = std::make_unique<demos::DemoFrames>(std::move(trajectories), std::move(homes));
+  size_t at = 0;
+  for (const demos::Trajectory& t : s.frames->trajectories()) {
+    s.offset.push_back(at);
+    at += t.decisions.size();
+  }
+  return s;
+}
+
+/// Trajectories clustered together: one each, or a home's (--share-per-home).
+struct Group {
+  std::vector<size_t> trajectories;  ///< in file order
+  std::vector<size_t> frames;        ///< decision indices, trajectory after trajectory
+};
+
+std::vector<Group> makeGroups(const LoadedSet& s, bool per_home) {
+  std::vector<Group> groups;
+  std::map<std::string, size_t> of_home;
+  const auto& ts = s.frames->trajectories();
+  for (size_t t = 0; t < ts.size(); ++t) {
+    size_t g = groups.size();
+    if (per_home) {
+      const auto [it, fresh] = of_home.emplace(ts[t].scene_id, groups.size());
+      g = it->second;
+      if (fresh) groups.emplace_back();
+    } else {
+      groups.emplace_back();
+    }
+    groups[g].trajectories.push_back(t);
+    for (size_t d = 0; d < ts[t].decisions.size(); ++d) groups[g].frames.push_back(s.offset[t] + d);
+  }
+  return groups;
+}
+
+/// Renders the groups' frames in order (one render thread working ahead),
+/// describes them on `threads` threads and hands each group's features, in
+/// its frame order, to on_group. Adds the describing wall time to *describe_ms.
+void describeGroups(const demos::DemoFrames& data, const std::vector<Group>& groups, int width, int height,
+                    const KeypointMatcher& matcher, int threads, double* describe_ms,
+                    const std::function<void(size_t, std::vector<Features>&)>& on_group) {
+  constexpr size_t kBatch = 16;
+  std::vector<std::vector<size_t>> batches;
+  std::vector<std::pair<size_t, size_t>> where;  // batch -> (group, first frame in the group)
+  for (size_t g = 0; g < groups.size(); ++g)
+    for (size_t i = 0; i < groups[g].frames.size(); i += kBatch) {
+      const auto& f = groups[g].frames;
+      batches.emplace_back(f.begin() + static_cast<long>(i), f.begin() + static_cast<long>(std::min(f.size(), i + kBatch)));
+      where.emplace_back(g, i);
+    }
+  sim::CameraSpec camera;
+  camera.width = width;
+  camera.height = height;
+  sim::Renderer::planThreads(1, camera);
+  demos::FramePrefetcher loader(data, batches, width, height, 1);
+  demos::FrameBatch batch;
+  std::vector<Features> features;
+  for (size_t b = 0; loader.next(batch); ++b) {
+    const auto [g, first] = where[b];
+    if (first == 0) features.assign(groups[g].frames.size(), Features{});
+    const auto t0 = std::chrono::steady_clock::now();
+    parallelFor(batch.count(), threads, [&](size_t k) { features[first + k] = matcher.describe(batchRgb(batch, k)); });
+    *describe_ms += msSince(t0);
+    if (first + batch.count() == groups[g].frames.size()) on_group(g, features);
+  }
+}
+
+/// Confidences of one group's (frame, centre) pairs, each computed once and
+/// kept for every alpha of a sweep; ids index the group's features.
+class PairConfidences {
+ public:
+  /// Confidences below `min_confidence` (the sweep's lowest alpha) come
+  /// back as 0 (KeypointMatcher::match), which changes no clustering decision.
+  PairConfidences(const std::vector<Features>& features, const KeypointMatcher& matcher, double min_confidence,
+                  int threads)
+      : features_(features), matcher_(matcher), min_confidence_(min_confidence), threads_(threads) {}
+
+  /// Matches `frame` against the centres it has not met yet, in parallel.
+  void prepare(size_t frame, const std::vector<size_t>& centres) {
+    std::vector<size_t> missing;
+    for (size_t c : centres)
+      if (!cache_.count(key(frame, c))) missing.push_back(c);
+    if (missing.empty()) return;
+    std::vector<float> conf(missing.size());
+    const auto t0 = std::chrono::steady_clock::now();
+    parallelFor(missing.size(), threads_, [&](size_t k) {
+      conf[k] = static_cast<float>(matcher_.match(features_[frame], features_[missing[k]], min_confidence_).confidence);
+    });
+    match_ms_ += msSince(t0);
+    matches_ += static_cast<long long>(missing.size());
+    for (size_t k = 0; k < missing.size(); ++k) cache_[key(frame, missing[k])] = conf[k];
+  }
+  /// A prepared pair's confidence.
+  double operator()(size_t frame, size_t centre) const { return cache_.at(key(frame, centre)); }
+
+  long long matches() const { return matches_; }
+  double matchMs() const { return match_ms_; }
+
+ private:
+  uint64_t key(size_t frame, size_t centre) const { return static_cast<uint64_t>(frame) * features_.size() + centre; }
+
+  const std::vector<Features>& features_;
+  const KeypointMatcher& matcher_;
+  double min_confidence_;
+  int threads_;
+  std::unordered_map<uint64_t, float> cache_;
+  long long matches_ = 0;
+  double match_ms_ = 0.0;
+};
+
+/// One trajectory's clusters at one alpha.
+struct TrajectoryClusters {
+  std::vector<int> cluster_of;  ///< per decision; ids shared by the group's trajectories when clustered per home
+  std::vector<int> centres;     ///< decisions of this trajectory that became centres, in id order
+  int clusters = 0;             ///< distinct clusters its frames are in
+};
+
+/// The whole set at one alpha.
+struct SweepPoint {
+  double alpha = 0.0;
+  long long clusters = 0, frames = 0;
+  feudalnav::ClusterPurity purity;
+  std::vector<TrajectoryClusters> trajectories;  ///< by trajectory index
+  double clustersPer315() const { return frames ? kFramesPerTrajectory * static_cast<double>(clusters) / frames : 0.0; }
+};
+
+/// Clusters one group at point.alpha and adds it to `point`: one set of
+/// centres for the whole group when `shared`, else one per trajectory.
+void clusterGroup(const demos::DemoFrames& data, const Group& group, bool shared, PairConfidences& conf,
+                  SweepPoint& point) {
+  const feudalnav::ClusterConfidence lookup = [&](size_t f, size_t c) { return conf(f, c); };
+  std::unique_ptr<KeypointClusters> clusters;
+  std::vector<int> cluster_of;  // of the frames clustered by `clusters`, with their poses
+  std::vector<sim::Pose> poses;
+  auto finish = [&] {
+    if (!clusters) return;
+    point.clusters += static_cast<long long>(clusters->centres().size());
+    const feudalnav::ClusterPurity p =
+        feudalnav::clusterPurity(cluster_of, poses, kPairMeters, kPairDegrees * M_PI / 180.0);
+    point.purity.pairs += p.pairs;
+    point.purity.close += p.close;
+    cluster_of.clear();
+    poses.clear();
+  };
+  size_t local = 0;  // the group's frame id of the trajectory's first decision
+  for (size_t t : group.trajectories) {
+    if (!clusters || !shared) {
+      finish();
+      clusters = std::make_unique<KeypointClusters>(point.alpha);
+    }
+    const demos::Trajectory& tr = data.trajectories()[t];
+    TrajectoryClusters& out = point.trajectories[t];
+    std::vector<char> seen;
+    for (size_t d = 0; d < tr.decisions.size(); ++d) {
+      const size_t f = local + d;
+      conf.prepare(f, clusters->centres());
+      const size_t before = clusters->centres().size();
+      const int id = clusters->add(f, lookup);
+      if (clusters->centres().size() > before) out.centres.push_back(static_cast<int>(d));
+      out.cluster_of.push_back(id);
+      if (static_cast<size_t>(id) >= seen.size()) seen.resize(static_cast<size_t>(id) + 1, 0);
+      out.clusters += !seen[static_cast<size_t>(id)];
+      seen[static_cast<size_t>(id)] = 1;
+      cluster_of.push_back(id);
+      poses.push_back(tr.decisions[d].pose);
+    }
+    point.frames += static_cast<long long>(tr.decisions.size());
+    local += tr.decisions.size();
+  }
+  finish();
+}
+
+/// The sweep point closest to the target cluster rate among those pure
+/// enough; the purest when none is (met = false).
+size_t chooseAlpha(const std::vector<SweepPoint>& sweep, bool* met) {
+  size_t best = sweep.size();
+  for (size_t i = 0; i < sweep.size(); ++i) {
+    if (sweep[i].purity.purity() < kMinPurity) continue;
+    if (best == sweep.size() || std::abs(sweep[i].clustersPer315() - kTargetClustersPer315) <
+                                    std::abs(sweep[best].clustersPer315() - kTargetClustersPer315))
+      best = i;
+  }
+  *met = best < sweep.size();
+  if (*met) return best;
+  best = 0;
+  for (size_t i = 1; i < sweep.size(); ++i)
+    if (sweep[i].purity.purity() > sweep[best].purity.purity()) best = i;
+  return best;
+}
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+nlohmann::ordered_json sweepJson(const SweepPoint& p) {
+  nlohmann::ordered_json j;
+  j["alpha"] = p.alpha;
+  j["clusters_per_315_frames"] = p.clustersPer315();
+  j["purity"] = p.purity.purity();
+  j["clusters"] = p.clusters;
+  j["same_cluster_pairs"] = p.purity.pairs;
+  return j;
+}
+
+struct ClustersOptions {
+  std::string demos, scenes, out, detector = "sift";
+  double alpha = -1.0;  ///< < 0: kDefaultAlpha
+  std::vector<double> alphas = {0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9};
+  bool calibrate = false, share = false, json = false;
+  int width = 320, height = 240, max_features = 1024, limit = 0, threads = 0;
+};
+
+void clusters(const ClustersOptions& o) {
+  const auto t_start = std::chrono::steady_clock::now();
+  if (o.calibrate && o.alpha >= 0.0) fail("--alpha and --calibrate exclude each other (the sweep is --alphas)");
+  if (o.calibrate && o.alphas.empty()) fail("--alphas: empty grid");
+  if (o.width <= 0 || o.height <= 0) fail("--width/--height: bad frame size {}x{}", o.width, o.height);
+  feudalnav::KeypointMatcherConfig mc;
+  mc.detector = feudalnav::detectorFromName(o.detector, "--detector");
+  mc.max_features = o.max_features;
+  const KeypointMatcher matcher(mc);
+  std::vector<double> alphas = o.calibrate ? o.alphas : std::vector<double>{o.alpha >= 0.0 ? o.alpha : kDefaultAlpha};
+  for (double a : alphas)
+    if (!(a >= 0.0 && a <= 1.0)) fail("{}: alpha {} is not in [0, 1]", o.calibrate ? "--alphas" : "--alpha", a);
+
+  const LoadedSet set = loadSet(o.demos, o.scenes, o.limit);
+  const demos::DemoFrames& data = *set.frames;
+  const std::vector<Group> groups = makeGroups(set, o.share);
+  const int threads = o.threads > 0 ? o.threads : hardwareThreads();
+  std::vector<SweepPoint> sweep(alphas.size());
+  for (size_t a = 0; a < alphas.size(); ++a) {
+    sweep[a].alpha = alphas[a];
+    sweep[a].trajectories.resize(data.trajectories().size());
+  }
+  double describe_ms = 0.0, match_ms = 0.0;
+  long long matches = 0;
+  describeGroups(data, groups, o.width, o.height, matcher, threads, &describe_ms,
+                 [&](size_t g, std::vector<Features>& features) {
+                   PairConfidences conf(features, matcher, *std::min_element(alphas.begin(), alphas.end()), threads);
+                   for (SweepPoint& p : sweep) clusterGroup(data, groups[g], o.share, conf, p);
+                   matches += conf.matches();
+                   match_ms += conf.matchMs();
+                   std::fprintf(stderr, "\rnavbench: hlm clusters: %zu/%zu %s, %lld matches", g + 1, groups.size(),
+                                o.share ? "homes" : "trajectories", matches);
+                 });
+  std::fprintf(stderr, "\n");
+
+  bool met = true;
+  const size_t chosen = o.calibrate ? chooseAlpha(sweep, &met) : 0;
+  const SweepPoint& p = sweep[chosen];
+  std::vector<double> per_traj;
+  nlohmann::ordered_json traj = nlohmann::ordered_json::array();
+  for (size_t t = 0; t < data.trajectories().size(); ++t) {
+    const demos::Trajectory& tr = data.trajectories()[t];
+    const TrajectoryClusters& c = p.trajectories[t];
+    if (!tr.decisions.empty()) per_traj.push_back(kFramesPerTrajectory * c.clusters / tr.decisions.size());
+    traj.push_back({{"file", fs::path(set.files[t]).filename().string()},
+                    {"scene_id", tr.scene_id},
+                    {"frames", tr.decisions.size()},
+                    {"clusters", c.clusters},
+                    {"new_centres", c.centres.size()},
+                    {"centres", c.centres},
+                    {"cluster_of", c.cluster_of}});
+  }
+  double mean_per_traj = 0.0;
+  for (double v : per_traj) mean_per_traj += v / static_cast<double>(per_traj.size());
+
+  nlohmann::ordered_json j;
+  j["alpha"] = p.alpha;
+  j["detector"] = feudalnav::detectorName(mc.detector);
+  j["max_features"] = mc.max_features;
+  j["frame_size"] = {o.width, o.height};
+  j["share_per_home"] = o.share;
+  j["clusters_per_315_frames"] = p.clustersPer315();
+  j["purity"] = p.purity.purity();
+  j["same_cluster_pairs"] = p.purity.pairs;
+  j["pair_tolerance"] = {{"meters", kPairMeters}, {"degrees", kPairDegrees}};
+  j["clusters"] = p.clusters;
+  j["frames"] = p.frames;
+  j["trajectory_clusters_per_315_frames"] = {{"mean", mean_per_traj}, {"median", median(per_traj)}};
+  if (o.calibrate) {
+    nlohmann::ordered_json s = nlohmann::ordered_json::array();
+    for (const SweepPoint& q : sweep) s.push_back(sweepJson(q));
+    j["calibration"] = {{"target_clusters_per_315_frames", kTargetClustersPer315},
+                        {"min_purity", kMinPurity},
+                        {"target_met", met},
+                        {"sweep", s}};
+  }
+  j["timing"] = {{"threads", threads},
+                 {"describe_ms_per_frame", p.frames ? describe_ms / static_cast<double>(p.frames) : 0.0},
+                 {"matches", matches},
+                 {"match_ms_per_match", matches ? match_ms / static_cast<double>(matches) : 0.0},
+                 {"wall_seconds", msSince(t_start) / 1000.0}};
+  const fs::path manifest = fs::path(o.demos) / "manifest.json";
+  j["demos"] = {{"dir", o.demos},
+                {"manifest_fnv1a64", fs::exists(manifest) ? fileHash(manifest.string()) : std::string("none")},
+                {"trajectories", data.trajectories().size()},
+                {"of", set.total}};
+  j["provenance"] = nlohmann::json::parse(eval::processProvenanceJson());
+  j["per_trajectory"] = traj;
+
+  std::error_code ec;
+  fs::create_directories(o.out, ec);
+  if (ec) fail("--out: cannot create '{}': {}", o.out, ec.message());
+  const std::string path = (fs::path(o.out) / "clusters.json").string();
+  demos::writeFileAtomic(path, j.dump(1) + "\n");
+
+  // stdout: everything but the per-frame lists.
+  j.erase("per_trajectory");
+  j.erase("provenance");
+  j["clusters_json"] = path;
+  if (o.json) {
+    std::printf("%s\n", j.dump().c_str());
+    return;
+  }
+  if (o.calibrate) {
+    std::printf("%6s %12s %8s %9s\n", "alpha", "clust/315fr", "purity", "clusters");
+    for (const SweepPoint& q : sweep)
+      std::printf("%6.3f %12.1f %8.3f %9lld%s\n", q.alpha, q.clustersPer315(), q.purity.purity(), q.clusters,
+                  &q == &p ? "  <- chosen" : "");
+    if (!met) std::printf("no alpha reaches purity %.2f: chose the purest\n", kMinPurity);
+  }
+  std::printf("alpha %.3f (%s, %dx%d%s): %.1f clusters per 315 frames, purity %.3f over %lld pairs; "
+              "%lld frames of %zu trajectories, %lld matches in %.0f s; wrote %s\n",
+              p.alpha, feudalnav::detectorName(mc.detector), o.width, o.height, o.share ? ", shared per home" : "",
+              p.clustersPer315(), p.purity.purity(), static_cast<long long>(p.purity.pairs), p.frames,
+              data.trajectories().size(), matches, msSince(t_start) / 1000.0, path.c_str());
+}
+
+struct Timing {
+  double wall_ms = 0.0, cpu_ms = 0.0;
+};
+
+/// The fastest of `repeats` runs of fn, by wall and by CPU time separately:
+/// other users' load only ever adds time.
+template <typename Fn>
+Timing bestOf(int repeats, Fn&& fn) {
+  Timing best{1e300, 1e300};
+  for (int r = 0; r < repeats; ++r) {
+    const double cpu0 = processCpuMs();
+    const auto t0 = std::chrono::steady_clock::now();
+    fn();
+    best.wall_ms = std::min(best.wall_ms, msSince(t0));
+    best.cpu_ms = std::min(best.cpu_ms, processCpuMs() - cpu0);
+  }
+  return best;
+}
+
+struct MatchBenchOptions {
+  std::string demos, scenes;
+  int width = 320, height = 240, frames = 120, pairs = 200, max_features = 1024, cv_threads = 1, repeats = 3;
+  double min_confidence = kDefaultAlpha;
+  bool json = false;
+};
+
+/// Seconds-scale figures of both detectors on the same frames: describe_ms
+/// per frame, match_ms per pair, over neighbouring decisions (mostly true
+/// matches) and random pairs of one trajectory (mostly not, as in clustering).
+void benchMatch(const MatchBenchOptions& o) {
+  if (o.frames < 2 || o.pairs < 1 || o.repeats < 1)
+    fail("--frames must be >= 2, --pairs and --repeats >= 1, got {}, {} and {}", o.frames, o.pairs, o.repeats);
+  if (o.cv_threads >= 0) cv::setNumThreads(o.cv_threads);
+  // Just the trajectories that hold the first `frames` decisions.
+  LoadedSet probe;
+  {
+    size_t need = 0;
+    int count = 0;
+    for (const std::string& f : demos::demoFiles(o.demos)) {
+      ++count;
+      need += demos::readTrajectory(f).decisions.size();
+      if (need >= static_cast<size_t>(o.frames)) break;
+    }
+    probe = loadSet(o.demos, o.scenes, count);
+  }
+  const demos::DemoFrames& data = *probe.frames;
+  const size_t n = std::min(static_cast<size_t>(o.frames), data.size());
+  std::vector<size_t> all(n);
+  for (size_t i = 0; i < n; ++i) all[i] = i;
+  std::vector<cv::Mat> rgb(n);
+  {
+    sim::CameraSpec camera;
+    camera.width = o.width;
+    camera.height = o.height;
+    sim::Renderer::planThreads(1, camera);
+    demos::FramePrefetcher loader(data, {all}, o.width, o.height, 1);
+    demos::FrameBatch batch;
+    loader.next(batch);
+    for (size_t k = 0; k < n; ++k) rgb[k] = batchRgb(batch, k);
+  }
+  // Pairs within one trajectory: neighbours, and random ones at least 10 decisions apart.
+  std::vector<std::pair<size_t, size_t>> adjacent, random;
+  for (size_t i = 0; i + 1 < n && adjacent.size() < static_cast<size_t>(o.pairs); ++i)
+    if (&data.trajectoryOf(i) == &data.trajectoryOf(i + 1)) adjacent.emplace_back(i, i + 1);
+  std::mt19937_64 rng(mixSeed(11));
+  for (int tries = 0; random.size() < static_cast<size_t>(o.pairs) && tries < 100 * o.pairs; ++tries) {
+    const size_t i = uniformIndex(rng, n), j = uniformIndex(rng, n);
+    if (&data.trajectoryOf(i) == &data.trajectoryOf(j) && (i > j ? i - j : j - i) >= 10) random.emplace_back(i, j);
+  }
+
+  nlohmann::ordered_json j;
+  j["frame_size"] = {o.width, o.height};
+  j["frames"] = n;
+  j["max_features"] = o.max_features;
+  j["opencv_threads"] = cv::getNumThreads();
+  j["min_confidence"] = o.min_confidence;
+  j["load_average"] = loadAverage();
+  j["repeats"] = o.repeats;
+  for (feudalnav::Detector det : {feudalnav::Detector::Sift, feudalnav::Detector::Orb}) {
+    feudalnav::KeypointMatcherConfig mc;
+    mc.detector = det;
+    mc.max_features = o.max_features;
+    const KeypointMatcher matcher(mc);
+    std::vector<Features> f(n);
+    double keypoints = 0.0;
+    const Timing describe = bestOf(o.repeats, [&] {
+      keypoints = 0.0;
+      for (size_t i = 0; i < n; ++i) {
+        f[i] = matcher.describe(rgb[i]);
+        keypoints += static_cast<double>(f[i].size());
+      }
+    });
+    // Per pair; with min_confidence as clustering at alpha = min_confidence
+    // calls it (geometry skipped where it cannot matter).
+    auto run = [&](const std::vector<std::pair<size_t, size_t>>& pairs, double min_confidence) {
+      double tentative = 0.0, inliers = 0.0, conf = 0.0;
+      const Timing t = bestOf(o.repeats, [&] {
+        tentative = inliers = conf = 0.0;
+        for (const auto& [a, b] : pairs) {
+          const feudalnav::MatchResult r = matcher.match(f[a], f[b], min_confidence);
+          tentative += r.tentative;
+          inliers += r.inliers;
+          conf += r.confidence;
+        }
+      });
+      const double k = static_cast<double>(std::max<size_t>(pairs.size(), 1));
+      return nlohmann::ordered_json{{"pairs", pairs.size()},           {"match_ms", t.wall_ms / k},
+                                    {"match_cpu_ms", t.cpu_ms / k},    {"tentative_mean", tentative / k},
+                                    {"inliers_mean", inliers / k},     {"confidence_mean", conf / k}};
+    };
+    nlohmann::ordered_json d;
+    d["describe_ms"] = describe.wall_ms / static_cast<double>(n);
+    d["describe_cpu_ms"] = describe.cpu_ms / static_cast<double>(n);
+    d["keypoints_mean"] = keypoints / static_cast<double>(n);
+    const nlohmann::ordered_json adj = run(adjacent, 0.0), rnd = run(random, 0.0);
+    const double na = static_cast<double>(adjacent.size()), nr = static_cast<double>(random.size());
+    auto pooled = [&](const char* key) {
+      return (adj[key].get<double>() * na + rnd[key].get<double>() * nr) / std::max(na + nr, 1.0);
+    };
+    d["match_ms"] = pooled("match_ms");
+    d["match_cpu_ms"] = pooled("match_cpu_ms");
+    d["adjacent"] = adj;
+    d["random"] = rnd;
+    d["random_min_confidence"] = run(random, o.min_confidence);
+    j[feudalnav::detectorName(det)] = d;
+  }
+  std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
+}
+
+}  // namespace
+
+void registerHlmCommand(CLI::App& app) {
+  CLI::App* hlm = app.add_subcommand("hlm", "FeudalNav's high-level manager: keypoint clusters");
+  hlm->require_subcommand(1);
+  auto o = std::make_shared<ClustersOptions>();
+  CLI::App* cmd = hlm->add_subcommand("clusters", "cluster a demonstration set's frames by keypoint matches");
+  cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
+  cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
+  cmd->add_option("--out", o->out, "model directory: clusters.json is written there")->required();
+  cmd->add_option("--alpha", o->alpha, "confidence a frame needs to join a centre (default: the calibrated value)");
+  cmd->add_flag("--calibrate", o->calibrate, "sweep --alphas and keep the one nearest 23 clusters per 315 frames at purity >= 0.9");
+  cmd->add_option("--alphas", o->alphas, "the calibration grid")->delimiter(',')->capture_default_str();
+  cmd->add_option("--detector", o->detector, "sift or orb")->capture_default_str();
+  cmd->add_option("--max-features", o->max_features, "keypoints kept per frame")->capture_default_str();
+  cmd->add_option("--width", o->width, "frame width")->capture_default_str();
+  cmd->add_option("--height", o->height, "frame height")->capture_default_str();
+  cmd->add_flag("--share-per-home", o->share, "one set of centres per home, shared by its trajectories");
+  cmd->add_option("--limit-trajectories", o->limit, "the set's first N trajectories (0 = all)")->capture_default_str();
+  cmd->add_option("--threads", o->threads, "describing and matching threads (0 = one per core)")->capture_default_str();
+  cmd->add_flag("--json", o->json, "one JSON line (clusters.json without the per-frame lists)");
+  cmd->callback([o] { clusters(*o); });
+}
+
+void registerBenchHlmMatchCommand(CLI::App& bench) {
+  auto o = std::make_shared<MatchBenchOptions>();
+  CLI::App* cmd = bench.add_subcommand("hlm-match", "keypoint describe_ms and match_ms, SIFT and ORB");
+  cmd->add_option("--demos", o->demos, "demonstration set whose first frames are used")->required();
+  cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
+  cmd->add_option("--frames", o->frames, "frames described")->capture_default_str();
+  cmd->add_option("--pairs", o->pairs, "pairs matched, each of neighbours and of random pairs")->capture_default_str();
+  cmd->add_option("--width", o->width, "frame width")->capture_default_str();
+  cmd->add_option("--height", o->height, "frame height")->capture_default_str();
+  cmd->add_option("--max-features", o->max_features, "keypoints kept per frame")->capture_default_str();
+  cmd->add_option("--repeats", o->repeats, "runs of each measurement; the fastest is reported")->capture_default_str();
+  cmd->add_option("--cv-threads", o->cv_threads,
+                  "OpenCV's threads (-1 = its default; 1: one match per core, as clustering runs them)")
+      ->capture_default_str();
+  cmd->add_option("--min-confidence", o->min_confidence, "for random_min_confidence: the geometry floor clustering passes")
+      ->capture_default_str();
+  cmd->add_flag("--json", o->json, "one JSON line");
+  cmd->callback([o] { benchMatch(*o); });
+}
+
+}  // namespace navbench::app
