@@ -234,9 +234,32 @@ struct SweepPoint {
   double clustersPer315() const { return frames ? kFramesPerTrajectory * static_cast<double>(clusters) / frames : 0.0; }
 };
 
+/// The clusters a pose oracle makes, to judge the matcher's against: a
+/// frame joins the centre nearest by max(distance / meters, turn / radians)
+/// when that is below 1 (within both), else becomes a centre.
+class PoseConfidences {
+ public:
+  PoseConfidences(const demos::DemoFrames& data, const Group& group, double meters, double radians)
+      : data_(data), group_(group), meters_(meters), radians_(radians) {}
+  void prepare(size_t, const std::vector<size_t>&) {}
+  double operator()(size_t frame, size_t centre) const {
+    const sim::Pose& a = data_.decision(group_.frames[frame]).pose;
+    const sim::Pose& b = data_.decision(group_.frames[centre]).pose;
+    const double turn = std::abs(std::remainder(static_cast<double>(a.yaw) - b.yaw, 2.0 * M_PI));
+    return std::max(0.0, 1.0 - std::max((a.position - b.position).norm() / meters_, turn / radians_));
+  }
+
+ private:
+  const demos::DemoFrames& data_;
+  const Group& group_;
+  double meters_, radians_;
+};
+
 /// Clusters one group at point.alpha and adds it to `point`: one set of
 /// centres for the whole group when `shared`, else one per trajectory.
-void clusterGroup(const demos::DemoFrames& data, const Group& group, bool shared, PairConfidences& conf,
+/// `conf` is a PairConfidences or a PoseConfidences.
+template <typename Confidences>
+void clusterGroup(const demos::DemoFrames& data, const Group& group, bool shared, Confidences& conf,
                   SweepPoint& point) {
   const feudalnav::ClusterConfidence lookup = [&](size_t f, size_t c) { return conf(f, c); };
   std::unique_ptr<KeypointClusters> clusters;
@@ -249,6 +272,8 @@ void clusterGroup(const demos::DemoFrames& data, const Group& group, bool shared
         feudalnav::clusterPurity(cluster_of, poses, kPairMeters, kPairDegrees * M_PI / 180.0);
     point.purity.pairs += p.pairs;
     point.purity.close += p.close;
+    point.purity.too_far += p.too_far;
+    point.purity.turned += p.turned;
     cluster_of.clear();
     poses.clear();
   };
@@ -312,6 +337,8 @@ nlohmann::ordered_json sweepJson(const SweepPoint& p) {
   j["purity"] = p.purity.purity();
   j["clusters"] = p.clusters;
   j["same_cluster_pairs"] = p.purity.pairs;
+  j["pairs_too_far"] = p.purity.too_far;
+  j["pairs_turned"] = p.purity.turned;
   return j;
 }
 
@@ -344,6 +371,18 @@ void clusters(const ClustersOptions& o) {
   for (size_t a = 0; a < alphas.size(); ++a) {
     sweep[a].alpha = alphas[a];
     sweep[a].trajectories.resize(data.trajectories().size());
+  }
+  // Pose oracles at the purity tolerance (pairs then lie within twice it)
+  // and at half of it (all pairs within it: purity 1).
+  std::vector<SweepPoint> oracle(2);
+  for (size_t k = 0; k < oracle.size(); ++k) {
+    const double scale = k == 0 ? 0.5 : 1.0;
+    oracle[k].alpha = 1e-9;  // any overlap of the radius joins
+    oracle[k].trajectories.resize(data.trajectories().size());
+    for (const Group& g : groups) {
+      PoseConfidences pc(data, g, scale * kPairMeters, scale * kPairDegrees * M_PI / 180.0);
+      clusterGroup(data, g, o.share, pc, oracle[k]);
+    }
   }
   double describe_ms = 0.0, match_ms = 0.0;
   long long matches = 0;
@@ -387,6 +426,8 @@ void clusters(const ClustersOptions& o) {
   j["clusters_per_315_frames"] = p.clustersPer315();
   j["purity"] = p.purity.purity();
   j["same_cluster_pairs"] = p.purity.pairs;
+  j["pairs_too_far"] = p.purity.too_far;
+  j["pairs_turned"] = p.purity.turned;
   j["pair_tolerance"] = {{"meters", kPairMeters}, {"degrees", kPairDegrees}};
   j["clusters"] = p.clusters;
   j["frames"] = p.frames;
@@ -399,6 +440,15 @@ void clusters(const ClustersOptions& o) {
                         {"target_met", met},
                         {"sweep", s}};
   }
+  nlohmann::ordered_json oj = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < oracle.size(); ++k) {
+    nlohmann::ordered_json q = sweepJson(oracle[k]);
+    q.erase("alpha");
+    const double scale = k == 0 ? 0.5 : 1.0;
+    oj.push_back(nlohmann::ordered_json{{"radius_meters", scale * kPairMeters}, {"radius_degrees", scale * kPairDegrees}});
+    oj.back().update(q);
+  }
+  j["pose_oracle"] = oj;
   j["timing"] = {{"threads", threads},
                  {"describe_ms_per_frame", p.frames ? describe_ms / static_cast<double>(p.frames) : 0.0},
                  {"matches", matches},
@@ -427,17 +477,52 @@ void clusters(const ClustersOptions& o) {
     return;
   }
   if (o.calibrate) {
-    std::printf("%6s %12s %8s %9s\n", "alpha", "clust/315fr", "purity", "clusters");
+    std::printf("%6s %12s %8s %9s %9s %8s %8s\n", "alpha", "clust/315fr", "purity", "clusters", "pairs", "too_far",
+                "turned");
     for (const SweepPoint& q : sweep)
-      std::printf("%6.3f %12.1f %8.3f %9lld%s\n", q.alpha, q.clustersPer315(), q.purity.purity(), q.clusters,
-                  &q == &p ? "  <- chosen" : "");
+      std::printf("%6.3f %12.1f %8.3f %9lld %9lld %8lld %8lld%s\n", q.alpha, q.clustersPer315(), q.purity.purity(),
+                  q.clusters, q.purity.pairs, q.purity.too_far, q.purity.turned, &q == &p ? "  <- chosen" : "");
     if (!met) std::printf("no alpha reaches purity %.2f: chose the purest\n", kMinPurity);
   }
+  for (size_t k = 0; k < oracle.size(); ++k)
+    std::printf("pose oracle, radius %.2f m / %.1f deg: %.1f clusters per 315 frames, purity %.3f\n",
+                (k == 0 ? 0.5 : 1.0) * kPairMeters, (k == 0 ? 0.5 : 1.0) * kPairDegrees, oracle[k].clustersPer315(),
+                oracle[k].purity.purity());
   std::printf("alpha %.3f (%s, %dx%d%s): %.1f clusters per 315 frames, purity %.3f over %lld pairs; "
               "%lld frames of %zu trajectories, %lld matches in %.0f s; wrote %s\n",
               p.alpha, feudalnav::detectorName(mc.detector), o.width, o.height, o.share ? ", shared per home" : "",
               p.clustersPer315(), p.purity.purity(), static_cast<long long>(p.purity.pairs), p.frames,
               data.trajectories().size(), matches, msSince(t_start) / 1000.0, path.c_str());
+}
+
+/// How well confidence tells places apart: the pairs split by their poses
+/// (within kPairMeters and kPairDegrees or not), each side's mean
+/// confidence and share at or above kDefaultAlpha, and the ROC AUC (the
+/// chance that a close pair has the higher confidence than a far one).
+nlohmann::ordered_json byPose(const demos::DemoFrames& data, const std::vector<std::pair<size_t, size_t>>& pairs,
+                              const std::vector<double>& conf) {
+  std::vector<double> close, far;
+  for (size_t k = 0; k < pairs.size(); ++k) {
+    const sim::Pose& a = data.decision(pairs[k].first).pose;
+    const sim::Pose& b = data.decision(pairs[k].second).pose;
+    const double turn = std::abs(std::remainder(static_cast<double>(a.yaw) - b.yaw, 2.0 * M_PI));
+    const bool near = (a.position - b.position).norm() <= kPairMeters && turn <= kPairDegrees * M_PI / 180.0;
+    (near ? close : far).push_back(conf[k]);
+  }
+  auto side = [](const std::vector<double>& v) {
+    double mean = 0.0, above = 0.0;
+    for (double c : v) {
+      mean += c;
+      above += c >= kDefaultAlpha;
+    }
+    const double k = static_cast<double>(std::max<size_t>(v.size(), 1));
+    return nlohmann::ordered_json{{"pairs", v.size()}, {"confidence_mean", mean / k}, {"at_default_alpha", above / k}};
+  };
+  double wins = 0.0;
+  for (double c : close)
+    for (double f : far) wins += c > f ? 1.0 : c == f ? 0.5 : 0.0;
+  const double total = static_cast<double>(close.size()) * static_cast<double>(far.size());
+  return {{"close", side(close)}, {"far", side(far)}, {"auc", total > 0 ? wins / total : 0.0}};
 }
 
 struct Timing {
@@ -510,6 +595,9 @@ void benchMatch(const MatchBenchOptions& o) {
     if (&data.trajectoryOf(i) == &data.trajectoryOf(j) && (i > j ? i - j : j - i) >= 10) random.emplace_back(i, j);
   }
 
+  std::vector<std::pair<size_t, size_t>> pairs_all = adjacent;
+  pairs_all.insert(pairs_all.end(), random.begin(), random.end());
+
   nlohmann::ordered_json j;
   j["frame_size"] = {o.width, o.height};
   j["frames"] = n;
@@ -534,15 +622,18 @@ void benchMatch(const MatchBenchOptions& o) {
     });
     // Per pair; with min_confidence as clustering at alpha = min_confidence
     // calls it (geometry skipped where it cannot matter).
+    std::vector<double> confidences;  // of the last pairs run
     auto run = [&](const std::vector<std::pair<size_t, size_t>>& pairs, double min_confidence) {
       double tentative = 0.0, inliers = 0.0, conf = 0.0;
       const Timing t = bestOf(o.repeats, [&] {
         tentative = inliers = conf = 0.0;
+        confidences.clear();
         for (const auto& [a, b] : pairs) {
           const feudalnav::MatchResult r = matcher.match(f[a], f[b], min_confidence);
           tentative += r.tentative;
           inliers += r.inliers;
           conf += r.confidence;
+          confidences.push_back(r.confidence);
         }
       });
       const double k = static_cast<double>(std::max<size_t>(pairs.size(), 1));
@@ -554,7 +645,10 @@ void benchMatch(const MatchBenchOptions& o) {
     d["describe_ms"] = describe.wall_ms / static_cast<double>(n);
     d["describe_cpu_ms"] = describe.cpu_ms / static_cast<double>(n);
     d["keypoints_mean"] = keypoints / static_cast<double>(n);
-    const nlohmann::ordered_json adj = run(adjacent, 0.0), rnd = run(random, 0.0);
+    const nlohmann::ordered_json adj = run(adjacent, 0.0);
+    std::vector<double> all_conf = confidences;
+    const nlohmann::ordered_json rnd = run(random, 0.0);
+    all_conf.insert(all_conf.end(), confidences.begin(), confidences.end());
     const double na = static_cast<double>(adjacent.size()), nr = static_cast<double>(random.size());
     auto pooled = [&](const char* key) {
       return (adj[key].get<double>() * na + rnd[key].get<double>() * nr) / std::max(na + nr, 1.0);
@@ -564,6 +658,7 @@ void benchMatch(const MatchBenchOptions& o) {
     d["adjacent"] = adj;
     d["random"] = rnd;
     d["random_min_confidence"] = run(random, o.min_confidence);
+    d["by_pose"] = byPose(data, pairs_all, all_conf);
     j[feudalnav::detectorName(det)] = d;
   }
   std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());

@@ -54,8 +54,11 @@ ClusterPurity clusterPurity(const std::vector<int>& cluster_of, const std::vecto
         const sim::Pose& a = poses[frames[x]];
         const sim::Pose& b = poses[frames[y]];
         const double turn = std::abs(std::remainder(static_cast<double>(a.yaw) - b.yaw, 2.0 * M_PI));
+        const bool far = (a.position - b.position).norm() > max_meters, turned = turn > max_radians;
         ++p.pairs;
-        p.close += (a.position - b.position).norm() <= max_meters && turn <= max_radians;
+        p.close += !far && !turned;
+        p.too_far += far;
+        p.turned += turned;
       }
     }
   }

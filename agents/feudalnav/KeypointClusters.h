@@ -53,6 +53,8 @@ KeypointClusters clusterSequence(const std::vector<Features>& sequence, const Ke
 struct ClusterPurity {
   long long pairs = 0;
   long long close = 0;
+  long long too_far = 0;     ///< pairs farther apart than max_meters (whatever their turn)
+  long long turned = 0;      ///< pairs turned more than max_radians (whatever their distance)
   /// close / pairs; 1 when there are no pairs.
   double purity() const { return pairs ? static_cast<double>(close) / static_cast<double>(pairs) : 1.0; }
 };

@@ -315,6 +315,8 @@ TEST(KeypointClusters, PurityCountsSameClusterPairsWithinDistanceAndTurn) {
   const ClusterPurity p = clusterPurity({0, 0, 0, 1, 1, 1}, poses);
   EXPECT_EQ(p.pairs, 6);
   EXPECT_EQ(p.close, 2);
+  EXPECT_EQ(p.too_far, 2);
+  EXPECT_EQ(p.turned, 2);
   EXPECT_DOUBLE_EQ(p.purity(), 2.0 / 6.0);
   EXPECT_EQ(clusterPurity({0, 1, 2, 3, 4, 5}, poses).pairs, 0);
   EXPECT_DOUBLE_EQ(clusterPurity({0, 1, 2, 3, 4, 5}, poses).purity(), 1.0);
