@@ -1,11 +1,12 @@
 // `navbench hlm clusters --demos DIR --scenes TRAIN_DIR --out MODEL_DIR
 //  [--alpha A | --calibrate [--alphas LIST]] [--detector sift|orb]
 //  [--max-features N] [--width W --height H] [--share-per-home]
-//  [--limit-trajectories N] [--threads K] [--json]`: FeudalNav's high-level
-// manager clusters (agents/feudalnav/KeypointClusters.h) of a demonstration
-// set's frames, re-rendered from the poses, scored against the simulator's
-// poses; writes MODEL_DIR/clusters.json. `navbench bench hlm-match ...`:
-// describe_ms and match_ms of SIFT and ORB on a set's frames.
+//  [--limit-trajectories N] [--limit-homes N] [--threads K] [--json]`:
+// FeudalNav's high-level manager clusters (agents/feudalnav/KeypointClusters.h)
+// of a demonstration set's frames, re-rendered from the poses, scored
+// against the simulator's poses; writes MODEL_DIR/clusters.json.
+// `navbench bench hlm-match ...`: describe_ms and match_ms of SIFT and ORB
+// on a set's frames.
 #include "agents/feudalnav/KeypointClusters.h"
 #include "agents/feudalnav/KeypointMatcher.h"
 #include "apps/Commands.h"
@@ -32,6 +33,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <unordered_map>
 
 namespace navbench::app {
@@ -50,8 +52,10 @@ constexpr double kFramesPerTrajectory = 315.0;
 constexpr double kMinPurity = 0.9;
 constexpr double kPairMeters = 1.5;
 constexpr double kPairDegrees = 45.0;
-// The calibrated threshold (SIFT, 320x240; see README), used without --calibrate.
-constexpr double kDefaultAlpha = 0.5;
+/// The calibrated thresholds at 320x240 (README, "clusters"), used without
+/// --calibrate: ORB's 0.35 keeps purity >= 0.9 on both paper-set subsets
+/// (0.30 misses it on one); SIFT's 0.75 on the one it was run on.
+double defaultAlpha(feudalnav::Detector d) { return d == feudalnav::Detector::Orb ? 0.35 : 0.75; }
 
 double msSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -90,8 +94,9 @@ cv::Mat batchRgb(const demos::FrameBatch& b, size_t k) {
   return rgb;
 }
 
-/// The demonstration set, cut to its first `limit` trajectories (0 = all),
-/// with the homes it was made in.
+/// The demonstration set, cut to the trajectories of its first `homes` homes
+/// by scene id (0 = all), then to the first `limit` of those (0 = all),
+/// with the homes they were made in.
 struct LoadedSet {
   std::vector<std::string> files;
   size_t total = 0;  ///< trajectories in the whole set
@@ -99,17 +104,31 @@ struct LoadedSet {
   std::vector<size_t> offset;  ///< decision index of each trajectory's first decision
 };
 
-LoadedSet loadSet(const std::string& dir, const std::string& scenes_dir, int limit) {
+LoadedSet loadSet(const std::string& dir, const std::string& scenes_dir, int limit, int homes = 0) {
   if (limit < 0) fail("--limit-trajectories must be >= 0, got {}", limit);
+  if (homes < 0) fail("--limit-homes must be >= 0, got {}", homes);
   LoadedSet s;
-  s.files = demos::demoFiles(dir);
-  s.total = s.files.size();
-  if (limit > 0 && static_cast<size_t>(limit) < s.files.size()) s.files.resize(static_cast<size_t>(limit));
+  const std::vector<std::string> all = demos::demoFiles(dir);
+  s.total = all.size();
+  std::vector<demos::Trajectory> read;
+  std::set<std::string> ids;
+  for (const std::string& f : all) {
+    read.push_back(demos::readTrajectory(f));
+    ids.insert(read.back().scene_id);
+  }
+  std::set<std::string> kept;  // the first `homes` scene ids
+  for (const std::string& id : ids)
+    if (homes == 0 || kept.size() < static_cast<size_t>(homes)) kept.insert(id);
   std::vector<demos::Trajectory> trajectories;
-  for (const std::string& f : s.files) trajectories.push_back(demos::readTrajectory(f));
+  for (size_t k = 0; k < all.size(); ++k) {
+    if (limit > 0 && trajectories.size() >= static_cast<size_t>(limit)) break;
+    if (!kept.count(read[k].scene_id)) continue;
+    s.files.push_back(all[k]);
+    trajectories.push_back(std::move(read[k]));
+  }
   if (trajectories.empty()) fail("demonstration set '{}' has no trajectories", dir);
-  std::map<std::string, demos::FrameScene> homes = loadFrameScenes(scenes_dir, trajectories);
-  s.frames = std::make_unique<demos::DemoFrames>(std::move(trajectories), std::move(homes));
+  std::map<std::string, demos::FrameScene> scenes = loadFrameScenes(scenes_dir, trajectories);
+  s.frames = std::make_unique<demos::DemoFrames>(std::move(trajectories), std::move(scenes));
   size_t at = 0;
   for (const demos::Trajectory& t : s.frames->trajectories()) {
     s.offset.push_back(at);
@@ -343,11 +362,11 @@ nlohmann::ordered_json sweepJson(const SweepPoint& p) {
 }
 
 struct ClustersOptions {
-  std::string demos, scenes, out, detector = "sift";
-  double alpha = -1.0;  ///< < 0: kDefaultAlpha
+  std::string demos, scenes, out, detector = "orb";
+  double alpha = -1.0;  ///< < 0: defaultAlpha(detector)
   std::vector<double> alphas = {0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9};
   bool calibrate = false, share = false, json = false;
-  int width = 320, height = 240, max_features = 1024, limit = 0, threads = 0;
+  int width = 320, height = 240, max_features = 1024, limit = 0, homes = 0, threads = 0;
 };
 
 void clusters(const ClustersOptions& o) {
@@ -359,11 +378,11 @@ void clusters(const ClustersOptions& o) {
   mc.detector = feudalnav::detectorFromName(o.detector, "--detector");
   mc.max_features = o.max_features;
   const KeypointMatcher matcher(mc);
-  std::vector<double> alphas = o.calibrate ? o.alphas : std::vector<double>{o.alpha >= 0.0 ? o.alpha : kDefaultAlpha};
+  std::vector<double> alphas = o.calibrate ? o.alphas : std::vector<double>{o.alpha >= 0.0 ? o.alpha : defaultAlpha(mc.detector)};
   for (double a : alphas)
     if (!(a >= 0.0 && a <= 1.0)) fail("{}: alpha {} is not in [0, 1]", o.calibrate ? "--alphas" : "--alpha", a);
 
-  const LoadedSet set = loadSet(o.demos, o.scenes, o.limit);
+  const LoadedSet set = loadSet(o.demos, o.scenes, o.limit, o.homes);
   const demos::DemoFrames& data = *set.frames;
   const std::vector<Group> groups = makeGroups(set, o.share);
   const int threads = o.threads > 0 ? o.threads : hardwareThreads();
@@ -497,10 +516,10 @@ void clusters(const ClustersOptions& o) {
 
 /// How well confidence tells places apart: the pairs split by their poses
 /// (within kPairMeters and kPairDegrees or not), each side's mean
-/// confidence and share at or above kDefaultAlpha, and the ROC AUC (the
+/// confidence and share at or above `alpha`, and the ROC AUC (the
 /// chance that a close pair has the higher confidence than a far one).
 nlohmann::ordered_json byPose(const demos::DemoFrames& data, const std::vector<std::pair<size_t, size_t>>& pairs,
-                              const std::vector<double>& conf) {
+                              const std::vector<double>& conf, double alpha) {
   std::vector<double> close, far;
   for (size_t k = 0; k < pairs.size(); ++k) {
     const sim::Pose& a = data.decision(pairs[k].first).pose;
@@ -509,20 +528,20 @@ nlohmann::ordered_json byPose(const demos::DemoFrames& data, const std::vector<s
     const bool near = (a.position - b.position).norm() <= kPairMeters && turn <= kPairDegrees * M_PI / 180.0;
     (near ? close : far).push_back(conf[k]);
   }
-  auto side = [](const std::vector<double>& v) {
+  auto side = [alpha](const std::vector<double>& v) {
     double mean = 0.0, above = 0.0;
     for (double c : v) {
       mean += c;
-      above += c >= kDefaultAlpha;
+      above += c >= alpha;
     }
     const double k = static_cast<double>(std::max<size_t>(v.size(), 1));
-    return nlohmann::ordered_json{{"pairs", v.size()}, {"confidence_mean", mean / k}, {"at_default_alpha", above / k}};
+    return nlohmann::ordered_json{{"pairs", v.size()}, {"confidence_mean", mean / k}, {"at_alpha", above / k}};
   };
   double wins = 0.0;
   for (double c : close)
     for (double f : far) wins += c > f ? 1.0 : c == f ? 0.5 : 0.0;
   const double total = static_cast<double>(close.size()) * static_cast<double>(far.size());
-  return {{"close", side(close)}, {"far", side(far)}, {"auc", total > 0 ? wins / total : 0.0}};
+  return {{"alpha", alpha}, {"close", side(close)}, {"far", side(far)}, {"auc", total > 0 ? wins / total : 0.0}};
 }
 
 struct Timing {
@@ -547,7 +566,7 @@ Timing bestOf(int repeats, Fn&& fn) {
 struct MatchBenchOptions {
   std::string demos, scenes;
   int width = 320, height = 240, frames = 120, pairs = 200, max_features = 1024, cv_threads = 1, repeats = 3;
-  double min_confidence = kDefaultAlpha;
+  double min_confidence = -1.0;  ///< < 0: defaultAlpha(detector)
   bool json = false;
 };
 
@@ -603,7 +622,6 @@ void benchMatch(const MatchBenchOptions& o) {
   j["frames"] = n;
   j["max_features"] = o.max_features;
   j["opencv_threads"] = cv::getNumThreads();
-  j["min_confidence"] = o.min_confidence;
   j["load_average"] = loadAverage();
   j["repeats"] = o.repeats;
   for (feudalnav::Detector det : {feudalnav::Detector::Sift, feudalnav::Detector::Orb}) {
@@ -657,8 +675,10 @@ void benchMatch(const MatchBenchOptions& o) {
     d["match_cpu_ms"] = pooled("match_cpu_ms");
     d["adjacent"] = adj;
     d["random"] = rnd;
-    d["random_min_confidence"] = run(random, o.min_confidence);
-    d["by_pose"] = byPose(data, pairs_all, all_conf);
+    const double alpha = o.min_confidence >= 0.0 ? o.min_confidence : defaultAlpha(det);
+    d["alpha"] = alpha;
+    d["random_min_confidence"] = run(random, alpha);
+    d["by_pose"] = byPose(data, pairs_all, all_conf, alpha);
     j[feudalnav::detectorName(det)] = d;
   }
   std::printf("%s\n", o.json ? j.dump().c_str() : j.dump(2).c_str());
@@ -674,7 +694,7 @@ void registerHlmCommand(CLI::App& app) {
   cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
   cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
   cmd->add_option("--out", o->out, "model directory: clusters.json is written there")->required();
-  cmd->add_option("--alpha", o->alpha, "confidence a frame needs to join a centre (default: the calibrated value)");
+  cmd->add_option("--alpha", o->alpha, "confidence a frame needs to join a centre (default: calibrated, ORB 0.35, SIFT 0.75)");
   cmd->add_flag("--calibrate", o->calibrate, "sweep --alphas and keep the one nearest 23 clusters per 315 frames at purity >= 0.9");
   cmd->add_option("--alphas", o->alphas, "the calibration grid")->delimiter(',')->capture_default_str();
   cmd->add_option("--detector", o->detector, "sift or orb")->capture_default_str();
@@ -683,6 +703,8 @@ void registerHlmCommand(CLI::App& app) {
   cmd->add_option("--height", o->height, "frame height")->capture_default_str();
   cmd->add_flag("--share-per-home", o->share, "one set of centres per home, shared by its trajectories");
   cmd->add_option("--limit-trajectories", o->limit, "the set's first N trajectories (0 = all)")->capture_default_str();
+  cmd->add_option("--limit-homes", o->homes, "only the trajectories of the first N homes by scene id (0 = all)")
+      ->capture_default_str();
   cmd->add_option("--threads", o->threads, "describing and matching threads (0 = one per core)")->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON line (clusters.json without the per-frame lists)");
   cmd->callback([o] { clusters(*o); });
@@ -702,7 +724,8 @@ void registerBenchHlmMatchCommand(CLI::App& bench) {
   cmd->add_option("--cv-threads", o->cv_threads,
                   "OpenCV's threads (-1 = its default; 1: one match per core, as clustering runs them)")
       ->capture_default_str();
-  cmd->add_option("--min-confidence", o->min_confidence, "for random_min_confidence: the geometry floor clustering passes")
+  cmd->add_option("--min-confidence", o->min_confidence,
+                  "alpha for random_min_confidence and by_pose (-1 = each detector's calibrated alpha)")
       ->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON line");
   cmd->callback([o] { benchMatch(*o); });

@@ -2,7 +2,7 @@
 // FeudalNav's keypoint matcher, OpenCV's stand-in for SuperGlue (whose
 // weights are not available offline). One matcher serves the high-level
 // manager's clustering and, later, goal matching and stopping:
-//  - describe(): keypoints and descriptors of one image (SIFT or ORB on
+//  - describe(): keypoints and descriptors of one image (ORB or SIFT on
 //    greyscale), computed once per frame;
 //  - match(): mutual nearest neighbours that pass Lowe's ratio test both
 //    ways, then a fundamental matrix (1 px) and a homography (3 px) by
@@ -28,7 +28,9 @@ Detector detectorFromName(const std::string& name, const std::string& field = "d
 const char* detectorName(Detector d);
 
 struct KeypointMatcherConfig {
-  Detector detector = Detector::Sift;
+  /// ORB: on navbench's frames it gives purer clusters for the count than
+  /// SIFT, describes 10x faster and matches as fast (README, "clusters").
+  Detector detector = Detector::Orb;
   int max_features = 1024;        ///< strongest keypoints kept per image
   double ratio = 0.75;            ///< Lowe's ratio: best distance < ratio * second best, both ways
   int min_tentative = 8;          ///< fewer mutual matches: confidence 0, no geometry

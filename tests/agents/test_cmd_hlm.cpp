@@ -38,7 +38,7 @@ TEST(KeypointClustersCli, WritesClustersJsonWithTheSweepAndPerFrameClusters) {
   std::ifstream in(out / "clusters.json");
   ASSERT_TRUE(in) << r.output;
   const nlohmann::json j = nlohmann::json::parse(in);
-  EXPECT_EQ(j.at("detector"), "sift");
+  EXPECT_EQ(j.at("detector"), "orb");
   EXPECT_EQ(j.at("frame_size"), nlohmann::json::array({320, 240}));
   ASSERT_EQ(j.at("calibration").at("sweep").size(), 2u);
   const double alpha = j.at("alpha");

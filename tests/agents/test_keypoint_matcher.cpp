@@ -141,8 +141,6 @@ TEST_P(KeypointMatcherTest, ColourAndGreyInputsGiveTheSameFeatures) {
   EXPECT_GT(m.describe(grey).size(), 100u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Detectors, KeypointMatcherTest, ::testing::Values(Detector::Sift, Detector::Orb),
-                         [](const auto& info) { return std::string(detectorName(info.param)); });
 
 TEST(KeypointMatcher, ConfidenceFormula) {
   const KeypointMatcherConfig c;  // saturation 50, at least 8 tentative
@@ -173,7 +171,9 @@ TEST(KeypointMatcher, BadConfigAndInputsAreNamed) {
     EXPECT_NE(std::string(e.what()).find("--detector"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("surf"), std::string::npos);
   }
-  const KeypointMatcher m;
+  KeypointMatcherConfig sift;
+  sift.detector = Detector::Sift;
+  const KeypointMatcher m(sift);
   EXPECT_THROW(m.describe(cv::Mat()), Error);
   EXPECT_THROW(m.describe(cv::Mat(kH, kW, CV_32FC1, cv::Scalar(0.5))), Error);
   KeypointMatcherConfig orb;
@@ -258,8 +258,8 @@ Revisits revisits() {
   return r;
 }
 
-TEST(KeypointClusters, RevisitsJoinTheirPlacesCentre) {
-  const KeypointMatcher m;
+TEST_P(KeypointMatcherTest, RevisitsJoinTheirPlacesCentre) {
+  const KeypointMatcher m = matcher();
   const Revisits rv = revisits();
   std::vector<Features> seq;
   for (const cv::Mat& v : rv.views) seq.push_back(m.describe(v));
@@ -269,8 +269,8 @@ TEST(KeypointClusters, RevisitsJoinTheirPlacesCentre) {
   EXPECT_EQ(c.frames(), (std::vector<size_t>{0, 1, 2, 3, 4, 5}));
 }
 
-TEST(KeypointClusters, SharedCentresCarryOverToTheNextTrajectory) {
-  const KeypointMatcher m;
+TEST_P(KeypointMatcherTest, SharedCentresCarryOverToTheNextTrajectory) {
+  const KeypointMatcher m = matcher();
   const Revisits rv = revisits();
   std::vector<Features> seq;
   for (const cv::Mat& v : rv.views) seq.push_back(m.describe(v));
@@ -289,6 +289,9 @@ TEST(KeypointClusters, SharedCentresCarryOverToTheNextTrajectory) {
   EXPECT_EQ(alone.add(3, conf), 0);
   EXPECT_EQ(alone.add(4, conf), 1);
 }
+
+INSTANTIATE_TEST_SUITE_P(Detectors, KeypointMatcherTest, ::testing::Values(Detector::Sift, Detector::Orb),
+                         [](const auto& info) { return std::string(detectorName(info.param)); });
 
 TEST(KeypointClusters, TiesGoToTheOlderCentreAndAlphaIsInclusive) {
   KeypointClusters c(0.5);
