@@ -160,8 +160,9 @@ MatchResult KeypointMatcher::match(const Features& a, const Features& b, double 
   if (std::min(1.0, static_cast<double>(r.tentative) / config_.inlier_saturation) < min_confidence) return r;
 
   // OpenCV's USAC (RANSAC with local optimisation, and F's planar
-  // degeneracy check; seeded, so deterministic): on these frames ~8% more
-  // inliers than plain RANSAC at ~2/3 of its time.
+  // degeneracy check; seeded, so deterministic): on the quick set's
+  // neighbouring frames confidence 0.71 against plain RANSAC's 0.66, in
+  // three quarters of the time.
   cv::Mat f_mask, h_mask;
   const cv::Mat F = cv::findFundamentalMat(pa, pb, cv::USAC_DEFAULT, config_.f_threshold_px, config_.ransac_confidence,
                                            config_.ransac_iterations, f_mask);

@@ -12,6 +12,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <thread>
 
 namespace navbench::feudalnav {
 namespace {
@@ -97,6 +98,22 @@ TEST_P(KeypointMatcherTest, WarpedTextureMatchesWithInliersOnTheKnownHomography)
   }
   EXPECT_LE(off, r.model == MatchModel::Homography ? 0 : r.inliers / 50)
       << "of " << r.inliers << " inliers (" << r.tentative << " tentative), model " << static_cast<int>(r.model);
+}
+
+TEST_P(KeypointMatcherTest, MatchingIsDeterministicOnAnyThread) {
+  const KeypointMatcher m = matcher();
+  const cv::Mat a = texture(10);
+  const Features fa = m.describe(a), fb = m.describe(warp(a, viewChange(-20.0, 1.1, 5.0, 5.0, -3e-4)));
+  const MatchResult first = m.match(fa, fb);
+  ASSERT_GT(first.inliers, 8);
+  MatchResult other;
+  std::thread([&] { other = m.match(fa, fb); }).join();
+  for (const MatchResult& r : {m.match(fa, fb), other}) {
+    EXPECT_EQ(r.tentative, first.tentative);
+    EXPECT_EQ(r.inliers, first.inliers);
+    EXPECT_EQ(r.confidence, first.confidence);
+    EXPECT_EQ(r.points_b, first.points_b);
+  }
 }
 
 TEST_P(KeypointMatcherTest, SameImageGivesFullConfidenceUnderHomography) {
