@@ -95,14 +95,8 @@ void bench(const BenchOptions& o) {
   const demos::DemoFrames data(demos::DemoFrames::readSet(o.out), frame_scenes);
   std::vector<std::vector<size_t>> batches;
   std::mt19937_64 rng(mixSeed(7));
-  for (int pass = 0; pass < o.passes; ++pass) {
-    std::vector<size_t> order(data.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = i;
-    for (size_t i = order.size(); i > 1; --i) std::swap(order[i - 1], order[uniformIndex(rng, i)]);
-    for (size_t i = 0; i < order.size(); i += 32)
-      batches.emplace_back(order.begin() + static_cast<long>(i),
-                           order.begin() + static_cast<long>(std::min(order.size(), i + 32)));
-  }
+  for (int pass = 0; pass < o.passes; ++pass)
+    for (auto& b : demos::splitBatches(demos::sampleOrder(data.size(), &rng), 32)) batches.push_back(std::move(b));
   const ThreadBudget budget = planThreadBudget(o.workers, 0);
   sim::CameraSpec camera;
   camera.width = o.width;

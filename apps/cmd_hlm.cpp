@@ -172,12 +172,14 @@ void describeGroups(const demos::DemoFrames& data, const std::vector<Group>& gro
   constexpr size_t kBatch = 16;
   std::vector<std::vector<size_t>> batches;
   std::vector<std::pair<size_t, size_t>> where;  // batch -> (group, first frame in the group)
-  for (size_t g = 0; g < groups.size(); ++g)
-    for (size_t i = 0; i < groups[g].frames.size(); i += kBatch) {
-      const auto& f = groups[g].frames;
-      batches.emplace_back(f.begin() + static_cast<long>(i), f.begin() + static_cast<long>(std::min(f.size(), i + kBatch)));
-      where.emplace_back(g, i);
+  for (size_t g = 0; g < groups.size(); ++g) {
+    size_t first = 0;
+    for (auto& b : demos::splitBatches(groups[g].frames, kBatch)) {
+      where.emplace_back(g, first);
+      first += b.size();
+      batches.push_back(std::move(b));
     }
+  }
   sim::CameraSpec camera;
   camera.width = width;
   camera.height = height;

@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <random>
 #include <string>
 #include <thread>
 #include <vector>
@@ -62,6 +63,12 @@ struct FrameBatch {
   std::vector<float> rgbd;
   size_t count() const { return samples.size(); }
 };
+
+/// 0 .. n-1, shuffled by `rng` when given (our own Fisher-Yates on
+/// uniformIndex: the same order on every platform).
+std::vector<size_t> sampleOrder(size_t n, std::mt19937_64* rng = nullptr);
+/// `order` cut into batches of `batch` (>= 1; the last may be shorter).
+std::vector<std::vector<size_t>> splitBatches(const std::vector<size_t>& order, size_t batch);
 
 class FramePrefetcher {
  public:

@@ -144,12 +144,8 @@ ClickTrainResult trainClickNet(const demos::DemoFrames& all, const ClickTrainReq
     validate = [&] {
       torch::NoGradGuard no_grad;
       net->eval();
-      std::vector<std::vector<size_t>> batches;
-      for (size_t i = 0; i < held.size(); i += static_cast<size_t>(p.batch)) {
-        batches.emplace_back();
-        for (size_t k = i; k < std::min(held.size(), i + static_cast<size_t>(p.batch)); ++k) batches.back().push_back(k);
-      }
-      demos::FramePrefetcher loader(held, std::move(batches), p.width, p.height, tc.render_workers);
+      demos::FramePrefetcher loader(held, demos::splitBatches(demos::sampleOrder(held.size()), static_cast<size_t>(p.batch)),
+                                    p.width, p.height, tc.render_workers);
       demos::FrameBatch b;
       double sum = 0.0;
       while (loader.next(b)) sum += lossOf(b, held_clicks).item<double>() * static_cast<double>(b.count());

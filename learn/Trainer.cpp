@@ -198,14 +198,7 @@ void Trainer::checkpoint(int epoch) {
 }
 
 std::vector<std::vector<size_t>> Trainer::epochBatches(size_t samples) {
-  std::vector<size_t> order(samples);
-  for (size_t i = 0; i < samples; ++i) order[i] = i;
-  for (size_t i = samples; i > 1; --i) std::swap(order[i - 1], order[uniformIndex(shuffle_, i)]);
-  std::vector<std::vector<size_t>> batches;
-  const size_t b = static_cast<size_t>(config_.batch_size);
-  for (size_t i = 0; i < samples; i += b)
-    batches.emplace_back(order.begin() + static_cast<long>(i), order.begin() + static_cast<long>(std::min(samples, i + b)));
-  return batches;
+  return demos::splitBatches(demos::sampleOrder(samples, &shuffle_), static_cast<size_t>(config_.batch_size));
 }
 
 const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, const Step& step,
