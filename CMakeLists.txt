@@ -72,7 +72,7 @@ endfunction()
 
 # One library per top-level dir, in dependency order; apps/ links them into
 # the navbench CLI. See the layering table in README.md.
-# learn/'s torch-free headers (the plugin's entry table, learn/TorchEntry.h)
+# learn/'s torch-free headers (ClickTraining.h, used by the plugin's entry table)
 # reach the CLI even when torch is absent.
 add_library(navbench_learn_headers INTERFACE)
 navbench_include_root(navbench_learn_headers learn)

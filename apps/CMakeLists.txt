@@ -16,13 +16,22 @@ add_executable(navbench
   DemoSheet.cpp
 )
 navbench_include_root(navbench apps)
-target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav CLI11::CLI11
+target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 
 # Commands that need libtorch call it through a plugin loaded on demand
 # (TorchPlugin.h): the executable itself never links torch.
-target_sources(navbench PRIVATE cmd_train.cpp TorchPlugin.cpp)
+target_sources(navbench PRIVATE cmd_train.cpp cmd_train_hlm.cpp cmd_viz_hlm.cpp TorchPlugin.cpp)
 target_link_libraries(navbench PRIVATE navbench_learn_headers ${CMAKE_DL_LIBS})
 if(NAVBENCH_TORCH)
   add_dependencies(navbench navbench_torch)
+  # The plugin (TorchEntry.h), next to the navbench executable. Only its
+  # entry point is exported.
+  add_library(navbench_torch MODULE TorchEntryPoints.cpp)
+  navbench_include_root(navbench_torch apps)
+  target_link_libraries(navbench_torch PRIVATE navbench_learn navbench_feudalnav_hlm navbench_warnings)
+  set_target_properties(navbench_torch PROPERTIES
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps
+    CXX_VISIBILITY_PRESET hidden)
+  target_link_options(navbench_torch PRIVATE -Wl,--exclude-libs,ALL)
 endif()

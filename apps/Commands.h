@@ -32,6 +32,12 @@ void registerDemosCommand(CLI::App& app);
 void registerBenchDemosCommand(CLI::App& bench);
 /// `navbench train clicknet ...`: networks on demonstration sets (cmd_train.cpp; torch via the plugin).
 void registerTrainCommand(CLI::App& app);
+/// `navbench train hlm ...`: FeudalNav's high-level manager (cmd_train_hlm.cpp); `train` is the group.
+void registerTrainHlmCommand(CLI::App& train);
+/// `navbench viz latent|mpm ...`: the HLM's Fig. 3 and Fig. 2 (cmd_viz_hlm.cpp).
+void registerVizCommand(CLI::App& app);
+/// `navbench bench hlm ...`: the HLM's per-step cost and match_ms (cmd_viz_hlm.cpp).
+void registerBenchHlmCommand(CLI::App& bench);
 /// `navbench hlm clusters ...`: FeudalNav's high-level manager clusters (cmd_hlm.cpp).
 void registerHlmCommand(CLI::App& app);
 /// `navbench bench hlm-match ...`: keypoint describe and match speed, SIFT and ORB (cmd_hlm.cpp).

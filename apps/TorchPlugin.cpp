@@ -9,8 +9,8 @@
 
 namespace navbench::app {
 
-const learn::TorchEntryPoints& torchPlugin() {
-  static const learn::TorchEntryPoints* table = nullptr;
+const TorchEntryPoints& torchPlugin() {
+  static const TorchEntryPoints* table = nullptr;
   static std::string error;
   static std::once_flag once;
   std::call_once(once, [] {
@@ -27,14 +27,14 @@ const learn::TorchEntryPoints& torchPlugin() {
       error = "cannot load " + lib.string() + ": " + ::dlerror();
       return;
     }
-    using Entry = const learn::TorchEntryPoints* (*)();
+    using Entry = const TorchEntryPoints* (*)();
     const auto entry = reinterpret_cast<Entry>(::dlsym(handle, "navbench_torch_entry_points"));
     if (!entry) {
       error = lib.string() + " has no navbench_torch_entry_points";
       return;
     }
     table = entry();
-    if (!table || table->version != learn::kTorchEntryPointsVersion) {
+    if (!table || table->version != kTorchEntryPointsVersion) {
       error = lib.string() + " is from another navbench build (entry table version mismatch): rebuild";
       table = nullptr;
     }

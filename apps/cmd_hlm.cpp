@@ -10,6 +10,7 @@
 #include "agents/feudalnav/KeypointClusters.h"
 #include "agents/feudalnav/KeypointMatcher.h"
 #include "apps/Commands.h"
+#include "apps/HlmClusters.h"
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
 #include "core/FileHash.h"
@@ -364,15 +365,9 @@ nlohmann::ordered_json sweepJson(const SweepPoint& p) {
   return j;
 }
 
-struct ClustersOptions {
-  std::string demos, scenes, out, detector = "orb";
-  double alpha = -1.0;  ///< < 0: defaultAlpha(detector)
-  std::vector<double> alphas = {0.2, 0.25, 0.3, 0.35, 0.4, 0.45, 0.5, 0.55, 0.6, 0.65, 0.7, 0.75, 0.8, 0.85, 0.9};
-  bool calibrate = false, share = false, json = false;
-  int width = 320, height = 240, max_features = 1024, limit = 0, homes = 0, threads = 0;
-};
+}  // namespace
 
-void clusters(const ClustersOptions& o) {
+std::string clusterDemos(const ClustersOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   if (o.calibrate && o.alpha >= 0.0) fail("--alpha and --calibrate exclude each other (the sweep is --alphas)");
   if (o.calibrate && o.alphas.empty()) fail("--alphas: empty grid");
@@ -494,9 +489,10 @@ void clusters(const ClustersOptions& o) {
   j.erase("per_trajectory");
   j.erase("provenance");
   j["clusters_json"] = path;
+  if (o.quiet) return path;
   if (o.json) {
     std::printf("%s\n", j.dump().c_str());
-    return;
+    return path;
   }
   if (o.calibrate) {
     std::printf("%6s %12s %8s %9s %9s %8s %8s\n", "alpha", "clust/315fr", "purity", "clusters", "pairs", "too_far",
@@ -515,7 +511,10 @@ void clusters(const ClustersOptions& o) {
               p.alpha, feudalnav::detectorName(mc.detector), o.width, o.height, o.share ? ", shared per home" : "",
               p.clustersPer315(), p.purity.purity(), static_cast<long long>(p.purity.pairs), p.frames,
               data.trajectories().size(), matches, msSince(t_start) / 1000.0, path.c_str());
+  return path;
 }
+
+namespace {
 
 /// How well confidence tells places apart: the pairs split by their poses
 /// (within kPairMeters and kPairDegrees or not), each side's mean
@@ -710,7 +709,7 @@ void registerHlmCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--threads", o->threads, "describing and matching threads (0 = one per core)")->capture_default_str();
   cmd->add_flag("--json", o->json, "one JSON line (clusters.json without the per-frame lists)");
-  cmd->callback([o] { clusters(*o); });
+  cmd->callback([o] { clusterDemos(*o); });
 }
 
 void registerBenchHlmMatchCommand(CLI::App& bench) {

@@ -66,6 +66,7 @@ void registerTrainCommand(CLI::App& app) {
   click->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
   click->add_flag("--resume", o->resume, "continue from the newest checkpoint in --out");
   click->callback([o] { trainClickNet(*o); });
+  registerTrainHlmCommand(*train);
 }
 
 }  // namespace navbench::app

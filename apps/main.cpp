@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
   navbench::app::registerBenchDemosCommand(*bench);
   navbench::app::registerHlmCommand(app);
   navbench::app::registerBenchHlmMatchCommand(*bench);
+  navbench::app::registerVizCommand(app);
+  navbench::app::registerBenchHlmCommand(*bench);
 
   try {
     app.parse(argc, argv);

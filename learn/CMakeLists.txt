@@ -13,12 +13,3 @@ navbench_include_root(navbench_learn learn)
 target_link_libraries(navbench_learn
   PUBLIC navbench_core navbench_demos ${OpenCV_LIBS} ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json
   PRIVATE navbench_warnings)
-
-# The plugin the CLI loads on demand (learn/TorchEntry.h), next to the
-# navbench executable. Only its entry point is exported.
-add_library(navbench_torch MODULE TorchPlugin.cpp)
-target_link_libraries(navbench_torch PRIVATE navbench_learn navbench_warnings)
-set_target_properties(navbench_torch PROPERTIES
-  LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps
-  CXX_VISIBILITY_PRESET hidden)
-target_link_options(navbench_torch PRIVATE -Wl,--exclude-libs,ALL)

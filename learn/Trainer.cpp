@@ -198,6 +198,7 @@ void Trainer::checkpoint(int epoch) {
 }
 
 std::vector<std::vector<size_t>> Trainer::epochBatches(size_t samples) {
+  if (config_.plan) return config_.plan(shuffle_);
   return demos::splitBatches(demos::sampleOrder(samples, &shuffle_), static_cast<size_t>(config_.batch_size));
 }
 
@@ -215,36 +216,38 @@ const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, cons
   // shuffle state at each epoch's end goes into its checkpoint.
   std::vector<std::vector<size_t>> all;
   std::vector<std::mt19937_64> states;
+  std::vector<size_t> per_epoch;  // batches of each epoch left
   const std::mt19937_64 before = shuffle_;
   for (int e = first; e < config_.epochs; ++e) {
     auto batches = epochBatches(data.size());
+    if (batches.empty()) fail("trainer: epoch {} has no batches", e + 1);
+    per_epoch.push_back(batches.size());
     all.insert(all.end(), std::make_move_iterator(batches.begin()), std::make_move_iterator(batches.end()));
     states.push_back(shuffle_);
   }
   shuffle_ = before;
-  const size_t b = static_cast<size_t>(config_.batch_size);
-  const size_t per_epoch = (data.size() + b - 1) / b;
   const size_t total_here = all.size();
   demos::FramePrefetcher loader(data, std::move(all), config_.width, config_.height, config_.render_workers);
-  TrainProgress progress(config_.label, config_.epochs, per_epoch);
+  TrainProgress progress(config_.label, config_.epochs, per_epoch.front());
   demos::FrameBatch batch;
   size_t done_here = 0;
   model_.train();
   for (int e = first; e < config_.epochs; ++e) {
     const auto t0 = Clock::now();
     double sum = 0.0;
-    for (size_t it = 0; it < per_epoch; ++it) {
+    const size_t iterations = per_epoch[static_cast<size_t>(e - first)];
+    for (size_t it = 0; it < iterations; ++it) {
       if (!loader.next(batch)) fail("trainer: the frame loader ended early");
       const double loss = step(batch);
       if (!std::isfinite(loss)) fail("trainer: the loss is {} at epoch {} iteration {}", loss, e + 1, it + 1);
       sum += loss;
       ++done_here;
       progress.update(e + 1, it + 1, sum / static_cast<double>(it + 1), done_here, total_here - done_here,
-                      it + 1 == per_epoch);
+                      it + 1 == iterations);
     }
     EpochRecord r;
     r.epoch = e + 1;
-    r.loss = sum / static_cast<double>(per_epoch);
+    r.loss = sum / static_cast<double>(iterations);
     if (validate) {
       r.val_loss = validate();
       model_.train();

@@ -39,6 +39,10 @@ struct TrainerConfig {
   /// What must match on resume (the model's settings); a differing key is
   /// an error naming it.
   nlohmann::json settings = nlohmann::json::object();
+  /// One epoch's batches (decision indices), drawn from the trainer's
+  /// shuffle generator; empty: every decision once, shuffled, cut into
+  /// batch_size. Pair-based losses (SMoG, MoCo) plan their own batches.
+  std::function<std::vector<std::vector<size_t>>(std::mt19937_64&)> plan;
 };
 
 struct EpochRecord {

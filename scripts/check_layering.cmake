@@ -27,7 +27,7 @@ set(layering_table
   "agents: core sim"
   "demos: core sim nav agents"
   "learn: core demos"
-  "agents/*: core sim agents learn"
+  "agents/*: core sim agents demos learn"
   "eval: core sim scenes nav episodes metrics agents"
   "apps: *"
   "tests: *"

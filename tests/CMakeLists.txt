@@ -77,6 +77,8 @@ navbench_add_demos_test(test_cmd_hlm agents/test_cmd_hlm.cpp LIBS nlohmann_json:
 if(NAVBENCH_TORCH)
   navbench_add_test(test_learn learn/test_learn.cpp LIBS navbench_learn)
   navbench_add_demos_test(test_trainer learn/test_trainer.cpp LIBS navbench_learn navbench_scenes)
+  navbench_add_test(test_contrastive agents/test_contrastive.cpp LIBS navbench_feudalnav_hlm)
+  navbench_add_demos_test(test_cmd_train_hlm agents/test_cmd_train_hlm.cpp LIBS nlohmann_json::nlohmann_json)
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp

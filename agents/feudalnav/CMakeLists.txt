@@ -4,8 +4,10 @@ add_library(navbench_feudalnav
   DescriptorDistance.cpp
   KeypointMatcher.cpp
   KeypointClusters.cpp
+  HlmModel.cpp
 )
 target_link_libraries(navbench_feudalnav
-  PUBLIC navbench_agents navbench_sim ${OpenCV_LIBS} Eigen3::Eigen
+  PUBLIC navbench_agents navbench_sim navbench_demos ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE navbench_warnings)
 include(maps.cmake)
+include(hlm.cmake)

@@ -17,7 +17,7 @@
 #include <queue>
 #include <tuple>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 namespace {
 
 using Clock = std::chrono::steady_clock;
@@ -384,4 +384,4 @@ LandmarkIsomap fitLandmarkIsomap(const Eigen::MatrixXf& features, const Landmark
   return fit;
 }
 
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

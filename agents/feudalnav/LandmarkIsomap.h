@@ -28,7 +28,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 
 struct LandmarkIsomapConfig {
   int neighbours = 10;   ///< k of the kNN graph, in [1, N - 1]
@@ -69,4 +69,4 @@ struct LandmarkIsomap {
 /// positive eigenvalue (all points coincide).
 LandmarkIsomap fitLandmarkIsomap(const Eigen::MatrixXf& features, const LandmarkIsomapConfig& config = {});
 
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

@@ -7,7 +7,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 namespace {
 
 constexpr int kMaxSide = 16384;
@@ -59,6 +59,47 @@ MpmVariant parseMpmVariant(const std::string& name) {
   for (MpmVariant v : {MpmVariant::Heat, MpmVariant::Clusters, MpmVariant::All})
     if (name == mpmVariantName(v)) return v;
   fail("unknown memory proxy map variant \"{}\" (expected H, C or A)", name);
+}
+
+nlohmann::json mpmConfigJson(const MemoryProxyMapConfig& c) {
+  return {{"variant", mpmVariantName(c.variant)},
+          {"width", c.width},
+          {"height", c.height},
+          {"pixels_per_unit", c.pixels_per_unit},
+          {"sigma_px", c.sigma_px},
+          {"truncate_sigmas", c.truncate_sigmas},
+          {"saturation", c.saturation},
+          {"disc_radius_px", c.disc_radius_px},
+          {"cluster_radius_px", c.cluster_radius_px},
+          {"cluster_growth_px", c.cluster_growth_px},
+          {"cluster_max_radius_px", c.cluster_max_radius_px}};
+}
+
+MemoryProxyMapConfig mpmConfigFromJson(const nlohmann::json& j) {
+  MemoryProxyMapConfig c;
+  auto get = [&j](const char* key, auto& field) {
+    if (!j.contains(key)) return;
+    try {
+      field = j.at(key).get<std::decay_t<decltype(field)>>();
+    } catch (const nlohmann::json::exception& e) {
+      fail("memory proxy map config: field '{}': {}", key, e.what());
+    }
+  };
+  std::string variant = mpmVariantName(c.variant);
+  get("variant", variant);
+  c.variant = parseMpmVariant(variant);
+  get("width", c.width);
+  get("height", c.height);
+  get("pixels_per_unit", c.pixels_per_unit);
+  get("sigma_px", c.sigma_px);
+  get("truncate_sigmas", c.truncate_sigmas);
+  get("saturation", c.saturation);
+  get("disc_radius_px", c.disc_radius_px);
+  get("cluster_radius_px", c.cluster_radius_px);
+  get("cluster_growth_px", c.cluster_growth_px);
+  get("cluster_max_radius_px", c.cluster_max_radius_px);
+  validate(c);
+  return c;
 }
 
 MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(config) {
@@ -232,4 +273,4 @@ int MemoryProxyMap::visits(int cluster) const {
   return centres_[static_cast<size_t>(cluster)].visits;
 }
 
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

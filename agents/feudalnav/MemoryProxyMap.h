@@ -30,12 +30,13 @@
 // Sizes (sigma, radii) are in canvas pixels. The paper's "sigma = 1" gives no
 // unit; read here as one map unit of sigma_px pixels [unverified].
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
 #include <string>
 #include <vector>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 
 /// The paper's H, C and A maps.
 enum class MpmVariant { Heat, Clusters, All };
@@ -60,6 +61,12 @@ struct MemoryProxyMapConfig {
   double cluster_growth_px = 2.0;       ///< C: r1, pixels per visit
   double cluster_max_radius_px = 48.0;  ///< C: radius cap, pixels (keeps an update's cost bounded)
 };
+
+/// The config as a trained model's JSON ("mpm" in model.json), and back
+/// (fields missing from `j` keep their defaults; a mistyped one or a bad
+/// value is a navbench::Error naming it).
+nlohmann::json mpmConfigJson(const MemoryProxyMapConfig& config);
+MemoryProxyMapConfig mpmConfigFromJson(const nlohmann::json& j);
 
 class MemoryProxyMap {
  public:
@@ -128,4 +135,4 @@ class MemoryProxyMap {
   int outside_ = 0;
 };
 
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

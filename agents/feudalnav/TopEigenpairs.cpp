@@ -8,7 +8,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 namespace {
 
 constexpr int kDenseBelow = 64;    // below this size the dense solver is as fast
@@ -99,4 +99,4 @@ Eigenpairs largestEigenpairs(const Eigen::MatrixXd& a, int count, uint64_t seed)
   return out;
 }
 
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

@@ -6,7 +6,7 @@
 
 #include <cstdint>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 
 /// Eigenpairs in descending order of eigenvalue.
 struct Eigenpairs {
@@ -23,4 +23,4 @@ struct Eigenpairs {
 /// outside [1, n].
 Eigenpairs largestEigenpairs(const Eigen::MatrixXd& a, int count, uint64_t seed = 0);
 
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

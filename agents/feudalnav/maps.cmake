@@ -6,5 +6,5 @@ add_library(navbench_feudalnav_maps
   ${CMAKE_CURRENT_LIST_DIR}/MemoryProxyMap.cpp
 )
 target_link_libraries(navbench_feudalnav_maps
-  PUBLIC navbench_agents Eigen3::Eigen ${OpenCV_LIBS}
+  PUBLIC navbench_agents Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
   PRIVATE navbench_warnings)

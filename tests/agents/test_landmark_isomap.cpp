@@ -14,7 +14,7 @@
 #include <numeric>
 #include <random>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -391,4 +391,4 @@ TEST(LandmarkIsomap, RejectsBadInputNamingTheField) {
 }
 
 }  // namespace
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

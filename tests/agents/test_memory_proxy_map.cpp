@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace navbench::agents::feudalnav {
+namespace navbench::feudalnav {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
@@ -267,4 +267,4 @@ TEST(MemoryProxyMap, VariantNames) {
 }
 
 }  // namespace
-}  // namespace navbench::agents::feudalnav
+}  // namespace navbench::feudalnav

@@ -5,11 +5,13 @@
 #include "core/Hash.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"
+#include "core/Spearman.h"
 #include "core/ThreadBudget.h"
 
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cmath>
 #include <chrono>
 #include <fstream>
 #include <stdexcept>
@@ -89,3 +91,13 @@ TEST(ThreadBudget, WorkersTimesComputeThreadsFitTheCores) {
 
 }  // namespace
 }  // namespace navbench
+
+TEST(Spearman, TiesTakeTheirMeanRank) {
+  // y's ranks 1, 2, 3.5, 5, 3.5: rho = 8 / sqrt(10 * 9.5), by hand.
+  EXPECT_EQ(navbench::averageRanks({5, 6, 7, 8, 7}), (std::vector<double>{1, 2, 3.5, 5, 3.5}));
+  EXPECT_NEAR(navbench::spearman({1, 2, 3, 4, 5}, {5, 6, 7, 8, 7}), 8.0 / std::sqrt(95.0), 1e-12);
+  EXPECT_NEAR(navbench::spearman({1, 2, 3}, {30, 20, 10}), -1.0, 1e-12);
+  EXPECT_EQ(navbench::spearman({1, 2, 3}, {4, 4, 4}), 0.0);
+  EXPECT_THROW(navbench::spearman({1}, {1}), navbench::Error);
+  EXPECT_THROW(navbench::spearman({1, NAN}, {1, 2}), navbench::Error);
+}

@@ -1,0 +1,605 @@
+// `navbench train hlm`'s torch stages (HlmTraining.h): SMoG (and MoCo), the
+// features, landmark Isomap and the isomap imitator; and the loaders a
+// trained model directory is read back with.
+#include "agents/feudalnav/HlmTraining.h"
+
+#include "agents/feudalnav/Contrastive.h"
+#include "agents/feudalnav/LandmarkIsomap.h"
+#include "agents/feudalnav/MemoryProxyMap.h"
+#include "core/Error.h"
+#include "core/FileHash.h"
+#include "core/ParallelFor.h"
+#include "core/SeededRng.h"
+#include "demos/Trajectory.h"
+#include "learn/Trainer.h"
+#include "learn/TorchThreads.h"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+
+namespace navbench::feudalnav {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+constexpr double kMomentum = 0.99;   // m, both methods
+constexpr double kGroupBeta = 0.99;  // SMoG's beta
+constexpr double kSmogTau = 0.1;
+constexpr double kMocoTau = 0.2;     // MoCo v2's temperature
+constexpr int kDimension = 128;
+
+double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+/// The RGB planes of a batch (a copy: count x 3 x H x W).
+torch::Tensor rgbOf(const demos::FrameBatch& b) {
+  const torch::Tensor x = torch::from_blob(const_cast<float*>(b.rgbd.data()),
+                                           {static_cast<int64_t>(b.count()), 4, b.height, b.width});
+  return x.slice(1, 0, 3).contiguous();
+}
+
+ContrastiveConfig contrastiveConfig(const HlmPreset& p, bool predictor) {
+  ContrastiveConfig c;
+  c.encoder = learn::ResNetConfig{3, p.resnet_width, 0};
+  c.hidden = p.hidden;
+  c.dimension = kDimension;
+  c.predictor = predictor;
+  return c;
+}
+
+void saveModule(torch::nn::Module& m, const fs::path& path) {
+  try {
+    torch::serialize::OutputArchive archive;
+    m.save(archive);
+    archive.save_to(path.string() + ".tmp");
+  } catch (const c10::Error& e) {
+    fail("cannot write '{}': {}", path.string(), e.what_without_backtrace());
+  }
+  std::error_code ec;
+  fs::rename(path.string() + ".tmp", path, ec);
+  if (ec) fail("cannot write '{}': {}", path.string(), ec.message());
+}
+
+void loadModule(torch::nn::Module& m, const fs::path& path) {
+  if (!fs::exists(path)) fail("'{}' is missing: train the model first (navbench train hlm)", path.string());
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path.string());
+    m.load(archive);
+  } catch (const c10::Error& e) {
+    fail("'{}': cannot load it: {}", path.string(), e.what_without_backtrace());
+  }
+}
+
+nlohmann::json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) fail("cannot read '{}'", path.string());
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    fail("'{}': malformed JSON: {}", path.string(), e.what());
+  }
+}
+
+void writeFloats(const fs::path& path, const std::vector<float>& v) {
+  const std::string tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(float)));
+    if (!out) fail("cannot write '{}'", tmp);
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot write '{}': {}", path.string(), ec.message());
+}
+
+std::vector<float> readFloats(const fs::path& path, size_t count) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot read '{}'", path.string());
+  std::vector<float> v(count);
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(count * sizeof(float)));
+  if (static_cast<size_t>(in.gcount()) != count * sizeof(float) || in.peek() != EOF)
+    fail("'{}' does not hold {} floats", path.string(), count);
+  return v;
+}
+
+/// Which decisions train (their home is not held out).
+std::vector<char> trainMask(const demos::DemoFrames& data, const std::vector<std::string>& held_out) {
+  const std::set<std::string> held(held_out.begin(), held_out.end());
+  std::vector<char> mask(data.size());
+  for (size_t i = 0; i < data.size(); ++i) mask[i] = !held.count(data.trajectoryOf(i).scene_id);
+  return mask;
+}
+
+/// Clusters with two or more training frames: the positives.
+std::vector<std::vector<size_t>> positiveClusters(const std::vector<int>& cluster_of, const std::vector<char>& train) {
+  std::map<int, std::vector<size_t>> by_id;
+  for (size_t i = 0; i < cluster_of.size(); ++i)
+    if (cluster_of[i] >= 0 && train[i]) by_id[cluster_of[i]].push_back(i);
+  std::vector<std::vector<size_t>> out;
+  for (auto& [id, members] : by_id)
+    if (members.size() >= 2) out.push_back(std::move(members));
+  return out;
+}
+
+/// A progress line for the short stages (features, imitator).
+void stageProgress(const char* stage, size_t done, size_t total, Clock::time_point t0) {
+  static Clock::time_point last;
+  const bool end = done == total;
+  if (!end && Clock::now() - last < std::chrono::seconds(isatty(fileno(stderr)) ? 0 : 10)) return;
+  last = Clock::now();
+  const double s = secondsSince(t0), rate = s > 0 ? static_cast<double>(done) / s : 0.0;
+  std::fprintf(stderr, "%s%s: %zu/%zu %.1f/s ETA %.0fs%s", isatty(fileno(stderr)) ? "\r\033[K" : "", stage, done,
+               total, rate, rate > 0 ? static_cast<double>(total - done) / rate : 0.0,
+               end || !isatty(fileno(stderr)) ? "\n" : "");
+  std::fflush(stderr);
+}
+
+/// The two-layer imitator MLP.
+struct ImitatorNetImpl : torch::nn::Module {
+  explicit ImitatorNetImpl(int in = kDimension, int hidden = 256) {
+    fc1 = register_module("fc1", torch::nn::Linear(in, hidden));
+    fc2 = register_module("fc2", torch::nn::Linear(hidden, 2));
+  }
+  torch::Tensor forward(const torch::Tensor& x) { return fc2(torch::relu(fc1(x))); }
+  torch::nn::Linear fc1{nullptr}, fc2{nullptr};
+};
+TORCH_MODULE(ImitatorNet);
+
+}  // namespace
+
+std::vector<std::vector<size_t>> planPairBatches(const std::vector<std::vector<size_t>>& clusters, size_t pairs,
+                                                 std::mt19937_64& rng) {
+  if (pairs < 2) fail("pair batches: need at least 2 pairs per batch, got {}", pairs);
+  std::vector<std::pair<size_t, size_t>> anchors;  // (cluster, member)
+  for (size_t c = 0; c < clusters.size(); ++c)
+    for (size_t m = 0; m < clusters[c].size(); ++m) anchors.emplace_back(c, m);
+  const std::vector<size_t> order = demos::sampleOrder(anchors.size(), &rng);
+  std::vector<std::vector<size_t>> out;
+  std::vector<size_t> batch_a, batch_b, deferred, next_deferred;
+  std::set<size_t> in_batch;
+  auto take = [&](size_t k) {  // true when anchor k went in
+    const auto [c, m] = anchors[k];
+    if (in_batch.count(c)) return false;
+    in_batch.insert(c);
+    const std::vector<size_t>& members = clusters[c];
+    size_t other = static_cast<size_t>(uniformIndex(rng, members.size() - 1));
+    if (other >= m) ++other;
+    batch_a.push_back(members[m]);
+    batch_b.push_back(members[other]);
+    return true;
+  };
+  auto flush = [&] {
+    std::vector<size_t> b = batch_a;
+    b.insert(b.end(), batch_b.begin(), batch_b.end());
+    out.push_back(std::move(b));
+    batch_a.clear();
+    batch_b.clear();
+    in_batch.clear();
+    next_deferred.clear();
+    for (size_t k : deferred)
+      if (batch_a.size() == pairs || !take(k)) next_deferred.push_back(k);
+    deferred.swap(next_deferred);
+  };
+  for (size_t k : order) {
+    if (!take(k)) deferred.push_back(k);
+    if (batch_a.size() == pairs) flush();
+  }
+  while (!deferred.empty() && deferred.size() + batch_a.size() >= pairs) {
+    const size_t before = deferred.size() + batch_a.size();
+    std::vector<size_t> left;
+    left.swap(deferred);
+    for (size_t k : left)
+      if (batch_a.size() == pairs || !take(k)) deferred.push_back(k);
+    if (batch_a.size() == pairs) flush();
+    else if (deferred.size() + batch_a.size() == before) break;  // only repeats of a few clusters are left
+  }
+  if (batch_a.size() >= 2) flush();
+  return out;
+}
+
+namespace {
+
+/// SMoG or MoCo on the pairs, in `dir` (checkpoints, encoder.pt, encoder.json).
+nlohmann::json trainContrastive(const demos::DemoFrames& data, const std::vector<std::vector<size_t>>& clusters,
+                                const HlmTrainRequest& r, bool smog, const fs::path& dir) {
+  const fs::path done = dir / "encoder.json";
+  if (fs::exists(done)) {
+    std::fprintf(stderr, "train hlm: %s: done already (%s)\n", smog ? "smog" : "moco", done.c_str());
+    return readJson(done);
+  }
+  const HlmPreset& p = r.preset;
+  torch::manual_seed(r.seed * 2 + (smog ? 0 : 1));
+  ContrastiveNet net(contrastiveConfig(p, smog));
+  const int bank = std::max(p.reinit_every * p.pairs, p.groups);
+  SmogState state(p.groups, kDimension, bank);
+  MocoQueue queue(p.moco_queue, kDimension);
+  torch::nn::Module holder;
+  holder.register_module("net", net);
+  if (smog)
+    holder.register_module("groups", state);
+  else
+    holder.register_module("queue", queue);
+  std::vector<torch::Tensor> trainable;
+  for (const torch::Tensor& t : net->parameters())
+    if (t.requires_grad()) trainable.push_back(t);
+  torch::optim::Adam optimizer(trainable, torch::optim::AdamOptions(p.lr));
+
+  learn::TrainerConfig tc;
+  tc.out = dir.string();
+  tc.epochs = smog ? p.smog_epochs : p.moco_epochs;
+  tc.batch_size = 2 * p.pairs;
+  tc.width = p.width;
+  tc.height = p.height;
+  tc.render_workers = std::max(1, r.render_workers);
+  tc.seed = r.seed;
+  tc.resume = r.resume;
+  tc.label = smog ? "train hlm: smog" : "train hlm: moco";
+  tc.settings = hlmPresetJson(p);
+  tc.settings["method"] = smog ? "smog" : "moco";
+  tc.settings["seed"] = r.seed;
+  tc.settings["decisions"] = data.size();
+  tc.plan = [&clusters, &p](std::mt19937_64& rng) {
+    return planPairBatches(clusters, static_cast<size_t>(p.pairs), rng);
+  };
+  learn::Trainer trainer(tc, holder, optimizer);
+  trainer.restore();
+  long long reinits = 0;
+  trainer.fit(data, [&](const demos::FrameBatch& b) {
+    const torch::Tensor x = rgbOf(b);
+    const int64_t n = x.size(0) / 2;
+    torch::Tensor x0 = x.slice(0, 0, n), x1 = x.slice(0, n, 2 * n);
+    torch::Tensor& iteration = smog ? state->iteration : queue->iteration;
+    const int64_t it = iteration.item<int64_t>();
+    if (it % 2 == 1) std::swap(x0, x1);  // the views swap every other step
+    torch::Tensor loss, keys;
+    if (smog) {
+      const torch::Tensor z0 = net->project(x0);
+      const torch::Tensor p0 = net->predict(z0);
+      const torch::Tensor z1 = net->momentumProject(x1);
+      const torch::Tensor a = assignGroups(z1, state->groups);
+      const torch::Tensor g = updatedGroups(state->groups, z0, kGroupBeta);
+      loss = smogLoss(p0, g, a, kSmogTau);
+      {
+        torch::NoGradGuard no_grad;
+        state->groups.copy_(g);
+      }
+      state->remember(torch::nn::functional::normalize(z0.detach(), torch::nn::functional::NormalizeFuncOptions().dim(1)));
+    } else {
+      const torch::Tensor q = net->project(x0);
+      const torch::Tensor k = net->momentumProject(x1);
+      loss = mocoLoss(q, k, queue->queue, kMocoTau);
+      keys = k;
+    }
+    optimizer.zero_grad();
+    loss.backward();
+    optimizer.step();
+    if (!smog)  // after backward: the loss read the queue as it was
+      queue->push(torch::nn::functional::normalize(keys, torch::nn::functional::NormalizeFuncOptions().dim(1)));
+    net->momentumUpdate(kMomentum);
+    iteration.fill_(it + 1);
+    if (smog && (it + 1) % p.reinit_every == 0) {
+      const torch::Tensor rows = state->bankRows();
+      if (rows.size(0) >= p.groups) {
+        torch::NoGradGuard no_grad;
+        state->groups.copy_(sphericalKMeans(rows, p.groups));
+        net->copyToMomentum();
+        ++reinits;
+      }
+    }
+    return loss.item<double>();
+  });
+  saveModule(*net, dir / "encoder.pt");
+  nlohmann::json losses = nlohmann::json::array();
+  for (const learn::EpochRecord& e : trainer.history()) losses.push_back(e.loss);
+  size_t frames = 0;
+  for (const auto& c : clusters) frames += c.size();
+  nlohmann::json j = {{"method", smog ? "smog" : "moco"},
+                      {"epochs", tc.epochs},
+                      {"iterations", (smog ? state->iteration : queue->iteration).item<int64_t>()},
+                      {"positive_clusters", clusters.size()},
+                      {"positive_frames", frames},
+                      {"loss_per_epoch", losses},
+                      {"seconds", trainer.wallSeconds()},
+                      {"weights_fnv1a64", fileFnv1aHex((dir / "encoder.pt").string())}};
+  if (smog) j["group_reinitialisations_this_session"] = reinits;
+  demos::writeFileAtomic(done.string(), j.dump(2) + "\n");
+  return j;
+}
+
+/// The latent encoders a trained model gives.
+class TorchLatentEncoder final : public LatentEncoder {
+ public:
+  TorchLatentEncoder(const HlmPreset& p, const std::string& name, const fs::path& dir, uint64_t seed)
+      : width_(p.width), height_(p.height) {
+    if (name == "random_init") {
+      torch::manual_seed(seed + 7);
+      random_ = learn::ResNet18(learn::ResNetConfig{3, p.resnet_width, 0});
+      random_->eval();
+      dimension_ = random_->outputSize();
+      return;
+    }
+    if (name != "smog" && name != "moco") fail("unknown encoder '{}' (expected smog, moco or random_init)", name);
+    net_ = ContrastiveNet(contrastiveConfig(p, name == "smog"));
+    const fs::path weights = dir / name / "encoder.pt";
+    if (name == "moco" && !fs::exists(weights))
+      fail("'{}' has no MoCo encoder: train it with `navbench train hlm --baselines`", dir.string());
+    loadModule(*net_, weights);
+    net_->eval();
+    dimension_ = kDimension;
+  }
+  int dimension() const override { return dimension_; }
+  int width() const override { return width_; }
+  int height() const override { return height_; }
+  void encode(const demos::FrameBatch& b, std::vector<float>& out) override {
+    if (b.width != width_ || b.height != height_)
+      fail("encoder: frames are {}x{}, the model reads {}x{}", b.width, b.height, width_, height_);
+    torch::NoGradGuard no_grad;
+    const torch::Tensor x = rgbOf(b);
+    torch::Tensor f = net_ ? net_->feature(x)
+                           : torch::nn::functional::normalize(random_->forward(x),
+                                                              torch::nn::functional::NormalizeFuncOptions().dim(1));
+    f = f.contiguous();
+    out.assign(f.data_ptr<float>(), f.data_ptr<float>() + f.numel());
+  }
+
+ private:
+  int width_, height_, dimension_ = 0;
+  ContrastiveNet net_{nullptr};
+  learn::ResNet18 random_{nullptr};
+};
+
+class TorchImitator final : public IsomapImitator {
+ public:
+  explicit TorchImitator(const fs::path& path) {
+    loadModule(*net_, path);
+    net_->eval();
+  }
+  void project(const float* features, size_t count, std::vector<float>& out) override {
+    torch::NoGradGuard no_grad;
+    const torch::Tensor x = torch::from_blob(const_cast<float*>(features), {static_cast<int64_t>(count), kDimension});
+    const torch::Tensor y = net_->forward(x).contiguous();
+    out.assign(y.data_ptr<float>(), y.data_ptr<float>() + y.numel());
+  }
+
+ private:
+  ImitatorNet net_;
+};
+
+/// Encodes every decision of `data` with `encoder`, showing progress.
+std::vector<float> encodeAll(const demos::DemoFrames& data, LatentEncoder& encoder, int workers, const char* stage) {
+  const auto t0 = Clock::now();
+  demos::FramePrefetcher loader(data, demos::splitBatches(demos::sampleOrder(data.size()), 128), encoder.width(),
+                                encoder.height(), workers);
+  demos::FrameBatch b;
+  std::vector<float> all, part;
+  all.reserve(data.size() * static_cast<size_t>(encoder.dimension()));
+  while (loader.next(b)) {
+    encoder.encode(b, part);
+    all.insert(all.end(), part.begin(), part.end());
+    stageProgress(stage, all.size() / static_cast<size_t>(encoder.dimension()), data.size(), t0);
+  }
+  return all;
+}
+
+nlohmann::json fitImitator(const std::vector<float>& features, const Eigen::MatrixXf& target,
+                           const HlmTrainRequest& r, const fs::path& out, double* r2) {
+  const HlmPreset& p = r.preset;
+  const int64_t n = target.rows();
+  // Every tenth point is held out: R^2 on frames the imitator never saw.
+  std::vector<int64_t> fit_rows, held_rows;
+  for (int64_t i = 0; i < n; ++i) (i % 10 == 9 ? held_rows : fit_rows).push_back(i);
+  const torch::Tensor X = torch::from_blob(const_cast<float*>(features.data()), {n, kDimension}).clone();
+  Eigen::MatrixXf t_rowmajor = target;  // column-major: copy by rows below
+  torch::Tensor Y = torch::empty({n, 2});
+  for (int64_t i = 0; i < n; ++i) {
+    Y[i][0] = t_rowmajor(i, 0);
+    Y[i][1] = t_rowmajor(i, 1);
+  }
+  const torch::Tensor fit_idx = torch::tensor(fit_rows, torch::kLong), held_idx = torch::tensor(held_rows, torch::kLong);
+  const torch::Tensor Xf = X.index_select(0, fit_idx), Yf = Y.index_select(0, fit_idx);
+  const torch::Tensor Xh = X.index_select(0, held_idx), Yh = Y.index_select(0, held_idx);
+
+  torch::manual_seed(r.seed + 3);
+  ImitatorNet net;
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(p.imitator_lr));
+  const fs::path ckpt = out / "imitator_checkpoint.pt";
+  int first = 0;
+  std::vector<double> losses;
+  if (r.resume && fs::exists(ckpt)) {
+    torch::serialize::InputArchive a, m, o;
+    a.load_from(ckpt.string());
+    a.read("model", m);
+    a.read("optimizer", o);
+    net->load(m);
+    optimizer.load(o);
+    torch::Tensor e, l;
+    a.read("epoch", e);
+    a.read("losses", l);
+    first = static_cast<int>(e.item<int64_t>());
+    for (int64_t k = 0; k < l.numel(); ++k) losses.push_back(l[k].item<double>());
+    std::fprintf(stderr, "train hlm: imitator: resumed at epoch %d of %d\n", first, p.imitator_epochs);
+  }
+  const auto t0 = Clock::now();
+  const size_t batch = static_cast<size_t>(p.imitator_batch);
+  for (int e = first; e < p.imitator_epochs; ++e) {
+    std::mt19937_64 rng(mixSeed(r.seed * 1000003ULL + static_cast<uint64_t>(e)));  // per epoch: no state to keep
+    const std::vector<size_t> order = demos::sampleOrder(fit_rows.size(), &rng);
+    double sum = 0.0;
+    size_t steps = 0;
+    for (const std::vector<size_t>& bi : demos::splitBatches(order, batch)) {
+      const torch::Tensor idx = torch::tensor(std::vector<int64_t>(bi.begin(), bi.end()), torch::kLong);
+      const torch::Tensor loss = torch::mse_loss(net->forward(Xf.index_select(0, idx)), Yf.index_select(0, idx));
+      optimizer.zero_grad();
+      loss.backward();
+      optimizer.step();
+      sum += loss.item<double>();
+      ++steps;
+    }
+    losses.push_back(sum / static_cast<double>(std::max<size_t>(steps, 1)));
+    torch::serialize::OutputArchive a, m, o;
+    net->save(m);
+    optimizer.save(o);
+    a.write("model", m);
+    a.write("optimizer", o);
+    a.write("epoch", torch::tensor(static_cast<int64_t>(e + 1)));
+    a.write("losses", torch::tensor(losses));
+    a.save_to(ckpt.string() + ".tmp");
+    fs::rename(ckpt.string() + ".tmp", ckpt);
+    stageProgress("train hlm: imitator epochs", static_cast<size_t>(e + 1), static_cast<size_t>(p.imitator_epochs), t0);
+  }
+  saveModule(*net, out / "imitator.pt");
+  torch::NoGradGuard no_grad;
+  net->eval();
+  auto r2of = [&](const torch::Tensor& x, const torch::Tensor& y) {
+    const torch::Tensor pred = net->forward(x);
+    const double res = (pred - y).pow(2).sum().item<double>();
+    const double tot = (y - y.mean(0, true)).pow(2).sum().item<double>();
+    return tot > 0 ? 1.0 - res / tot : 0.0;
+  };
+  *r2 = held_rows.empty() ? 0.0 : r2of(Xh, Yh);
+  return {{"epochs", p.imitator_epochs},
+          {"batch", p.imitator_batch},
+          {"fit_points", fit_rows.size()},
+          {"held_out_points", held_rows.size()},
+          {"r2_held_out", *r2},
+          {"r2_fit", r2of(Xf, Yf)},
+          {"final_mse", losses.empty() ? 0.0 : losses.back()},
+          {"seconds", secondsSince(t0)}};
+}
+
+}  // namespace
+
+HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r) {
+  const HlmPreset& p = r.preset;
+  if (r.cluster_of.size() != data.size())
+    fail("train hlm: {} cluster ids for {} decisions", r.cluster_of.size(), data.size());
+  learn::configureTorchThreads(r.threads > 0 ? r.threads : hardwareThreads());
+  const fs::path out(r.out);
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec) fail("cannot create '{}': {}", r.out, ec.message());
+  if (fs::exists(out / "model.json") && !r.resume)
+    fail("'{}' already holds a trained HLM: pass --resume to reuse it, or pick another directory", r.out);
+  HlmTrainResult result;
+  const std::vector<char> train = trainMask(data, r.held_out_homes);
+  const std::vector<std::vector<size_t>> clusters = positiveClusters(r.cluster_of, train);
+  if (clusters.empty()) fail("train hlm: no keypoint cluster holds two training frames: nothing to contrast");
+
+  // SMoG (and MoCo).
+  result.stages["smog"] = trainContrastive(data, clusters, r, true, out / "smog");
+  if (r.baselines) result.stages["moco"] = trainContrastive(data, clusters, r, false, out / "moco");
+
+  // Features of every decision.
+  const auto t_features = Clock::now();
+  const size_t dim = kDimension;
+  std::vector<float> features;
+  const fs::path features_path = out / "features.f32";
+  if (r.resume && fs::exists(features_path) && fs::file_size(features_path) == data.size() * dim * sizeof(float)) {
+    features = readFloats(features_path, data.size() * dim);
+  } else {
+    TorchLatentEncoder smog(p, "smog", out, r.seed);
+    features = encodeAll(data, smog, std::max(1, r.render_workers), "train hlm: features");
+    writeFloats(features_path, features);
+  }
+  result.stages["features"] = {{"frames", data.size()}, {"dimension", dim}, {"seconds", secondsSince(t_features)}};
+
+  // Landmark Isomap of the training homes' features.
+  std::vector<size_t> rows;
+  for (size_t i = 0; i < data.size(); ++i)
+    if (train[i]) rows.push_back(i);
+  Eigen::MatrixXf x(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(dim));
+  for (size_t k = 0; k < rows.size(); ++k)
+    for (size_t d = 0; d < dim; ++d) x(static_cast<Eigen::Index>(k), static_cast<Eigen::Index>(d)) = features[rows[k] * dim + d];
+  const auto t_isomap = Clock::now();
+  std::fprintf(stderr, "train hlm: isomap of %zu points ...\n", rows.size());
+  LandmarkIsomapConfig ic;
+  ic.neighbours = p.isomap_neighbours;
+  ic.landmarks = p.isomap_landmarks;
+  ic.seed = r.seed;
+  ic.threads = r.threads;
+  const LandmarkIsomap iso = fitLandmarkIsomap(x, ic);
+  result.stages["isomap"] = {{"points", rows.size()},
+                             {"landmarks", iso.landmarks.size()},
+                             {"neighbours", ic.neighbours},
+                             {"components_before_joining", iso.components},
+                             {"joining_edges", iso.joining_edges},
+                             {"eigenvalues", {iso.eigenvalues(0), iso.eigenvalues(1)}},
+                             {"seconds", secondsSince(t_isomap)},
+                             {"stage_seconds",
+                              {{"knn", iso.seconds.knn},
+                               {"joining", iso.seconds.joining},
+                               {"landmarks", iso.seconds.landmarks},
+                               {"mds", iso.seconds.mds},
+                               {"placement", iso.seconds.placement}}}};
+  std::vector<float> embedding(2 * rows.size());
+  for (size_t k = 0; k < rows.size(); ++k)
+    for (int d = 0; d < 2; ++d) embedding[2 * k + static_cast<size_t>(d)] = iso.embedding(static_cast<Eigen::Index>(k), d);
+  writeFloats(out / "isomap.f32", embedding);
+
+  // The imitator, on the same points.
+  std::vector<float> train_features(rows.size() * dim);
+  for (size_t k = 0; k < rows.size(); ++k)
+    std::copy_n(features.begin() + static_cast<std::ptrdiff_t>(rows[k] * dim), dim,
+                train_features.begin() + static_cast<std::ptrdiff_t>(k * dim));
+  result.stages["imitator"] = fitImitator(train_features, iso.embedding, r, out, &result.imitator_r2);
+  fs::remove(out / "imitator_checkpoint.pt", ec);
+
+  // The manifest, last.
+  nlohmann::ordered_json m;
+  m["kind"] = "feudalnav_hlm";
+  m["format"] = 1;
+  m["config"] = hlmPresetJson(p);
+  m["config"]["seed"] = r.seed;
+  m["config"]["encoder"] = {{"arch", "resnet18"}, {"input", "rgb [0,1]"}, {"feature", "L2-normalised projector output"},
+                            {"dimension", kDimension}};
+  m["config"]["smog"] = {{"momentum", kMomentum}, {"beta", kGroupBeta}, {"tau", kSmogTau}, {"optimizer", "adam"}};
+  m["config"]["moco"] = {{"momentum", kMomentum}, {"tau", kMocoTau}, {"trained", r.baselines}};
+  m["config"]["imitator"] = {{"layers", {kDimension, 256, 2}}, {"activation", "relu"}, {"loss", "mse"},
+                             {"output", "standardised isomap coordinates (1 unit = 1 SD)"}};
+  // The map's pixels per imitator unit and sizes: WayNet learns on maps drawn with them.
+  m["config"]["mpm"] = mpmConfigJson(MemoryProxyMapConfig{});
+  const HlmPreset paper = hlmPreset("paper");
+  nlohmann::json deviations = nlohmann::json::object();
+  const nlohmann::json pj = hlmPresetJson(paper), mine = hlmPresetJson(p);
+  for (const auto& [key, value] : pj.items())
+    if (key != "preset" && mine[key] != value) deviations[key] = {{"paper", value}, {"here", mine[key]}};
+  m["deviations_from_paper"] = deviations;
+  const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
+  m["data"] = {{"demos", fs::absolute(r.demos_dir).string()},
+               {"manifest_fnv1a64", fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none")},
+               {"decisions", data.size()},
+               {"train_decisions", rows.size()},
+               {"held_out_homes", r.held_out_homes}};
+  m["clusters"] = r.clusters_summary;
+  m["stages"] = result.stages;
+  m["imitator_r2"] = result.imitator_r2;
+  m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
+  m["provenance"] = r.provenance;
+  result.model_json = (out / "model.json").string();
+  demos::writeFileAtomic(result.model_json, m.dump(2) + "\n");
+  return result;
+}
+
+std::unique_ptr<LatentEncoder> loadLatentEncoder(const std::string& model_dir, const std::string& name, int threads) {
+  learn::configureTorchThreads(threads > 0 ? threads : hardwareThreads());
+  const nlohmann::json m = readJson(fs::path(model_dir) / "model.json");
+  return std::make_unique<TorchLatentEncoder>(hlmPresetFromJson(m.at("config")), name, fs::path(model_dir),
+                                              m.at("config").value("seed", uint64_t{0}));
+}
+
+std::unique_ptr<IsomapImitator> loadIsomapImitator(const std::string& model_dir, int threads) {
+  learn::configureTorchThreads(threads > 0 ? threads : hardwareThreads());
+  return std::make_unique<TorchImitator>(fs::path(model_dir) / "imitator.pt");
+}
+
+}  // namespace navbench::feudalnav
