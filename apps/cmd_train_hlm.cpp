@@ -28,7 +28,7 @@ namespace fs = std::filesystem;
 
 struct TrainHlmOptions {
   std::string demos, scenes, out, preset = "quick";
-  int threads = 0, workers = 1, hold_out_every = 10;
+  int threads = 0, workers = 1, hold_out_every = 10, groups = 0, smog_epochs = 0;
   uint64_t seed = 0;
   bool resume = false, baselines = false;
 };
@@ -100,6 +100,9 @@ std::vector<int> globalClusterIds(const nlohmann::json& clusters, const demos::D
 void trainHlm(const TrainHlmOptions& o) {
   feudalnav::HlmTrainRequest r;
   r.preset = feudalnav::hlmPreset(o.preset);
+  if (o.groups < 0 || o.smog_epochs < 0) fail("--groups and --smog-epochs must be positive (0 = the preset's)");
+  if (o.groups > 0) r.preset.groups = o.groups;
+  if (o.smog_epochs > 0) r.preset.smog_epochs = o.smog_epochs;
   if (o.hold_out_every < 2) fail("--hold-out-every must be at least 2, got {}", o.hold_out_every);
   r.demos_dir = o.demos;
   r.out = o.out;
@@ -148,7 +151,7 @@ void trainHlm(const TrainHlmOptions& o) {
               r.preset.name.c_str(), clusters.value("clusters_per_315_frames", 0.0), clusters.value("purity", 0.0),
               res.imitator_r2);
   std::printf("stage seconds: clusters %.0f", r.clusters_summary["seconds"].get<double>());
-  for (const char* stage : {"smog", "moco", "features", "isomap", "imitator"})
+  for (const char* stage : {"smog", "moco", "features", "isomap", "imitator", "mpm_calibration"})
     if (res.stages.contains(stage)) std::printf(", %s %.0f", stage, res.stages[stage].value("seconds", 0.0));
   std::printf("; this session %.0f s; wrote %s\n", total, res.model_json.c_str());
 }
@@ -166,6 +169,8 @@ void registerTrainHlmCommand(CLI::App& train) {
   cmd->add_option("--hold-out-every", o->hold_out_every,
                   "hold every N-th home (by scene id) out of training, for viz latent and viz mpm")
       ->capture_default_str();
+  cmd->add_option("--groups", o->groups, "SMoG's K (0 = the preset's)")->capture_default_str();
+  cmd->add_option("--smog-epochs", o->smog_epochs, "SMoG epochs (0 = the preset's)")->capture_default_str();
   cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
   cmd->add_option("--threads", o->threads, "torch and matching threads (0 = one per core)")->capture_default_str();
   cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();

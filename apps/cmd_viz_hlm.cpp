@@ -24,7 +24,6 @@
 #include "nav/Geodesic.h"
 #include "nav/NavigableSpace.h"
 #include "scenes/TopDown.h"
-#include "sim/ImageIO.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -252,6 +251,7 @@ std::vector<Eigen::Vector2f> mapLocations(const demos::DemoFrames& data, size_t 
 
 struct MpmOptions {
   std::string demos, scenes, models, out;
+  std::vector<double> sigma_sweep;  ///< H's sigma_px values to report revisit_spearman at besides the model's
   int trajectory = -1, snapshots = 4, threads = 0;
   double revisit_meters = 1.0;
   bool json = false;
@@ -275,33 +275,60 @@ void vizMpm(const MpmOptions& o) {
   // location before adding it vs the earlier frames within revisit_meters.
   nlohmann::ordered_json variants = nlohmann::ordered_json::object();
   std::vector<Eigen::Vector2f> pic_xy;
-  size_t first = 0, pic_first = 0;
+  size_t first = 0;
   std::map<feudalnav::MpmVariant, std::pair<std::vector<double>, std::vector<double>>> samples;
+  std::vector<std::vector<double>> sweep_values(o.sigma_sweep.size());
+  std::vector<double> revisits;  // per step, the earlier frames within revisit_meters
+  // Controls: the step's index in its trajectory (a memory that only counts
+  // time), and the H map of the same locations in shuffled order.
+  std::vector<double> elapsed, shuffled;
+  std::mt19937_64 shuffle_rng(mixSeed(9));
   for (size_t t = 0; t < data.trajectories().size(); ++t) {
     const demos::Trajectory& tr = data.trajectories()[t];
     const size_t n = tr.decisions.size();
     const std::vector<Eigen::Vector2f> xy = mapLocations(data, first, n, *enc, *imitator);
-    if (t == pic) {
-      pic_xy = xy;
-      pic_first = first;
-    }
+    if (t == pic) pic_xy = xy;
+    std::vector<double> near(n, 0.0);
+    for (size_t k = 0; k < n; ++k)
+      for (size_t e = 0; e < k; ++e)
+        near[k] += (tr.decisions[e].pose.position - tr.decisions[k].pose.position).norm() <= o.revisit_meters;
+    revisits.insert(revisits.end(), near.begin(), near.end());
+    // The value at each step's location before the step is added.
+    auto walk = [&](const feudalnav::MemoryProxyMapConfig& c, std::vector<double>& values) {
+      feudalnav::MemoryProxyMap map(c);
+      for (size_t k = 0; k < n; ++k) {
+        values.push_back(map.value(xy[k]));
+        map.add(xy[k]);
+      }
+    };
     for (feudalnav::MpmVariant v : {feudalnav::MpmVariant::Heat, feudalnav::MpmVariant::All}) {
       feudalnav::MemoryProxyMapConfig c = cfg;
       c.variant = v;
-      feudalnav::MemoryProxyMap map(c);
-      auto& [values, counts] = samples[v];
+      walk(c, samples[v].first);
+    }
+    for (size_t k = 0; k < n; ++k) elapsed.push_back(static_cast<double>(k));
+    {
+      std::vector<Eigen::Vector2f> order(xy.size());
+      const std::vector<size_t> perm = demos::sampleOrder(xy.size(), &shuffle_rng);
+      for (size_t k = 0; k < xy.size(); ++k) order[k] = xy[perm[k]];
+      feudalnav::MemoryProxyMap map(cfg);
       for (size_t k = 0; k < n; ++k) {
-        int near = 0;
-        for (size_t e = 0; e < k; ++e)
-          near += (tr.decisions[e].pose.position - tr.decisions[k].pose.position).norm() <= o.revisit_meters;
-        values.push_back(map.value(xy[k]));
-        counts.push_back(near);
-        map.add(xy[k]);
+        shuffled.push_back(map.value(order[k]));
+        map.add(order[k]);
       }
+    }
+    for (size_t k = 0; k < o.sigma_sweep.size(); ++k) {
+      feudalnav::MemoryProxyMapConfig c = cfg;
+      c.variant = feudalnav::MpmVariant::Heat;
+      c.sigma_px = o.sigma_sweep[k];
+      walk(c, sweep_values[k]);
     }
     first += n;
   }
-  for (auto& [v, s] : samples) variants[feudalnav::mpmVariantName(v)] = spearman(s.first, s.second);
+  for (auto& [v, s] : samples) variants[feudalnav::mpmVariantName(v)] = spearman(s.first, revisits);
+  nlohmann::ordered_json sweep = nlohmann::ordered_json::array();
+  for (size_t k = 0; k < o.sigma_sweep.size(); ++k)
+    sweep.push_back({{"sigma_px", o.sigma_sweep[k]}, {"revisit_spearman", spearman(sweep_values[k], revisits)}});
 
   // The picture: the H map at each snapshot, cropped to the trajectory's extent, and the true path.
   const demos::Trajectory& tr = data.trajectories()[pic];
@@ -356,13 +383,15 @@ void vizMpm(const MpmOptions& o) {
   if (ec) fail("--out: cannot create '{}': {}", o.out, ec.message());
   const std::string png = (fs::path(o.out) / fmt::format("mpm_trajectory_{:04d}.png", held.set_index[pic])).string();
   if (!cv::imwrite(png, row)) fail("cannot write '{}'", png);
-  (void)pic_first;
 
   nlohmann::ordered_json j;
   j["revisit_spearman"] = variants["H"];
   j["revisit_spearman_by_variant"] = variants;
   j["revisit_meters"] = o.revisit_meters;
-  j["steps"] = samples[feudalnav::MpmVariant::Heat].first.size();
+  if (!sweep.empty()) j["sigma_sweep"] = sweep;
+  j["controls"] = {{"elapsed_steps", spearman(elapsed, revisits)},
+                   {"shuffled_locations", spearman(shuffled, revisits)}};
+  j["steps"] = revisits.size();
   j["held_out_trajectories"] = held.set_index;
   j["trajectory"] = held.set_index[pic];
   j["mpm"] = feudalnav::mpmConfigJson(cfg);
@@ -372,9 +401,11 @@ void vizMpm(const MpmOptions& o) {
     std::printf("%s\n", j.dump().c_str());
     return;
   }
-  std::printf("revisit_spearman (H) %.3f, (A) %.3f over %zu steps of %zu held-out trajectories; wrote %s\n",
+  std::printf("revisit_spearman (H) %.3f, (A) %.3f over %zu steps of %zu held-out trajectories "
+              "(controls: elapsed steps %.3f, shuffled locations %.3f); wrote %s\n",
               variants["H"].get<double>(), variants["A"].get<double>(), j["steps"].get<size_t>(),
-              held.set_index.size(), png.c_str());
+              held.set_index.size(), j["controls"]["elapsed_steps"].get<double>(),
+              j["controls"]["shuffled_locations"].get<double>(), png.c_str());
 }
 
 struct BenchOptions {
@@ -482,6 +513,7 @@ void registerVizCommand(CLI::App& app) {
   mpm->add_option("--out", m->out, "where mpm_trajectory_N.png and mpm.json go")->required();
   mpm->add_option("--snapshots", m->snapshots, "maps drawn along the trajectory")->capture_default_str();
   mpm->add_option("--revisit-meters", m->revisit_meters, "radius of an earlier frame that counts as a revisit")->capture_default_str();
+  mpm->add_option("--sigma-sweep", m->sigma_sweep, "H sigmas (pixels) to report revisit_spearman at as well")->delimiter(',');
   mpm->add_option("--threads", m->threads, "torch threads (0 = one per core)")->capture_default_str();
   mpm->add_flag("--json", m->json, "one JSON line");
   mpm->callback([m] { vizMpm(*m); });

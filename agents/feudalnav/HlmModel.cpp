@@ -18,14 +18,15 @@ HlmPreset hlmPreset(const std::string& name) {
   }
   if (name == "cpu") {
     // 2 cores: 96x72 RGB, a quarter-width ResNet-18 (128-d pooled), fewer
-    // epochs, a larger learning rate for them, and fewer groups (about the
-    // number of multi-frame clusters of the train homes, not ImageNet's 3000).
+    // epochs and a larger learning rate for them. K = 2048 groups: the
+    // paper set has ~7,300 multi-frame clusters; K = 512 preserved distances
+    // less (held-out Spearman 0.33 vs 0.40).
     p.width = 96;
     p.height = 72;
     p.resnet_width = 16;
     p.smog_epochs = 5;
     p.moco_epochs = 5;
-    p.groups = 512;
+    p.groups = 2048;
     p.lr = 5e-4;
     p.imitator_epochs = 150;
     p.imitator_batch = 256;

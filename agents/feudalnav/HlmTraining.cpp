@@ -10,6 +10,7 @@
 #include "core/FileHash.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"
+#include "core/Spearman.h"
 #include "demos/Trajectory.h"
 #include "learn/Trainer.h"
 #include "learn/TorchThreads.h"
@@ -391,13 +392,14 @@ std::vector<float> encodeAll(const demos::DemoFrames& data, LatentEncoder& encod
   return all;
 }
 
+/// `held[i]`: point i is not fitted, only scored (R^2).
 nlohmann::json fitImitator(const std::vector<float>& features, const Eigen::MatrixXf& target,
-                           const HlmTrainRequest& r, const fs::path& out, double* r2) {
+                           const std::vector<char>& held, const HlmTrainRequest& r, const fs::path& out, double* r2) {
   const HlmPreset& p = r.preset;
   const int64_t n = target.rows();
-  // Every tenth point is held out: R^2 on frames the imitator never saw.
   std::vector<int64_t> fit_rows, held_rows;
-  for (int64_t i = 0; i < n; ++i) (i % 10 == 9 ? held_rows : fit_rows).push_back(i);
+  for (int64_t i = 0; i < n; ++i) (held[static_cast<size_t>(i)] ? held_rows : fit_rows).push_back(i);
+  if (fit_rows.empty()) fail("imitator: every point is held out");
   const torch::Tensor X = torch::from_blob(const_cast<float*>(features.data()), {n, kDimension}).clone();
   Eigen::MatrixXf t_rowmajor = target;  // column-major: copy by rows below
   torch::Tensor Y = torch::empty({n, 2});
@@ -477,6 +479,60 @@ nlohmann::json fitImitator(const std::vector<float>& features, const Eigen::Matr
           {"seconds", secondsSince(t0)}};
 }
 
+/// H's sigma for the model, chosen on the training trajectories: the value
+/// (of `sigmas`) whose map best ranks each step by its revisits, i.e.
+/// Spearman's rho between the map value at the step's predicted location
+/// before it is added and the earlier frames within 1 m (viz mpm's figure,
+/// there on held-out homes). Rows are the training decisions, in set order.
+nlohmann::json calibrateMpmSigma(const demos::DemoFrames& data, const std::vector<size_t>& rows,
+                                 const std::vector<float>& xy, MemoryProxyMapConfig* config) {
+  const auto t0 = Clock::now();
+  const std::vector<double> sigmas = {8, 16, 24, 32, 48, 64, 96};
+  std::vector<double> revisits;
+  std::vector<std::vector<double>> values(sigmas.size());
+  size_t trajectories = 0;
+  for (size_t begin = 0; begin < rows.size();) {
+    const demos::Trajectory* t = &data.trajectoryOf(rows[begin]);
+    size_t end = begin;
+    while (end < rows.size() && &data.trajectoryOf(rows[end]) == t) ++end;
+    ++trajectories;
+    for (size_t k = begin; k < end; ++k) {
+      int near = 0;
+      for (size_t e = begin; e < k; ++e)
+        near += (data.decision(rows[e]).pose.position - data.decision(rows[k]).pose.position).norm() <= 1.0f;
+      revisits.push_back(near);
+    }
+    parallelFor(sigmas.size(), 0, [&](size_t s) {
+      MemoryProxyMapConfig c = *config;
+      c.variant = MpmVariant::Heat;
+      c.sigma_px = sigmas[s];
+      MemoryProxyMap map(c);
+      for (size_t k = begin; k < end; ++k) {
+        const Eigen::Vector2f q(xy[2 * k], xy[2 * k + 1]);
+        values[s].push_back(map.value(q));
+        map.add(q);
+      }
+    });
+    begin = end;
+  }
+  nlohmann::json sweep = nlohmann::json::array();
+  size_t best = 0;
+  std::vector<double> rho(sigmas.size());
+  for (size_t s = 0; s < sigmas.size(); ++s) {
+    rho[s] = spearman(values[s], revisits);
+    if (rho[s] > rho[best]) best = s;
+    sweep.push_back({{"sigma_px", sigmas[s]}, {"revisit_spearman", rho[s]}});
+  }
+  config->sigma_px = sigmas[best];
+  return {{"on", "training trajectories (imitator of their features)"},
+          {"trajectories", trajectories},
+          {"steps", revisits.size()},
+          {"revisit_meters", 1.0},
+          {"sweep", sweep},
+          {"sigma_px", sigmas[best]},
+          {"seconds", secondsSince(t0)}};
+}
+
 }  // namespace
 
 HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r) {
@@ -551,8 +607,30 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r)
   for (size_t k = 0; k < rows.size(); ++k)
     std::copy_n(features.begin() + static_cast<std::ptrdiff_t>(rows[k] * dim), dim,
                 train_features.begin() + static_cast<std::ptrdiff_t>(k * dim));
-  result.stages["imitator"] = fitImitator(train_features, iso.embedding, r, out, &result.imitator_r2);
+  // Every tenth training trajectory is held out of the imitator's fit: R^2 on
+  // trajectories it never saw (their frames are in the isomap, whose
+  // coordinates are the targets; new frames have no isomap coordinates).
+  // With fewer than ten trajectories, the last one is.
+  std::vector<char> held(rows.size(), 0);
+  {
+    std::vector<size_t> ordinal(rows.size());
+    std::map<const demos::Trajectory*, size_t> seen;
+    for (size_t k = 0; k < rows.size(); ++k)
+      ordinal[k] = seen.emplace(&data.trajectoryOf(rows[k]), seen.size()).first->second;
+    for (size_t k = 0; k < rows.size(); ++k)
+      held[k] = seen.size() < 10 ? ordinal[k] + 1 == seen.size() && seen.size() > 1 : ordinal[k] % 10 == 9;
+  }
+  result.stages["imitator"] = fitImitator(train_features, iso.embedding, held, r, out, &result.imitator_r2);
   fs::remove(out / "imitator_checkpoint.pt", ec);
+
+  // The memory proxy map's sigma, on the training trajectories.
+  MemoryProxyMapConfig mpm;
+  {
+    std::vector<float> xy;
+    TorchImitator(out / "imitator.pt").project(train_features.data(), rows.size(), xy);
+    std::fprintf(stderr, "train hlm: mpm sigma ...\n");
+    result.stages["mpm_calibration"] = calibrateMpmSigma(data, rows, xy, &mpm);
+  }
 
   // The manifest, last.
   nlohmann::ordered_json m;
@@ -567,7 +645,7 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r)
   m["config"]["imitator"] = {{"layers", {kDimension, 256, 2}}, {"activation", "relu"}, {"loss", "mse"},
                              {"output", "standardised isomap coordinates (1 unit = 1 SD)"}};
   // The map's pixels per imitator unit and sizes: WayNet learns on maps drawn with them.
-  m["config"]["mpm"] = mpmConfigJson(MemoryProxyMapConfig{});
+  m["config"]["mpm"] = mpmConfigJson(mpm);
   const HlmPreset paper = hlmPreset("paper");
   nlohmann::json deviations = nlohmann::json::object();
   const nlohmann::json pj = hlmPresetJson(paper), mine = hlmPresetJson(p);

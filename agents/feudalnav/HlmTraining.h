@@ -5,8 +5,8 @@
 //     per epoch (learn/Trainer.h); with request.baselines, MoCo the same way;
 //  2. the SMoG feature of every decision (features.f32);
 //  3. landmark Isomap of the training homes' features (isomap.f32);
-//  4. the imitator MLP, features -> isomap coordinates, every tenth point
-//     held out for R^2; a checkpoint per epoch.
+//  4. the imitator MLP, features -> isomap coordinates, every tenth training
+//     trajectory held out for R^2; a checkpoint per epoch.
 // A stage whose output exists is not redone with resume. Torch-free header;
 // the definitions are in the plugin.
 #include "agents/feudalnav/HlmModel.h"

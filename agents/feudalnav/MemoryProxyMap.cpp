@@ -105,7 +105,6 @@ MemoryProxyMapConfig mpmConfigFromJson(const nlohmann::json& j) {
 MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(config) {
   validate(config_);
   canvas_ = cv::Mat::zeros(config_.height, config_.width, CV_32FC1);
-  rendered_ = cv::Mat::zeros(config_.height, config_.width, CV_8UC3);
   cv::Mat levels(1, 256, CV_8UC1), bgr;
   for (int i = 0; i < 256; ++i) levels.at<uchar>(0, i) = static_cast<uchar>(i);
   cv::applyColorMap(levels, bgr, cv::COLORMAP_INFERNO);
@@ -122,7 +121,6 @@ MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(con
 
 void MemoryProxyMap::reset() {
   canvas_.setTo(0.0f);
-  rendered_.setTo(cv::Scalar::all(0));
   centres_.clear();
   last_ = {0.0f, 0.0f};
   observations_ = 0;
@@ -139,15 +137,23 @@ bool MemoryProxyMap::onCanvas(const Eigen::Vector2f& pixel) const {
   return u >= 0.0 && u < config_.width && v >= 0.0 && v < config_.height;
 }
 
-void MemoryProxyMap::render(int row, int col) {
-  const float m = canvas_.at<float>(row, col);
+cv::Vec3b MemoryProxyMap::colour(float m) const {
+  if (m == 0.0f) return {0, 0, 0};
   int level;
   if (config_.variant == MpmVariant::Heat) {
     level = static_cast<int>(std::lround(255.0 * (1.0 - std::exp(-static_cast<double>(m) / config_.saturation))));
   } else {
     level = m > 0.5f ? 255 : 0;
   }
-  rendered_.at<cv::Vec3b>(row, col) = palette_[static_cast<size_t>(std::clamp(level, 0, 255))];
+  return palette_[static_cast<size_t>(std::clamp(level, 0, 255))];
+}
+
+void MemoryProxyMap::render(const cv::Rect& from, cv::Mat& to) const {
+  for (int r = 0; r < from.height; ++r) {
+    const float* src = canvas_.ptr<float>(from.y + r) + from.x;
+    cv::Vec3b* dst = to.ptr<cv::Vec3b>(r);
+    for (int c = 0; c < from.width; ++c) dst[c] = colour(src[c]);
+  }
 }
 
 void MemoryProxyMap::addGaussian(const Eigen::Vector2f& pixel) {
@@ -167,7 +173,6 @@ void MemoryProxyMap::addGaussian(const Eigen::Vector2f& pixel) {
     for (int c = c0; c <= c1; ++c) {
       if ((c - u) * (c - u) + dy2 > reach2) continue;  // a round window
       row[c] += weights_y_[static_cast<size_t>(r - r0)] * weights_x_[static_cast<size_t>(c - c0)];
-      render(r, c);
     }
   }
 }
@@ -182,10 +187,7 @@ void MemoryProxyMap::addDisc(const Eigen::Vector2f& pixel, double radius) {
     float* row = canvas_.ptr<float>(r);
     const double dy2 = (r - v) * (r - v);
     for (int c = c0; c <= c1; ++c)
-      if ((c - u) * (c - u) + dy2 <= radius2 && row[c] == 0.0f) {
-        row[c] = 1.0f;
-        render(r, c);
-      }
+      if ((c - u) * (c - u) + dy2 <= radius2) row[c] = 1.0f;
   }
 }
 
@@ -248,7 +250,8 @@ void MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height, 
   const double ay = std::max(0.0, y0), by = std::min<double>(config_.height, y0 + height);
   if (!(ax < bx && ay < by)) return;
   const cv::Rect from(static_cast<int>(ax), static_cast<int>(ay), static_cast<int>(bx - ax), static_cast<int>(by - ay));
-  rendered_(from).copyTo(out(cv::Rect(static_cast<int>(ax - x0), static_cast<int>(ay - y0), from.width, from.height)));
+  cv::Mat to = out(cv::Rect(static_cast<int>(ax - x0), static_cast<int>(ay - y0), from.width, from.height));
+  render(from, to);
 }
 
 cv::Mat MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height) const {
@@ -258,7 +261,8 @@ cv::Mat MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int heigh
 }
 
 cv::Mat MemoryProxyMap::picture() const {
-  cv::Mat out = rendered_.clone();
+  cv::Mat out(config_.height, config_.width, CV_8UC3);
+  render(cv::Rect(0, 0, config_.width, config_.height), out);
   const Eigen::Vector2f p = toPixel(last_);
   if (observations_ > 0 && onCanvas(p)) {
     const int radius = std::max(4, static_cast<int>(std::lround(config_.variant == MpmVariant::Heat ? config_.sigma_px : config_.disc_radius_px)));

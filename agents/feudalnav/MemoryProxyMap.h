@@ -23,9 +23,8 @@
 // episode length; C and A: v = M, 0 or 1) quantised to 256 levels and
 // colour-mapped with INFERNO, level 0 black. Unvisited and off-canvas pixels
 // are (0, 0, 0). The paper plots its maps "in RGB"; a colormap keeps that
-// 3-channel input while carrying one value per pixel. The rendering is kept
-// up to date per observation (only the window it touched), so a crop is one
-// ROI copy.
+// 3-channel input while carrying one value per pixel. Pixels are rendered
+// when asked for (a crop renders only its own), so an update only adds to M.
 //
 // Sizes (sigma, radii) are in canvas pixels. The paper's "sigma = 1" gives no
 // unit; read here as one map unit of sigma_px pixels [unverified].
@@ -121,12 +120,12 @@ class MemoryProxyMap {
   };
   void addGaussian(const Eigen::Vector2f& pixel);
   void addDisc(const Eigen::Vector2f& pixel, double radius);
-  void render(int row, int col);
+  cv::Vec3b colour(float m) const;                    // a value's RGB
+  void render(const cv::Rect& from, cv::Mat& to) const;  // canvas ROI -> CV_8UC3 of its size
   bool onCanvas(const Eigen::Vector2f& pixel) const;
 
   MemoryProxyMapConfig config_;
   cv::Mat canvas_;    // CV_32FC1, M
-  cv::Mat rendered_;  // CV_8UC3, RGB of M, updated per window
   std::vector<cv::Vec3b> palette_;  // 256 colours, level 0 black
   std::vector<float> weights_x_, weights_y_;  // H: separable Gaussian scratch
   std::vector<Centre> centres_;

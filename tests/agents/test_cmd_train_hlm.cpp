@@ -62,8 +62,16 @@ TEST_F(TrainHlmCli, EveryStageRunsAndTheManifestSaysSo) {
   ASSERT_EQ(m.at("data").at("held_out_homes").size(), 1u);  // train_002 of three homes
   EXPECT_EQ(m["data"]["held_out_homes"][0], "train_002.glb");
   EXPECT_LT(m["data"]["train_decisions"].get<int>(), m["data"]["decisions"].get<int>());
-  for (const char* stage : {"smog", "moco", "features", "isomap", "imitator"})
+  for (const char* stage : {"smog", "moco", "features", "isomap", "imitator", "mpm_calibration"})
     EXPECT_TRUE(m.at("stages").contains(stage)) << stage;
+  // The map's sigma is the sweep's best on the training trajectories.
+  double best = -2.0, best_sigma = 0.0;
+  for (const auto& point : m["stages"]["mpm_calibration"].at("sweep"))
+    if (point.at("revisit_spearman").get<double>() > best) {
+      best = point["revisit_spearman"];
+      best_sigma = point["sigma_px"];
+    }
+  EXPECT_EQ(m["config"]["mpm"].at("sigma_px").get<double>(), best_sigma);
   // SMoG learns: its loss falls from the first epoch to the second.
   const auto smog = m["stages"]["smog"]["loss_per_epoch"].get<std::vector<double>>();
   ASSERT_EQ(smog.size(), 2u);
