@@ -18,6 +18,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -483,7 +484,8 @@ nlohmann::json fitImitator(const std::vector<float>& features, const Eigen::Matr
 /// (of `sigmas`) whose map best ranks each step by its revisits, i.e.
 /// Spearman's rho between the map value at the step's predicted location
 /// before it is added and the earlier frames within 1 m (viz mpm's figure,
-/// there on held-out homes). Rows are the training decisions, in set order.
+/// there on held-out homes); and the rendering's saturation at that sigma.
+/// Rows are the training decisions, in set order.
 nlohmann::json calibrateMpmSigma(const demos::DemoFrames& data, const std::vector<size_t>& rows,
                                  const std::vector<float>& xy, MemoryProxyMapConfig* config) {
   const auto t0 = Clock::now();
@@ -524,12 +526,23 @@ nlohmann::json calibrateMpmSigma(const demos::DemoFrames& data, const std::vecto
     sweep.push_back({{"sigma_px", sigmas[s]}, {"revisit_spearman", rho[s]}});
   }
   config->sigma_px = sigmas[best];
+  // The rendering's saturation: the median value a step meets (where it
+  // meets any) is drawn at 1 - exp(-ln 2) = 0.5, so WayNet's view neither
+  // saturates nor stays dark at this sigma.
+  std::vector<double> met;
+  for (double v : values[best])
+    if (v > 0.0) met.push_back(v);
+  if (!met.empty()) {
+    std::nth_element(met.begin(), met.begin() + static_cast<std::ptrdiff_t>(met.size() / 2), met.end());
+    config->saturation = std::max(1e-3, met[met.size() / 2] / std::log(2.0));
+  }
   return {{"on", "training trajectories (imitator of their features)"},
           {"trajectories", trajectories},
           {"steps", revisits.size()},
           {"revisit_meters", 1.0},
           {"sweep", sweep},
           {"sigma_px", sigmas[best]},
+          {"saturation", config->saturation},
           {"seconds", secondsSince(t0)}};
 }
 

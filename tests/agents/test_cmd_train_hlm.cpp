@@ -72,6 +72,8 @@ TEST_F(TrainHlmCli, EveryStageRunsAndTheManifestSaysSo) {
       best_sigma = point["sigma_px"];
     }
   EXPECT_EQ(m["config"]["mpm"].at("sigma_px").get<double>(), best_sigma);
+  EXPECT_GT(m["config"]["mpm"].at("saturation").get<double>(), 0.0);
+  EXPECT_EQ(m["config"]["mpm"]["saturation"], m["stages"]["mpm_calibration"].at("saturation"));
   // SMoG learns: its loss falls from the first epoch to the second.
   const auto smog = m["stages"]["smog"]["loss_per_epoch"].get<std::vector<double>>();
   ASSERT_EQ(smog.size(), 2u);
