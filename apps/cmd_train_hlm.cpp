@@ -59,40 +59,19 @@ nlohmann::json readClusters(const fs::path& path, const std::string& demos_dir, 
   return j;
 }
 
-/// Per decision, a cluster id unique within the set: ids of clusters.json
-/// are per trajectory, or per home when it shared centres.
+/// Per decision, a cluster id unique within the set, numbered by first
+/// appearance: ids of clusters.json are per trajectory, or per home when it
+/// shared centres.
 std::vector<int> globalClusterIds(const nlohmann::json& clusters, const demos::DemoFrames& data) {
   const bool shared = clusters.value("share_per_home", false);
-  std::map<std::string, int> offset;  // group key -> first global id
-  std::map<std::string, int> size;
+  std::map<std::pair<std::string, int>, int> global;  // (trajectory or home, local id) -> id
   std::vector<int> out;
   out.reserve(data.size());
-  int next = 0;
   const auto& per = clusters["per_trajectory"];
   for (size_t t = 0; t < per.size(); ++t) {
-    const std::string key = shared ? data.trajectories()[t].scene_id : std::to_string(t);
-    const auto ids = per[t]["cluster_of"].get<std::vector<int>>();
-    if (!offset.count(key)) {
-      offset[key] = shared ? 0 : next;
-      size[key] = 0;
-    }
-    for (int id : ids) {
-      out.push_back(id < 0 ? -1 : offset[key] + id);
-      size[key] = std::max(size[key], id + 1);
-    }
-    if (!shared) next += size[key];
-  }
-  if (shared) {  // lay the homes' id ranges end to end
-    std::map<std::string, int> base;
-    int at = 0;
-    for (const auto& [key, n] : size) {
-      base[key] = at;
-      at += n;
-    }
-    size_t k = 0;
-    for (size_t t = 0; t < per.size(); ++t)
-      for (size_t d = 0; d < data.trajectories()[t].decisions.size(); ++d, ++k)
-        if (out[k] >= 0) out[k] += base[data.trajectories()[t].scene_id];
+    const std::string group = shared ? data.trajectories()[t].scene_id : std::to_string(t);
+    for (int id : per[t]["cluster_of"].get<std::vector<int>>())
+      out.push_back(id < 0 ? -1 : global.emplace(std::make_pair(group, id), static_cast<int>(global.size())).first->second);
   }
   return out;
 }

@@ -16,6 +16,19 @@ nn::Sequential projectorOf(int in, int hidden, int out) {
                         nn::BatchNorm1d(nn::BatchNorm1dOptions(out).affine(false)));
 }
 
+/// Writes the rows of `rows` (detached) into the ring buffer `ring` from
+/// row `cursor` on, wrapping, and advances the cursor (an int64 scalar).
+void writeRing(torch::Tensor& ring, torch::Tensor& cursor, const torch::Tensor& rows) {
+  torch::NoGradGuard no_grad;
+  const int64_t size = ring.size(0);
+  int64_t at = cursor.item<int64_t>();
+  for (int64_t i = 0; i < rows.size(0); ++i) {
+    ring[at].copy_(rows[i].detach());
+    at = (at + 1) % size;
+  }
+  cursor.fill_(at);
+}
+
 }  // namespace
 
 torch::Tensor assignGroups(const torch::Tensor& z, const torch::Tensor& groups) {
@@ -112,15 +125,8 @@ SmogStateImpl::SmogStateImpl(int k, int dimension, int bank_size) {
 }
 
 void SmogStateImpl::remember(const torch::Tensor& z) {
-  torch::NoGradGuard no_grad;
-  const int64_t size = bank.size(0);
-  int64_t at = cursor.item<int64_t>();
-  for (int64_t i = 0; i < z.size(0); ++i) {
-    bank[at].copy_(z[i].detach());
-    at = (at + 1) % size;
-  }
-  cursor.fill_(at);
-  filled.fill_(std::min<int64_t>(size, filled.item<int64_t>() + z.size(0)));
+  writeRing(bank, cursor, z);
+  filled.fill_(std::min<int64_t>(bank.size(0), filled.item<int64_t>() + z.size(0)));
 }
 
 torch::Tensor SmogStateImpl::bankRows() const { return bank.slice(0, 0, filled.item<int64_t>()); }
@@ -132,15 +138,6 @@ MocoQueueImpl::MocoQueueImpl(int size, int dimension) {
   iteration = register_buffer("iteration", torch::zeros({}, torch::kLong));
 }
 
-void MocoQueueImpl::push(const torch::Tensor& k) {
-  torch::NoGradGuard no_grad;
-  const int64_t size = queue.size(0);
-  int64_t at = cursor.item<int64_t>();
-  for (int64_t i = 0; i < k.size(0); ++i) {
-    queue[at].copy_(k[i].detach());
-    at = (at + 1) % size;
-  }
-  cursor.fill_(at);
-}
+void MocoQueueImpl::push(const torch::Tensor& k) { writeRing(queue, cursor, k); }
 
 }  // namespace navbench::feudalnav

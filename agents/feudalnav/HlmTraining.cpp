@@ -402,12 +402,9 @@ nlohmann::json fitImitator(const std::vector<float>& features, const Eigen::Matr
   for (int64_t i = 0; i < n; ++i) (held[static_cast<size_t>(i)] ? held_rows : fit_rows).push_back(i);
   if (fit_rows.empty()) fail("imitator: every point is held out");
   const torch::Tensor X = torch::from_blob(const_cast<float*>(features.data()), {n, kDimension}).clone();
-  Eigen::MatrixXf t_rowmajor = target;  // column-major: copy by rows below
-  torch::Tensor Y = torch::empty({n, 2});
-  for (int64_t i = 0; i < n; ++i) {
-    Y[i][0] = t_rowmajor(i, 0);
-    Y[i][1] = t_rowmajor(i, 1);
-  }
+  // Eigen is column-major: the coordinates as n x 2 rows for torch.
+  const Eigen::Matrix<float, Eigen::Dynamic, 2, Eigen::RowMajor> target_rows = target.leftCols(2);
+  const torch::Tensor Y = torch::from_blob(const_cast<float*>(target_rows.data()), {n, 2}).clone();
   const torch::Tensor fit_idx = torch::tensor(fit_rows, torch::kLong), held_idx = torch::tensor(held_rows, torch::kLong);
   const torch::Tensor Xf = X.index_select(0, fit_idx), Yf = Y.index_select(0, fit_idx);
   const torch::Tensor Xh = X.index_select(0, held_idx), Yh = Y.index_select(0, held_idx);
