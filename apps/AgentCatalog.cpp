@@ -1,12 +1,18 @@
 #include "apps/AgentCatalog.h"
 
+#include "agents/feudalnav/FeudalNavAgent.h"
+#include "apps/TorchPlugin.h"
+
 namespace navbench::app {
 
 const agents::AgentRegistry& agentCatalog() {
   static const agents::AgentRegistry catalog = [] {
     agents::AgentRegistry r = agents::AgentRegistry::builtin();
-    // A learned agent target adds itself here, e.g.
-    //   feudalnav::registerAgents(r);   (agents/feudalnav/, links learn/ and libtorch)
+    // Learned agents: their options are checked here, their models load
+    // through the torch plugin on first use.
+    r.add(feudalnav::describeFeudalNavAgent(
+        [](const feudalnav::FeudalNavOptions& o) { return torchPlugin().loadFeudalNav(o); },
+        NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json"));
     return r;
   }();
   return catalog;

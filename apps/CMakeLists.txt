@@ -21,7 +21,9 @@ target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_
 
 # Commands that need libtorch call it through a plugin loaded on demand
 # (TorchPlugin.h): the executable itself never links torch.
-target_sources(navbench PRIVATE cmd_train.cpp cmd_train_hlm.cpp cmd_viz_hlm.cpp TorchPlugin.cpp)
+target_sources(navbench PRIVATE cmd_train.cpp cmd_train_hlm.cpp cmd_train_feudalnav.cpp GoalCalibration.cpp cmd_viz_hlm.cpp TorchPlugin.cpp)
+# The shipped FeudalNav weights (models/feudalnav-cpu) are the default model of the feudalnav agent.
+target_compile_definitions(navbench PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(navbench PRIVATE navbench_learn_headers ${CMAKE_DL_LIBS})
 if(NAVBENCH_TORCH)
   add_dependencies(navbench navbench_torch)
@@ -29,7 +31,7 @@ if(NAVBENCH_TORCH)
   # entry point is exported.
   add_library(navbench_torch MODULE TorchEntryPoints.cpp)
   navbench_include_root(navbench_torch apps)
-  target_link_libraries(navbench_torch PRIVATE navbench_learn navbench_feudalnav_hlm navbench_warnings)
+  target_link_libraries(navbench_torch PRIVATE navbench_learn navbench_feudalnav_hlm navbench_feudalnav_tiers navbench_warnings)
   set_target_properties(navbench_torch PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps
     CXX_VISIBILITY_PRESET hidden)

@@ -4,6 +4,8 @@
 // The CLI loads it only for commands that need torch (apps/TorchPlugin.h),
 // so the others start without loading libtorch (about 0.5 s per process).
 // Torch-free header.
+#include "agents/feudalnav/FeudalNavAgent.h"
+#include "agents/feudalnav/FeudalNavTraining.h"
 #include "agents/feudalnav/HlmTraining.h"
 #include "learn/ClickTraining.h"
 
@@ -13,7 +15,7 @@
 namespace navbench::app {
 
 struct TorchEntryPoints {
-  int version = 2;  ///< bumped when the table changes; checked by the loader
+  int version = 3;  ///< bumped when the table changes; checked by the loader
   learn::ClickTrainResult (*trainClickNet)(const demos::DemoFrames& data, const learn::ClickTrainRequest& request,
                                            const std::function<void(int)>& after_epoch) = nullptr;
   feudalnav::HlmTrainResult (*trainHlm)(const demos::DemoFrames& data,
@@ -22,9 +24,14 @@ struct TorchEntryPoints {
                                                                  const std::string& name, int threads) = nullptr;
   std::unique_ptr<feudalnav::IsomapImitator> (*loadIsomapImitator)(const std::string& model_dir,
                                                                    int threads) = nullptr;
+  feudalnav::WayNetTrainResult (*trainWayNet)(const demos::DemoFrames& data,
+                                              const feudalnav::WayNetTrainRequest& request) = nullptr;
+  feudalnav::WorkerTrainResult (*trainWorker)(const demos::DemoFrames& data,
+                                              const feudalnav::WorkerTrainRequest& request) = nullptr;
+  std::shared_ptr<const agents::AgentModel> (*loadFeudalNav)(const feudalnav::FeudalNavOptions& options) = nullptr;
 };
 
-inline constexpr int kTorchEntryPointsVersion = 2;
+inline constexpr int kTorchEntryPointsVersion = 3;
 
 }  // namespace navbench::app
 

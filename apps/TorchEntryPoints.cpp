@@ -5,6 +5,8 @@ extern "C" __attribute__((visibility("default"))) const navbench::app::TorchEntr
 navbench_torch_entry_points() {
   static const navbench::app::TorchEntryPoints table{
       navbench::app::kTorchEntryPointsVersion, &navbench::learn::trainClickNet, &navbench::feudalnav::trainHlm,
-      &navbench::feudalnav::loadLatentEncoder, &navbench::feudalnav::loadIsomapImitator};
+      &navbench::feudalnav::loadLatentEncoder, &navbench::feudalnav::loadIsomapImitator,
+      &navbench::feudalnav::trainWayNet,       &navbench::feudalnav::trainWorker,
+      &navbench::feudalnav::loadFeudalNavModel};
   return &table;
 }

@@ -185,7 +185,8 @@ void registerEpisodesCommand(CLI::App& app) {
   auto gen = std::make_shared<GenerateOptions>();
   CLI::App* g = group->add_subcommand("generate", "generate episodes over the scenes of a directory");
   g->add_option("--scenes", gen->scenes_dir, "directory of scene files (.glb/.gltf/.obj/.ply)")->required();
-  g->add_option("--preset", gen->preset, "paper (1000 per split, straight-hard 806) or quick (10 per split)")
+  g->add_option("--preset", gen->preset,
+                "paper (1000 per split, straight-hard 806), medium (100 per split) or quick (10 per split)")
       ->required();
   g->add_option("--seed", gen->seed, "random seed (same seed and scenes -> same files)");
   g->add_option("--out", gen->out_dir, "output dataset directory")->required();

@@ -1,4 +1,4 @@
-// `navbench reproduce --preset quick|paper --out RUN_DIR [--resume] [--threads K]
+// `navbench reproduce --preset quick|medium|paper --out RUN_DIR [--resume] [--threads K]
 //  [--trajectories]`:
 // the main job. Generates what is missing (test homes, the preset's episodes),
 // evaluates every registered agent into RUN_DIR/<agent>/ (each a complete
@@ -7,6 +7,7 @@
 // `navbench bench eval --agent NAME --preset quick --threads K [--json]`:
 // evaluator speed on the preset, scenes preloaded, nothing written.
 #include "eval/BenchmarkData.h"
+#include "agents/feudalnav/FeudalNavConfig.h"
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
 #include "core/ParallelFor.h"
@@ -16,6 +17,9 @@
 #include "metrics/PaperResults.h"
 #include "metrics/Table.h"
 #include "core/Error.h"
+#include "demos/Trajectory.h"
+
+#include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
 
@@ -47,7 +51,46 @@ struct ReproduceOptions {
   int width = 640;
   int height = 480;
   std::string progress = "auto";
+  int table = 1;       ///< 1: every agent; 2: FeudalNav's 11 ablation rows
+  std::string models;  ///< FeudalNav model directory ("" = the shipped models/feudalnav-cpu)
+  int limit = 0;       ///< episodes per split (0 = the preset's all)
 };
+
+/// One run of reproduce: an agent, its options file, its run directory name.
+struct ReproduceRun {
+  std::string agent, config, name;
+};
+
+/// The runs of a table. FeudalNav's options files are written under
+/// RUN_DIR/configs/ so that --models reaches them; Table 2's rows are
+/// configs/feudalnav/<row>.yaml's settings.
+std::vector<ReproduceRun> reproduceRuns(const ReproduceOptions& o, const fs::path& out) {
+  const fs::path configs = out / "configs";
+  fs::create_directories(configs);
+  const std::string model =
+      o.models.empty() ? std::string() : fs::absolute(fs::path(o.models) / "model.json").string();
+  auto feudalnavConfig = [&](const std::string& name, const std::string& settings) {
+    const fs::path path = configs / (name + ".yaml");
+    demos::writeFileAtomic(path.string(), settings + (model.empty() ? "" : "model: " + model + "\n"));
+    return path.string();
+  };
+  std::vector<ReproduceRun> runs;
+  if (o.table == 1) {
+    for (const std::string& agent : agentCatalog().names())
+      runs.push_back({agent, agent == "feudalnav" ? feudalnavConfig(agent, "") : "", agent});
+    return runs;
+  }
+  if (o.table != 2) fail("--table must be 1 or 2, got {}", o.table);
+  for (const feudalnav::AblationRow& row : feudalnav::ablationRows()) {
+    const std::string name = "feudalnav-" + row.configName();
+    runs.push_back({"feudalnav",
+                    feudalnavConfig(name, fmt::format("mpm: {}\nwaynet: {}\nworker: {}\n", feudalnav::mapChoiceName(row.map),
+                                                      feudalnav::wayNetInputName(row.waynet),
+                                                      feudalnav::workerName(row.worker))),
+                    name});
+  }
+  return runs;
+}
 
 void reproduce(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -73,15 +116,18 @@ void reproduce(const ReproduceOptions& o) {
   const BenchmarkData data = prepareBenchmarkData(dreq, cache);
 
   std::vector<metrics::EpisodeResult> all;
-  for (const std::string& agent : agentCatalog().names()) {
+  std::vector<metrics::AblationRow> ablation;
+  for (const ReproduceRun& run : reproduceRuns(o, out)) {
     EvalRunOptions e;
-    e.agent = agent;
+    e.agent = run.agent;
+    e.agent_config = run.config;
+    e.limit = o.limit;
     e.registry = &agentCatalog();
     e.batch = o.batch;
     e.compute_threads = o.compute_threads;
     e.episodes_dir = data.episodes_dir;
     e.scenes_dir = data.scenes_dir;
-    e.out = (out / agent).string();
+    e.out = (out / run.name).string();
     e.threads = o.threads;
     e.resume = o.resume;
     e.trajectories = o.trajectories;
@@ -89,8 +135,30 @@ void reproduce(const ReproduceOptions& o) {
     e.height = o.height;
     e.progress = style;
     e.cache = cache;
-    const EvalRunOutcome r = runEvalToDirectory(e);
+    EvalRunOutcome r;
+    try {
+      r = runEvalToDirectory(e);
+    } catch (const Error& err) {
+      // A Table 2 row whose WayNet the model lacks is skipped, saying how to train it.
+      if (o.table != 2) throw;
+      std::fprintf(stderr, "navbench reproduce: skipping %s: %s\n", run.name.c_str(), err.what());
+      continue;
+    }
     all.insert(all.end(), r.records.begin(), r.records.end());
+    if (o.table == 2) {
+      const eval::RunConfig config = eval::readRunConfig(e.out);
+      for (auto& row : r.table)
+        ablation.push_back({metrics::ablationOfOptions(config.agent_options, e.out), row});
+    }
+  }
+  if (o.table == 2) {
+    for (const auto& row : metrics::paperAblationRows()) ablation.push_back(row);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("%s", metrics::formatAblationTable(ablation, metrics::TableFormat::Markdown).c_str());
+    std::printf("\nnavbench reproduce --table 2 --preset %s: %zu episode records, %.1f s; run dirs under %s\n",
+                o.preset.c_str(), all.size(), seconds, out.string().c_str());
+    std::fflush(stdout);
+    return;
   }
   const auto rows = metrics::aggregate(all);
   writeTables(out, rows);
@@ -105,6 +173,7 @@ void reproduce(const ReproduceOptions& o) {
 
 struct BenchEvalOptions {
   std::string agent = "oracle";
+  std::string agent_options;  ///< YAML file ("" = defaults)
   std::string preset = "quick";
   std::string data = "data";
   int threads = 1;
@@ -120,7 +189,7 @@ struct BenchEvalOptions {
 };
 
 void benchEval(const BenchEvalOptions& o) {
-  const agents::AgentSpec spec = agentCatalog().resolve(o.agent);
+  const agents::AgentSpec spec = agentCatalog().resolveFile(o.agent, o.agent_options);
   auto cache = std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
   BenchmarkDataRequest dreq;
   dreq.data_dir = o.data;
@@ -164,6 +233,8 @@ void benchEval(const BenchEvalOptions& o) {
   j["episodes_per_second"] = s.wall_seconds > 0 ? s.episodes / s.wall_seconds : 0.0;
   j["steps_per_second"] = s.wall_seconds > 0 ? s.steps / s.wall_seconds : 0.0;
   j["success_rate"] = s.episodes ? static_cast<double>(successes) / s.episodes : 0.0;
+  j["agent_seconds"] = s.agent_seconds;
+  j["agent_ms_per_step"] = s.steps ? 1000.0 * s.agent_seconds / static_cast<double>(s.steps) : 0.0;
   j["scene_load_seconds"] = s.scene_load_seconds;
   j["total_seconds"] = total;
   j["rendering"] = o.render || spec.sensors().any();
@@ -171,9 +242,11 @@ void benchEval(const BenchEvalOptions& o) {
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
-    std::printf("bench eval %s: %zu episodes, %lld steps in %.2f s: %.2f episodes/s, %.0f steps/s (%d threads, %dx%d, %s)\n",
+    std::printf("bench eval %s: %zu episodes, %lld steps in %.2f s: %.2f episodes/s, %.0f steps/s, %.2f ms a step "
+                "in the agent (%d threads, %dx%d, %s)\n",
                 spec.name().c_str(), s.episodes, s.steps, s.wall_seconds, j["episodes_per_second"].get<double>(),
-                j["steps_per_second"].get<double>(), o.threads, o.width, o.height, s.renderer.c_str());
+                j["steps_per_second"].get<double>(), j["agent_ms_per_step"].get<double>(), o.threads, o.width, o.height,
+                s.renderer.c_str());
   }
   std::fflush(stdout);
 }
@@ -184,7 +257,7 @@ void registerReproduceCommand(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
   o->threads = hardwareThreads();
   CLI::App* cmd = app.add_subcommand("reproduce", "the main job: data, every baseline, the paper-layout table");
-  cmd->add_option("--preset", o->preset, "quick (10 episodes per split) or paper (NRNS-sized)")
+  cmd->add_option("--preset", o->preset, "quick (10 episodes per split), medium (100 per split) or paper (NRNS-sized)")
       ->capture_default_str();
   cmd->add_option("--out", o->out, "RUN_DIR; each agent goes to RUN_DIR/<agent>/")->required();
   cmd->add_flag("--resume", o->resume, "continue an interrupted reproduce");
@@ -200,6 +273,10 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_option("--width", o->width, "render width (NRNS: 640)")->capture_default_str();
   cmd->add_option("--height", o->height, "render height (NRNS: 480)")->capture_default_str();
   cmd->add_option("--progress", o->progress, "auto, live, log or quiet")->capture_default_str();
+  cmd->add_option("--table", o->table, "1: every agent (Table 1); 2: FeudalNav's 11 ablation rows (Table 2)")
+      ->capture_default_str();
+  cmd->add_option("--models", o->models, "FeudalNav model directory (default: the shipped models/feudalnav-cpu)");
+  cmd->add_option("--limit", o->limit, "at most this many episodes per split (0 = all)")->capture_default_str();
   cmd->callback([o] { reproduce(*o); });
 }
 
@@ -208,7 +285,8 @@ void registerBenchEvalCommand(CLI::App& bench) {
   o->threads = 1;
   CLI::App* cmd = bench.add_subcommand("eval", "evaluator speed: episodes/s and steps/s on a preset");
   cmd->add_option("--agent", o->agent, "registered agent")->capture_default_str();
-  cmd->add_option("--preset", o->preset, "quick or paper")->capture_default_str();
+  cmd->add_option("--agent-config", o->agent_options, "YAML file of agent options (e.g. configs/feudalnav/*.yaml)");
+  cmd->add_option("--preset", o->preset, "quick, medium or paper")->capture_default_str();
   cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
   cmd->add_option("--batch", o->batch, "episodes per worker in lockstep")->capture_default_str();
   cmd->add_option("--compute-threads", o->compute_threads, "compute threads per worker; 0 = cores / --threads")

@@ -1,6 +1,8 @@
-// `navbench table RUN_DIR... [--format md|csv|latex] [--with-paper] [--with-ablation] [--json]`:
-// the paper's Table 1 layout from the episode records of one or more runs.
+// `navbench table RUN_DIR... [--table 1|2] [--format md|csv|latex] [--with-paper] [--with-ablation] [--json]`:
+// the paper's Table 1 layout (or Table 2's, the FeudalNav ablation, with its
+// MPM / WayNet / LLW columns) from the episode records of one or more runs.
 #include "apps/Commands.h"
+#include "eval/RunDirectory.h"
 #include "metrics/Aggregate.h"
 #include "metrics/PaperResults.h"
 #include "metrics/RunLog.h"
@@ -21,13 +23,20 @@ namespace {
 
 struct TableOptions {
   std::vector<std::string> run_dirs;
+  int table = 1;
   std::string format = "md";
   bool with_paper = false;
   bool with_ablation = false;
   bool json = false;
 };
 
-std::vector<metrics::TableRow> rowsOfRuns(const std::vector<std::string>& run_dirs) {
+/// The rows of the runs and the run directory of each.
+struct RunRows {
+  std::vector<metrics::TableRow> rows;
+  std::vector<std::string> dirs;
+};
+
+RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
   std::vector<metrics::TableRow> rows;
   std::vector<std::string> row_dirs;  // run dir of each row, to label clashes
   for (const std::string& dir : run_dirs) {
@@ -64,12 +73,43 @@ std::vector<metrics::TableRow> rowsOfRuns(const std::vector<std::string>& run_di
       if (rows[k].agent == name) rows[k].agent = name + " (" + row_dirs[k] + ")";
     }
   }
-  return rows;
+  return {std::move(rows), std::move(row_dirs)};
+}
+
+/// Table 2: each run's modules from its config.yaml, measured rows in the
+/// paper's order of the module triples (triples it does not have last), then
+/// the published rows.
+void printAblationTable(const TableOptions& options) {
+  if (options.with_ablation) {
+    fail("--with-ablation adds Table 2's published rows to Table 1; with --table 2 use --with-paper");
+  }
+  const metrics::TableFormat format = metrics::parseTableFormat(options.format);
+  RunRows runs = rowsOfRuns(options.run_dirs);
+  std::vector<metrics::AblationRow> rows;
+  for (std::size_t i = 0; i < runs.rows.size(); ++i) {
+    const eval::RunConfig config = eval::readRunConfig(runs.dirs[i]);
+    const std::string source = (std::filesystem::path(runs.dirs[i]) / eval::kRunConfigFileName).string();
+    rows.push_back({metrics::ablationOfOptions(config.agent_options, source), std::move(runs.rows[i])});
+  }
+  const std::vector<metrics::AblationRow> paper = metrics::paperAblationRows();
+  const auto rank = [&](const metrics::AblationRow& r) {
+    const auto it = std::find_if(paper.begin(), paper.end(),
+                                 [&](const metrics::AblationRow& p) { return p.ablation == r.ablation; });
+    return it - paper.begin();
+  };
+  std::stable_sort(rows.begin(), rows.end(),
+                   [&](const auto& a, const auto& b) { return rank(a) < rank(b); });
+  if (options.with_paper) rows.insert(rows.end(), paper.begin(), paper.end());
+  const std::string text =
+      options.json ? metrics::ablationTableJson(rows) : metrics::formatAblationTable(rows, format);
+  std::fwrite(text.data(), 1, text.size(), stdout);
+  std::fflush(stdout);
 }
 
 void runTable(const TableOptions& options) {
+  if (options.table == 2) return printAblationTable(options);
   const metrics::TableFormat format = metrics::parseTableFormat(options.format);
-  std::vector<metrics::TableRow> rows = rowsOfRuns(options.run_dirs);
+  std::vector<metrics::TableRow> rows = rowsOfRuns(options.run_dirs).rows;
   if (options.with_paper) {
     for (auto& row : metrics::paperTableRows(1)) rows.push_back(std::move(row));
   }
@@ -86,15 +126,20 @@ void runTable(const TableOptions& options) {
 void registerTableCommand(CLI::App& app) {
   auto options = std::make_shared<TableOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "table", "print the paper's Table 1 layout (Succ/SPL %) from run directories' episodes.jsonl");
+      "table", "print the paper's Table 1 or Table 2 layout (Succ/SPL %) from run directories' episodes.jsonl");
   cmd->add_option("run_dirs", options->run_dirs, "run directories (each holds episodes.jsonl)")
       ->required();
+  cmd->add_option("--table", options->table,
+                  "1: the main comparison; 2: the FeudalNav ablation, with MPM, WayNet and LLW columns "
+                  "read from each run's config.yaml")
+      ->check(CLI::IsMember({1, 2}))
+      ->capture_default_str();
   cmd->add_option("--format", options->format, "md, csv (tidy) or latex")
       ->check(CLI::IsMember({"md", "csv", "latex"}));
   cmd->add_flag("--with-paper", options->with_paper,
-                "add the paper's published Table 1 rows, marked (paper)");
+                "add the paper's published rows of the chosen table, marked (paper)");
   cmd->add_flag("--with-ablation", options->with_ablation,
-                "add the paper's Table 2 (FeudalNav ablation) rows, marked (paper)");
+                "with --table 1: add the paper's Table 2 (FeudalNav ablation) rows, marked (paper)");
   cmd->add_flag("--json", options->json, "print the cells as JSON (unrounded percentages)");
   cmd->callback([options] { runTable(*options); });
 }

@@ -67,6 +67,7 @@ void registerTrainCommand(CLI::App& app) {
   click->add_flag("--resume", o->resume, "continue from the newest checkpoint in --out");
   click->callback([o] { trainClickNet(*o); });
   registerTrainHlmCommand(*train);
+  registerTrainFeudalNavCommand(*train);
 }
 
 }  // namespace navbench::app

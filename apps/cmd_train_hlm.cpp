@@ -7,6 +7,7 @@
 #include "agents/feudalnav/HlmModel.h"
 #include "apps/Commands.h"
 #include "apps/HlmClusters.h"
+#include "apps/TrainHlm.h"
 #include "apps/TorchPlugin.h"
 #include "apps/TrainHomes.h"
 #include "core/Error.h"
@@ -22,19 +23,8 @@
 
 namespace navbench::app {
 
-namespace {
-
 namespace fs = std::filesystem;
 
-struct TrainHlmOptions {
-  std::string demos, scenes, out, preset = "quick";
-  int threads = 0, workers = 1, hold_out_every = 10, groups = 0, smog_epochs = 0;
-  uint64_t seed = 0;
-  bool resume = false, baselines = false;
-};
-
-/// clusters.json, read back; throws naming the file unless it describes
-/// exactly this set (same manifest, every trajectory, in order).
 nlohmann::json readClusters(const fs::path& path, const std::string& demos_dir, const demos::DemoFrames& data) {
   nlohmann::json j;
   try {
@@ -59,9 +49,6 @@ nlohmann::json readClusters(const fs::path& path, const std::string& demos_dir, 
   return j;
 }
 
-/// Per decision, a cluster id unique within the set, numbered by first
-/// appearance: ids of clusters.json are per trajectory, or per home when it
-/// shared centres.
 std::vector<int> globalClusterIds(const nlohmann::json& clusters, const demos::DemoFrames& data) {
   const bool shared = clusters.value("share_per_home", false);
   std::map<std::pair<std::string, int>, int> global;  // (trajectory or home, local id) -> id
@@ -76,7 +63,7 @@ std::vector<int> globalClusterIds(const nlohmann::json& clusters, const demos::D
   return out;
 }
 
-void trainHlm(const TrainHlmOptions& o) {
+void trainHlmModel(const TrainHlmOptions& o) {
   feudalnav::HlmTrainRequest r;
   r.preset = feudalnav::hlmPreset(o.preset);
   if (o.groups < 0 || o.smog_epochs < 0) fail("--groups and --smog-epochs must be positive (0 = the preset's)");
@@ -135,8 +122,6 @@ void trainHlm(const TrainHlmOptions& o) {
   std::printf("; this session %.0f s; wrote %s\n", total, res.model_json.c_str());
 }
 
-}  // namespace
-
 void registerTrainHlmCommand(CLI::App& train) {
   auto o = std::make_shared<TrainHlmOptions>();
   CLI::App* cmd = train.add_subcommand("hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator");
@@ -154,7 +139,7 @@ void registerTrainHlmCommand(CLI::App& train) {
   cmd->add_option("--threads", o->threads, "torch and matching threads (0 = one per core)")->capture_default_str();
   cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
   cmd->add_flag("--resume", o->resume, "continue: finished stages and epochs are kept");
-  cmd->callback([o] { trainHlm(*o); });
+  cmd->callback([o] { trainHlmModel(*o); });
 }
 
 }  // namespace navbench::app

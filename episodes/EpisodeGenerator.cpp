@@ -44,8 +44,9 @@ std::array<bool, 3> difficultiesIn(double lo, double hi, const ClassificationRul
 
 SplitQuotas presetQuotas(const std::string& preset) {
   if (preset == "paper") return {1000, 1000, 806, 1000, 1000, 1000};
+  if (preset == "medium") return {100, 100, 100, 100, 100, 100};
   if (preset == "quick") return {10, 10, 10, 10, 10, 10};
-  fail("unknown episode preset '{}' (expected paper or quick)", preset);
+  fail("unknown episode preset '{}' (expected paper, medium or quick)", preset);
 }
 
 EpisodeGenerator::EpisodeGenerator(GeneratorConfig config) : config_(std::move(config)) {

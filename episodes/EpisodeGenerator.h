@@ -57,7 +57,8 @@ struct GeneratorConfig {
 };
 
 /// `paper`: 1000 episodes per split, straight-hard 806 (NRNS's Gibson test
-/// set); `quick`: 10 per split. Throws navbench::Error for other names.
+/// set); `medium`: 100 per split; `quick`: 10 per split. Throws
+/// navbench::Error for other names.
 SplitQuotas presetQuotas(const std::string& preset);
 
 /// One scene ready for generation; all members are required.

@@ -1,6 +1,6 @@
 #pragma once
 // The data a preset needs, generated when missing: the built-in `test` scene
-// set and an episode dataset of the preset (quick | paper). Reused when
+// set and an episode dataset of the preset (quick | medium | paper). Reused when
 // already there, so reproduce and bench runs only generate once.
 //   DATA/scenes/test_00.glb ...          (scenes::generateSceneSet)
 //   DATA/episodes/<preset>-s<seed>-n<scenes>/{straight,curved}/test_*.json.gz

@@ -123,11 +123,13 @@ class Worker {
       }
       actions.assign(active.size(), sim::Action::Stop);
       errors.assign(active.size(), std::string());
+      const auto t_agent = Clock::now();
       try {
         model_->actBatch(agents, observations, actions, errors);
       } catch (const std::exception& e) {
         for (std::string& err : errors) err = e.what();
       }
+      agent_seconds_ += std::chrono::duration<double>(Clock::now() - t_agent).count();
       for (size_t i = 0; i < active.size(); ++i) {
         Slot& slot = *active[i];
         ++slot.steps;
@@ -152,6 +154,9 @@ class Worker {
       }
     }
   }
+
+  /// Seconds spent inside the agent's actBatch so far.
+  double agentSeconds() const { return agent_seconds_; }
 
   std::string rendererInfo() const {
     for (const Slot& s : slots_)
@@ -271,6 +276,7 @@ class Worker {
   const EvalRequest& request_;
   SceneCache& cache_;
   TrajectoryMapCache& maps_;
+  double agent_seconds_ = 0.0;
   std::vector<Slot> slots_;
 };
 
@@ -339,6 +345,7 @@ EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& reque
         });
       std::lock_guard<std::mutex> lock(rendererMutex);
       if (stats.renderer.empty()) stats.renderer = worker.rendererInfo();
+      stats.agent_seconds += worker.agentSeconds();
     } catch (...) {
       stop = true;  // the other workers finish their running episodes and stop
       throw;

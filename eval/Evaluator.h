@@ -79,6 +79,7 @@ struct EvalStats {
   std::string renderer;    ///< renderer backend of a worker, "" when not rendering
   int workers = 0;         ///< worker threads used
   int compute_threads_per_worker = 0;  ///< per the thread budget
+  double agent_seconds = 0.0;  ///< inside the agents' actBatch, summed over workers (rendering and motion excluded)
 };
 
 /// Per-episode agent seed: a hash of the episode's identity (path type,

@@ -37,7 +37,7 @@ const char* const RunDirectory::kVolatileKeys[] = {"threads", "batch", nullptr};
 
 namespace {
 
-constexpr const char* kConfigFile = "config.yaml";
+constexpr const char* kConfigFile = kRunConfigFileName;
 constexpr const char* kProvenanceFile = "provenance.json";
 
 std::string readText(const fs::path& p) {
@@ -227,6 +227,36 @@ RunDirectory::RunDirectory(fs::path dir, const std::string& config_yaml, bool re
   fs::create_directories(dir_, ec);
   if (ec) fail("cannot create run directory '{}': {}", dir_.string(), ec.message());
   writeFileAtomic(configPath, config_yaml);
+}
+
+RunConfig readRunConfig(const fs::path& run_dir) {
+  const fs::path file = run_dir / kConfigFile;
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) {
+    fail("'{}' does not exist (is '{}' a run directory of navbench eval?)", file.string(), run_dir.string());
+  }
+  YAML::Node root;
+  try {
+    root = YAML::Load(readText(file));
+  } catch (const YAML::Exception& e) {
+    fail("{} is not valid YAML: {}", file.string(), e.what());
+  }
+  if (!root.IsMap()) fail("{}: expected a mapping at the top level", file.string());
+  const YAML::Node agent = root["agent"];
+  if (!agent || !agent.IsScalar() || agent.Scalar().empty()) {
+    fail("{}: 'agent' must name the agent, got {}", file.string(), flowText(agent));
+  }
+  const YAML::Node options = root["agent_options"];
+  if (!options || !(options.IsMap() || options.IsNull())) {
+    fail("{}: 'agent_options' must be a mapping, got {}", file.string(), flowText(options));
+  }
+  RunConfig config;
+  config.agent = agent.Scalar();
+  for (const auto& option : options) {
+    const std::string key = option.first.IsScalar() ? option.first.Scalar() : flowText(option.first);
+    config.agent_options[key] = option.second.IsScalar() ? option.second.Scalar() : flowText(option.second);
+  }
+  return config;
 }
 
 void RunDirectory::writeProvenance(const SessionProvenance& s) const {

@@ -12,6 +12,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -85,6 +86,22 @@ class RunDirectory {
   std::filesystem::path dir_;
   bool resumed_ = false;
 };
+
+/// File name of the resolved configuration inside a run directory.
+inline constexpr const char* kRunConfigFileName = "config.yaml";
+
+/// What a run directory's config.yaml says was run.
+struct RunConfig {
+  std::string agent;  ///< registered agent name
+  /// The agent's resolved options (`agent_options`): scalars as their text,
+  /// sequences and mappings as one-line YAML.
+  std::map<std::string, std::string> agent_options;
+};
+
+/// Reads RUN_DIR/config.yaml. Throws navbench::Error naming the file when it
+/// is missing, not YAML, not a mapping, or lacks a string `agent` or an
+/// `agent_options` mapping (null counts as no options).
+RunConfig readRunConfig(const std::filesystem::path& run_dir);
 
 /// Writes `text` to `path` atomically (temp file in the same dir + rename).
 /// Throws navbench::Error naming the path.

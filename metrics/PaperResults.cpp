@@ -132,4 +132,32 @@ std::vector<TableRow> paperTableRows(int table, std::string_view suffix) {
   return rows;
 }
 
+Ablation parseAblationName(std::string_view name) {
+  constexpr std::string_view kMpm = "FeudalNav ablation: MPM=", kWayNet = " WayNet=", kLlw = " LLW=";
+  const std::size_t waynet = name.find(kWayNet);
+  const std::size_t llw = name.find(kLlw);
+  if (name.substr(0, kMpm.size()) != kMpm || waynet == std::string_view::npos ||
+      llw == std::string_view::npos || waynet < kMpm.size() || llw < waynet + kWayNet.size()) {
+    fail("'{}' is not a Table 2 row name (\"FeudalNav ablation: MPM=.. WayNet=.. LLW=..\")", name);
+  }
+  Ablation a;
+  a.mpm = name.substr(kMpm.size(), waynet - kMpm.size());
+  a.waynet = name.substr(waynet + kWayNet.size(), llw - waynet - kWayNet.size());
+  a.llw = name.substr(llw + kLlw.size());
+  if (a.mpm.empty() || a.waynet.empty() || a.llw.empty()) {
+    fail("Table 2 row name '{}' has an empty MPM, WayNet or LLW", name);
+  }
+  return a;
+}
+
+std::vector<AblationRow> paperAblationRows(std::string_view agent) {
+  std::vector<AblationRow> rows;
+  for (TableRow& row : paperTableRows(2, "")) {
+    AblationRow r{parseAblationName(row.agent), std::move(row)};
+    r.row.agent = std::string(agent);
+    rows.push_back(std::move(r));
+  }
+  return rows;
+}
+
 }  // namespace navbench::metrics

@@ -4,6 +4,7 @@
 // compiled into the library, so `navbench table --with-paper` works from any
 // directory.
 #include "metrics/Aggregate.h"
+#include "metrics/Table.h"
 
 #include <string>
 #include <string_view>
@@ -35,5 +36,14 @@ const std::vector<PaperResult>& paperResults();
 /// Table rows of one published table, in the paper's order, each agent name
 /// followed by `suffix`; episode counts are kUnknownEpisodes.
 std::vector<TableRow> paperTableRows(int table, std::string_view suffix = " (paper)");
+
+/// The modules of a Table 2 row name, "FeudalNav ablation: MPM=M WayNet=W
+/// LLW=L" (W may hold a space: "3 RGBD-M"). Throws navbench::Error naming
+/// the name when it is not in that form.
+Ablation parseAblationName(std::string_view name);
+
+/// Table 2's rows in the paper's order, with their modules parsed from the
+/// names, each labelled `agent` (the modules are in their own columns).
+std::vector<AblationRow> paperAblationRows(std::string_view agent = "FeudalNav (paper)");
 
 }  // namespace navbench::metrics

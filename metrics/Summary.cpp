@@ -51,6 +51,19 @@ std::string tableJson(const std::vector<TableRow>& rows) {
   return document(j);
 }
 
+std::string ablationTableJson(const std::vector<AblationRow>& rows) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::array();
+  for (const AblationRow& r : rows) {
+    nlohmann::ordered_json row;
+    row["mpm"] = r.ablation.mpm;
+    row["waynet"] = r.ablation.waynet;
+    row["llw"] = r.ablation.llw;
+    row.update(rowJson(r.row));
+    j.push_back(std::move(row));
+  }
+  return document(j);
+}
+
 std::string summaryJson(const std::vector<EpisodeResult>& records) {
   const std::vector<TableRow> rows = aggregate(records);
   nlohmann::ordered_json j;

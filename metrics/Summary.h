@@ -2,6 +2,7 @@
 // summary.json of a run directory: per agent, the table cells (unrounded
 // percentages) plus how episodes ended and mean effort figures.
 #include "metrics/Aggregate.h"
+#include "metrics/Table.h"
 
 #include <filesystem>
 #include <string>
@@ -17,6 +18,10 @@ inline constexpr const char* kSummaryFileName = "summary.json";
 /// ..., "average": {...}}, "curved": {...}}]; percentages unrounded, null for
 /// an empty cell, episodes null when unknown (paper rows).
 std::string tableJson(const std::vector<TableRow>& rows);
+
+/// Table 2 rows as tableJson does, each object led by "mpm", "waynet" and
+/// "llw" (the labels as printed).
+std::string ablationTableJson(const std::vector<AblationRow>& rows);
 
 /// Summary of records as a JSON document (2-space indent, final newline):
 /// {"records", "agents": [{"agent", "episodes",

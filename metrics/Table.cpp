@@ -2,6 +2,9 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 
 namespace navbench::metrics {
@@ -57,18 +60,33 @@ bool blockEmpty(const TableRow& row, PathType p) {
   return true;
 }
 
-std::string markdown(const std::vector<TableRow>& rows) {
-  std::string out = "| Path | Agent |";
+// Table 2's module columns of a row, in print order.
+std::array<const std::string*, 3> moduleLabels(const Ablation& a) { return {&a.mpm, &a.waynet, &a.llw}; }
+constexpr const char* kModuleTitles[] = {"MPM", "WayNet", "LLW"};
+
+// Both layouts: `modules` adds Table 2's three columns before the agent.
+std::string markdown(const std::vector<AblationRow>& rows, bool modules) {
+  std::string out = "| Path |";
+  if (modules) {
+    for (const char* title : kModuleTitles) out += fmt::format(" {} |", title);
+  }
+  out += " Agent |";
   for (const char* title : kColumnTitles) out += fmt::format(" {0} Succ | {0} SPL |", title);
-  out += "\n|---|---|";
+  out += modules ? "\n|---|---|---|---|---|" : "\n|---|---|";
   for (int i = 0; i < 4; ++i) out += "---:|---:|";
   out += "\n";
   for (PathType p : kPathTypes) {
-    for (const TableRow& row : rows) {
-      if (blockEmpty(row, p)) continue;
-      out += fmt::format("| {} | {} |", kBlockTitles[static_cast<int>(p)], markdownEscape(row.agent));
+    for (const AblationRow& r : rows) {
+      if (blockEmpty(r.row, p)) continue;
+      out += fmt::format("| {} |", kBlockTitles[static_cast<int>(p)]);
+      if (modules) {
+        for (const std::string* label : moduleLabels(r.ablation)) {
+          out += fmt::format(" {} |", markdownEscape(*label));
+        }
+      }
+      out += fmt::format(" {} |", markdownEscape(r.row.agent));
       for (Column c : kColumns) {
-        const Cell& cell = row.at(p, c);
+        const Cell& cell = r.row.at(p, c);
         out += fmt::format(" {} | {} |", formatPercent(cell.success), formatPercent(cell.spl));
       }
       out += "\n";
@@ -77,41 +95,52 @@ std::string markdown(const std::vector<TableRow>& rows) {
   return out;
 }
 
-std::string csv(const std::vector<TableRow>& rows) {
-  std::string out = "agent,path_type,difficulty,episodes,success,spl\n";
-  for (const TableRow& row : rows) {
+std::string csv(const std::vector<AblationRow>& rows, bool modules) {
+  std::string out = modules ? "mpm,waynet,llw," : "";
+  out += "agent,path_type,difficulty,episodes,success,spl\n";
+  for (const AblationRow& r : rows) {
+    std::string lead;
+    if (modules) {
+      for (const std::string* label : moduleLabels(r.ablation)) lead += csvField(*label) + ",";
+    }
+    lead += csvField(r.row.agent);
     for (PathType p : kPathTypes) {
       for (Column c : kColumns) {
-        const Cell& cell = row.at(p, c);
+        const Cell& cell = r.row.at(p, c);
         if (cell.empty() || std::isnan(cell.success)) continue;
         const std::string episodes =
             cell.episodes == kUnknownEpisodes ? std::string() : std::to_string(cell.episodes);
-        out += fmt::format("{},{},{},{},{},{}\n", csvField(row.agent), pathTypeName(p),
-                           columnName(c), episodes, formatPercent(cell.success),
-                           formatPercent(cell.spl));
+        out += fmt::format("{},{},{},{},{},{}\n", lead, pathTypeName(p), columnName(c), episodes,
+                           formatPercent(cell.success), formatPercent(cell.spl));
       }
     }
   }
   return out;
 }
 
-std::string latex(const std::vector<TableRow>& rows) {
-  std::string out = "\\begin{tabular}{|l|cc|cc|cc||cc|}\n\\hline\n";
-  out += "Agent";
+std::string latex(const std::vector<AblationRow>& rows, bool modules) {
+  std::string out = modules ? "\\begin{tabular}{|c|c|c|l|cc|cc|cc||cc|}\n\\hline\n"
+                            : "\\begin{tabular}{|l|cc|cc|cc||cc|}\n\\hline\n";
+  out += modules ? "MPM & WayNet & LLW & Agent" : "Agent";
   for (int i = 0; i < 4; ++i) {
     out += fmt::format(" & \\multicolumn{{2}}{{c{}|}}{{{}}}", i == 2 ? "|" : "", kColumnTitles[i]);
   }
   out += " \\\\\n";
+  if (modules) out += " & & &";
   for (int i = 0; i < 4; ++i) out += " & Succ$\\uparrow$ & SPL$\\uparrow$";
   out += " \\\\\n\\hline\n";
+  const int width = modules ? 12 : 9;
   for (PathType p : kPathTypes) {
-    out += fmt::format("\\multicolumn{{9}}{{|l|}}{{\\textbf{{{}}}}} \\\\\n\\hline\n",
+    out += fmt::format("\\multicolumn{{{}}}{{|l|}}{{\\textbf{{{}}}}} \\\\\n\\hline\n", width,
                        kBlockTitles[static_cast<int>(p)]);
-    for (const TableRow& row : rows) {
-      if (blockEmpty(row, p)) continue;
-      out += latexEscape(row.agent);
+    for (const AblationRow& r : rows) {
+      if (blockEmpty(r.row, p)) continue;
+      if (modules) {
+        for (const std::string* label : moduleLabels(r.ablation)) out += latexEscape(*label) + " & ";
+      }
+      out += latexEscape(r.row.agent);
       for (Column c : kColumns) {
-        const Cell& cell = row.at(p, c);
+        const Cell& cell = r.row.at(p, c);
         out += fmt::format(" & {} & {}", formatPercent(cell.success), formatPercent(cell.spl));
       }
       out += " \\\\\n";
@@ -120,6 +149,44 @@ std::string latex(const std::vector<TableRow>& rows) {
   }
   out += "\\end{tabular}\n";
   return out;
+}
+
+std::string render(const std::vector<AblationRow>& rows, TableFormat format, bool modules) {
+  switch (format) {
+    case TableFormat::Markdown: return markdown(rows, modules);
+    case TableFormat::Csv: return csv(rows, modules);
+    case TableFormat::Latex: return latex(rows, modules);
+  }
+  NAVBENCH_ASSERT(false);
+  return {};
+}
+
+// One option's values and the labels the paper prints for them.
+struct Choice {
+  std::string_view value;
+  std::string_view label;
+};
+constexpr Choice kMpmChoices[] = {{"none", "-"}, {"C", "C"}, {"A", "A"}, {"H", "H"}};
+constexpr Choice kWayNetChoices[] = {
+    {"rgb", "RGB"}, {"rgbd", "RGBD"}, {"3rgbd", "3 RGBD"}, {"rgbd-m", "RGBD-M"}, {"3rgbd-m", "3 RGBD-M"}};
+constexpr Choice kWorkerChoices[] = {{"det", "Det"}, {"cl", "Cl"}};
+
+template <std::size_t N>
+std::string moduleLabel(const std::map<std::string, std::string>& options, const std::string& key,
+                        const Choice (&choices)[N], std::string_view source) {
+  const auto it = options.find(key);
+  if (it == options.end()) return "-";
+  const auto same = [](std::string_view a, std::string_view b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](char x, char y) {
+      return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+    });
+  };
+  std::string expected;
+  for (const Choice& choice : choices) {
+    if (same(choice.value, it->second)) return std::string(choice.label);
+    expected += (expected.empty() ? "" : ", ") + std::string(choice.value);
+  }
+  fail("{}: agent_options.{} '{}' is not one of {}", source, key, it->second, expected);
 }
 
 }  // namespace
@@ -142,13 +209,22 @@ std::string formatPercent(double percent) {
 }
 
 std::string formatTable(const std::vector<TableRow>& rows, TableFormat format) {
-  switch (format) {
-    case TableFormat::Markdown: return markdown(rows);
-    case TableFormat::Csv: return csv(rows);
-    case TableFormat::Latex: return latex(rows);
-  }
-  NAVBENCH_ASSERT(false);
-  return {};
+  std::vector<AblationRow> plain;
+  plain.reserve(rows.size());
+  for (const TableRow& row : rows) plain.push_back({Ablation{}, row});
+  return render(plain, format, false);
+}
+
+std::string formatAblationTable(const std::vector<AblationRow>& rows, TableFormat format) {
+  return render(rows, format, true);
+}
+
+Ablation ablationOfOptions(const std::map<std::string, std::string>& options, std::string_view source) {
+  Ablation a;
+  a.mpm = moduleLabel(options, "mpm", kMpmChoices, source);
+  a.waynet = moduleLabel(options, "waynet", kWayNetChoices, source);
+  a.llw = moduleLabel(options, "worker", kWorkerChoices, source);
+  return a;
 }
 
 }  // namespace navbench::metrics

@@ -10,9 +10,15 @@
 //         easy, medium, hard or average; episodes is blank for published rows
 //  latex  a tabular in the paper's column layout, one \multicolumn row per
 //         block; needs no LaTeX package
+//
+// The paper's Table 2 layout (the FeudalNav ablation) is the same with three
+// leading columns MPM, WayNet, LLW: in md after Path, in csv first
+// (mpm,waynet,llw,agent,...), in latex before Agent.
 #include "metrics/Aggregate.h"
 
+#include <map>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace navbench::metrics {
@@ -29,5 +35,32 @@ std::string formatPercent(double percent);
 
 /// Renders rows in the given format; the text ends with a newline.
 std::string formatTable(const std::vector<TableRow>& rows, TableFormat format);
+
+/// FeudalNav's modules as the paper's Table 2 prints them; "-" where a row
+/// has none (no memory proxy map; an agent without these modules).
+struct Ablation {
+  std::string mpm = "-";     ///< "-", "C", "A" or "H"
+  std::string waynet = "-";  ///< "RGB", "RGBD", "3 RGBD", "RGBD-M" or "3 RGBD-M"
+  std::string llw = "-";     ///< low-level worker: "Det" or "Cl"
+
+  bool operator==(const Ablation& o) const { return mpm == o.mpm && waynet == o.waynet && llw == o.llw; }
+};
+
+/// One row of the Table 2 layout.
+struct AblationRow {
+  Ablation ablation;
+  TableRow row;
+};
+
+/// The modules of an agent's resolved options, FeudalNav's: `mpm` (none, C,
+/// A, H), `waynet` (rgb, rgbd, 3rgbd, rgbd-m, 3rgbd-m), `worker` (det, cl),
+/// matched case-insensitively; an absent option gives "-" (random, oracle).
+/// Throws navbench::Error "SOURCE: agent_options.KEY 'VALUE' is not one of
+/// ..." for another value.
+Ablation ablationOfOptions(const std::map<std::string, std::string>& agent_options,
+                           std::string_view source);
+
+/// Renders rows in the Table 2 layout; the text ends with a newline.
+std::string formatAblationTable(const std::vector<AblationRow>& rows, TableFormat format);
 
 }  // namespace navbench::metrics

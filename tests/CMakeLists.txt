@@ -60,6 +60,7 @@ navbench_add_test(test_det_worker agents/test_det_worker.cpp LIBS navbench_agent
 navbench_add_test(test_isomap agents/test_landmark_isomap.cpp LIBS navbench_feudalnav_maps)
 navbench_add_test(test_memory_proxy_map agents/test_memory_proxy_map.cpp LIBS navbench_feudalnav_maps)
 navbench_add_test(test_keypoint_matcher agents/test_keypoint_matcher.cpp LIBS navbench_feudalnav)
+navbench_add_test(test_feudalnav_tiers agents/test_feudalnav_tiers.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_click_expert demos/test_click_expert.cpp LIBS navbench_demos navbench_scenes)
 navbench_add_test(test_demos CLI demos/test_demos.cpp LIBS navbench_demos navbench_scenes nlohmann_json::nlohmann_json)
 # Frame loading and training read the quick demonstration set: the
@@ -78,6 +79,7 @@ if(NAVBENCH_TORCH)
   navbench_add_test(test_learn learn/test_learn.cpp LIBS navbench_learn)
   navbench_add_demos_test(test_trainer learn/test_trainer.cpp LIBS navbench_learn navbench_scenes)
   navbench_add_test(test_contrastive agents/test_contrastive.cpp LIBS navbench_feudalnav_hlm)
+  navbench_add_test(test_feudalnav_nets agents/test_feudalnav_nets.cpp LIBS navbench_feudalnav_tiers)
   navbench_add_demos_test(test_cmd_train_hlm agents/test_cmd_train_hlm.cpp LIBS nlohmann_json::nlohmann_json)
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
@@ -113,3 +115,10 @@ target_compile_definitions(test_trajectories PRIVATE NAVBENCH_CLI="$<TARGET_FILE
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_trajectories navbench)
 gtest_discover_tests(test_trajectories DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
+if(NAVBENCH_TORCH)
+  # The shipped FeudalNav weights on the quick test episodes.
+  navbench_add_test(test_feudalnav_agent CLI FIXTURE eval_quick agents/test_feudalnav_agent.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_feudalnav_agent PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
+    NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endif()

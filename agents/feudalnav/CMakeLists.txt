@@ -5,9 +5,12 @@ add_library(navbench_feudalnav
   KeypointMatcher.cpp
   KeypointClusters.cpp
   HlmModel.cpp
+  GoalMatch.cpp
+  FeudalNavAgentInfo.cpp
 )
 target_link_libraries(navbench_feudalnav
-  PUBLIC navbench_agents navbench_sim navbench_demos ${OpenCV_LIBS} Eigen3::Eigen
+  PUBLIC navbench_agents navbench_sim navbench_demos navbench_feudalnav_maps ${OpenCV_LIBS} Eigen3::Eigen
   PRIVATE navbench_warnings)
 include(maps.cmake)
 include(hlm.cmake)
+include(tiers.cmake)

@@ -90,6 +90,21 @@ TEST(Presets, PaperAndQuick) {
   EXPECT_THROW(presetQuotas("huge"), navbench::Error);
 }
 
+TEST(Presets, MediumIsAHundredPerSplit) {
+  const SplitQuotas medium = presetQuotas("medium");
+  for (PathType p : {PathType::Straight, PathType::Curved}) {
+    for (Difficulty d : {Difficulty::Easy, Difficulty::Medium, Difficulty::Hard}) {
+      EXPECT_EQ((medium[Split{p, d}.index()]), 100) << Split{p, d}.name();
+    }
+  }
+  try {
+    presetQuotas("huge");
+    FAIL() << "no error";
+  } catch (const navbench::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("medium"), std::string::npos) << e.what();
+  }
+}
+
 TEST(EpisodeGenerator, QuickPresetFillsEverySplitEvenlyOverScenes) {
   const auto& eps = quickEpisodes(7);
   ASSERT_EQ(eps.size(), 60u);

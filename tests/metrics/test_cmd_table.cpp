@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <sstream>
@@ -174,4 +175,131 @@ TEST(CmdTable, BadInputExitsNonZeroNamingTheProblem) {
   writeRun(dir.path() / "fine", "oracle");
   EXPECT_NE(runCli("table '" + (dir.path() / "fine").string() + "' --format html", dir).exit_code, 0);
   EXPECT_NE(runCli("table", dir).exit_code, 0);
+}
+
+namespace {
+// A run directory of `agent` with the fixture's records and a config.yaml
+// holding `options` (YAML lines under agent_options, "" for none).
+std::vector<EpisodeResult> writeConfiguredRun(const std::filesystem::path& run_dir, const std::string& agent,
+                                              const std::string& options) {
+  auto records = writeRun(run_dir, agent);
+  std::ofstream(run_dir / "config.yaml") << "agent: " << agent << "\nagent_options:" << (options.empty() ? " {}" : "")
+                                         << "\n" << options << "privileged: false\nthreads: 1\n";
+  return records;
+}
+}  // namespace
+
+TEST(CmdTable, Table2LeadsRowsWithTheRunsModulesInThePapersOrder) {
+  ScratchDir dir("cmd_table_2");
+  const auto h = dir.path() / "h_rgbdm_cl";
+  const auto none = dir.path() / "none_rgb_det";
+  const auto random = dir.path() / "random";
+  const auto h_records = writeConfiguredRun(h, "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n  seed: 3\n");
+  const auto none_records = writeConfiguredRun(none, "feudalnav_det", "  mpm: none\n  waynet: rgb\n  worker: det\n");
+  const auto random_records = writeConfiguredRun(random, "random", "  seed: 0\n");
+  // Given random, H/RGBD-M/Cl, -/RGB/Det; printed in the paper's order
+  // (-/RGB/Det is its first row, H/RGBD-M/Cl its tenth), random (no modules) last.
+  const std::string dirs = "'" + random.string() + "' '" + h.string() + "' '" + none.string() + "'";
+  const auto row = [](const std::vector<EpisodeResult>& records) { return aggregate(records).at(0); };
+  const std::vector<AblationRow> expected{{Ablation{"-", "RGB", "Det"}, row(none_records)},
+                                          {Ablation{"H", "RGBD-M", "Cl"}, row(h_records)},
+                                          {Ablation{}, row(random_records)}};
+  for (const auto& [flag, format] : {std::pair{"md", TableFormat::Markdown}, std::pair{"csv", TableFormat::Csv},
+                                     std::pair{"latex", TableFormat::Latex}}) {
+    const CliResult r = runCli("table --table 2 " + dirs + " --format " + flag, dir);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_EQ(r.out, formatAblationTable(expected, format)) << flag;
+  }
+  // Hand-computed: writeRun gives straight easy 1/1 success, SPL 0.9; medium 0/1; curved hard 1/2, SPL 0.4.
+  const CliResult csv = runCli("table --table 2 " + dirs + " --format csv", dir);
+  EXPECT_EQ(csv.out.rfind("mpm,waynet,llw,agent,path_type,difficulty,episodes,success,spl\n"
+                          "-,RGB,Det,feudalnav_det,straight,easy,1,100.0,90.0\n"
+                          "-,RGB,Det,feudalnav_det,straight,medium,1,0.0,0.0\n"
+                          "-,RGB,Det,feudalnav_det,curved,hard,2,50.0,20.0\n"
+                          "H,RGBD-M,Cl,feudalnav,straight,easy,1,100.0,90.0\n",
+                          0),
+            0u)
+      << csv.out;
+  EXPECT_NE(csv.out.find("\n-,-,-,random,curved,hard,2,50.0,20.0\n"), std::string::npos) << csv.out;
+  EXPECT_EQ(csv.out.find("(paper)"), std::string::npos);
+}
+
+TEST(CmdTable, Table2WithPaperAddsThePublishedAblationRows) {
+  ScratchDir dir("cmd_table_2_paper");
+  writeConfiguredRun(dir.path() / "run", "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n");
+  const std::string run = "'" + (dir.path() / "run").string() + "'";
+  const CliResult r = runCli("table " + run + " --table 2 --format csv --with-paper", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("mpm,waynet,llw,agent,path_type,difficulty,episodes,success,spl\n"
+                        "H,RGBD-M,Cl,feudalnav,straight,easy,1,100.0,90.0\n", 0), 0u) << r.out;
+  // The bold row: straight average 67.54 / 55.52 prints 67.5 / 55.5.
+  EXPECT_NE(r.out.find("\nH,RGBD-M,Cl,FeudalNav (paper),straight,average,,67.5,55.5\n"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("\n-,3 RGBD,Det,FeudalNav (paper),curved,average,,29.3,9.8\n"), std::string::npos);
+  EXPECT_NE(r.out.find("\nC,3 RGBD-M,Det,FeudalNav (paper),straight,easy,,65.9,48.5\n"), std::string::npos);
+  // 11 published rows x 8 cells, plus ours (3 cells) and the header.
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1 + 3 + 11 * 8);
+  // Table 1's published rows are not Table 2's.
+  EXPECT_EQ(r.out.find("SLING"), std::string::npos);
+  const CliResult md = runCli("table " + run + " --table 2 --with-paper", dir);
+  ASSERT_EQ(md.exit_code, 0) << md.err;
+  EXPECT_NE(md.out.find("| Straight | H | RGBD-M | Cl | FeudalNav (paper) | 82.6 | 75.0 | 71.0 | 57.4 | 49.0 | "
+                        "34.2 | 67.5 | 55.5 |\n"),
+            std::string::npos)
+      << md.out;
+  const CliResult json = runCli("table " + run + " --table 2 --json --with-paper", dir);
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);
+  ASSERT_EQ(j.size(), 12u);
+  EXPECT_EQ(j[0]["agent"], "feudalnav");
+  EXPECT_EQ(j[0]["llw"], "Cl");
+  EXPECT_EQ(j[11]["waynet"], "3 RGBD-M");
+  EXPECT_DOUBLE_EQ(j[10]["straight"]["average"]["success"].get<double>(), 67.54);
+}
+
+TEST(CmdTable, Table2BadConfigExitsNonZeroNamingTheFile) {
+  ScratchDir dir("cmd_table_2_bad");
+  const auto table2 = [&](const std::filesystem::path& run) {
+    return runCli("table --table 2 '" + run.string() + "'", dir);
+  };
+  // No config.yaml (Table 1 does not need one).
+  writeRun(dir.path() / "no_config", "feudalnav");
+  CliResult r = table2(dir.path() / "no_config");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no_config/config.yaml"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  EXPECT_EQ(runCli("table '" + (dir.path() / "no_config").string() + "'", dir).exit_code, 0);
+
+  // Not YAML.
+  writeRun(dir.path() / "not_yaml", "feudalnav");
+  std::ofstream(dir.path() / "not_yaml" / "config.yaml") << "agent: [feudalnav\nagent_options: {mpm: H\n";
+  r = table2(dir.path() / "not_yaml");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("not_yaml/config.yaml is not valid YAML"), std::string::npos) << r.err;
+
+  // agent_options missing, or not a mapping.
+  writeRun(dir.path() / "no_options", "feudalnav");
+  std::ofstream(dir.path() / "no_options" / "config.yaml") << "agent: feudalnav\n";
+  r = table2(dir.path() / "no_options");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("no_options/config.yaml: 'agent_options'"), std::string::npos) << r.err;
+  writeRun(dir.path() / "options_list", "feudalnav");
+  std::ofstream(dir.path() / "options_list" / "config.yaml") << "agent: feudalnav\nagent_options: [H, rgbd-m]\n";
+  r = table2(dir.path() / "options_list");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("options_list/config.yaml: 'agent_options'"), std::string::npos) << r.err;
+
+  // A module value the paper does not have: file, field and value named.
+  writeConfiguredRun(dir.path() / "bad_mpm", "feudalnav", "  mpm: Z\n  waynet: rgbd-m\n  worker: cl\n");
+  r = table2(dir.path() / "bad_mpm");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("bad_mpm/config.yaml: agent_options.mpm 'Z'"), std::string::npos) << r.err;
+
+  // --with-ablation belongs to Table 1; only tables 1 and 2 exist.
+  writeConfiguredRun(dir.path() / "fine", "feudalnav", "  mpm: H\n");
+  r = runCli("table --table 2 --with-ablation '" + (dir.path() / "fine").string() + "'", dir);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("--with-paper"), std::string::npos) << r.err;
+  EXPECT_NE(runCli("table --table 3 '" + (dir.path() / "fine").string() + "'", dir).exit_code, 0);
+  EXPECT_EQ(table2(dir.path() / "fine").exit_code, 0);
 }

@@ -132,3 +132,40 @@ TEST(PaperResults, ParserErrorsNameSourceAndLine) {
   EXPECT_NE(parseError("").find("no header"), std::string::npos);
   EXPECT_EQ(parsePaperResults(header + "1,\"A, b\",curved,hard,1.5,0.5\n", "t").at(0).agent, "A, b");
 }
+
+TEST(PaperResults, Table2RowsCarryTheirModulesInThePapersOrder) {
+  const std::vector<AblationRow> rows = paperAblationRows();
+  const std::vector<Ablation> expected{
+      {"-", "RGB", "Det"},      {"-", "RGBD", "Det"},     {"-", "3 RGBD", "Det"},
+      {"C", "RGBD-M", "Det"},   {"C", "3 RGBD-M", "Det"}, {"A", "RGBD-M", "Det"},
+      {"A", "3 RGBD-M", "Det"}, {"H", "RGBD-M", "Det"},   {"H", "3 RGBD-M", "Det"},
+      {"H", "RGBD-M", "Cl"},    {"H", "3 RGBD-M", "Cl"},
+  };
+  ASSERT_EQ(rows.size(), expected.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    EXPECT_EQ(rows[i].ablation, expected[i]) << i;
+    EXPECT_EQ(rows[i].row.agent, "FeudalNav (paper)");
+  }
+  // The bold row (the official FeudalNav): straight average 67.54 / 55.52.
+  const AblationRow& official = rows[9];
+  EXPECT_DOUBLE_EQ(official.row.at(PathType::Straight, Column::Average).success, 67.54);
+  EXPECT_EQ(official.row.at(PathType::Straight, Column::Average).episodes, kUnknownEpisodes);
+  const std::string csv = formatAblationTable({official}, TableFormat::Csv);
+  EXPECT_NE(csv.find("H,RGBD-M,Cl,FeudalNav (paper),straight,average,,67.5,55.5\n"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("H,RGBD-M,Cl,FeudalNav (paper),curved,easy,,72.5,51.3\n"), std::string::npos) << csv;
+}
+
+TEST(PaperResults, AblationNamesParseOrFailNamingTheName) {
+  EXPECT_EQ(parseAblationName("FeudalNav ablation: MPM=A WayNet=3 RGBD-M LLW=Det"),
+            (Ablation{"A", "3 RGBD-M", "Det"}));
+  for (const char* bad : {"FeudalNav", "FeudalNav ablation: MPM=H LLW=Cl",
+                          "FeudalNav ablation: MPM= WayNet=RGB LLW=Det",
+                          "FeudalNav ablation: MPM=H LLW=Cl WayNet=RGB"}) {
+    try {
+      parseAblationName(bad);
+      ADD_FAILURE() << "no error for " << bad;
+    } catch (const navbench::Error& e) {
+      EXPECT_NE(std::string(e.what()).find(bad), std::string::npos) << e.what();
+    }
+  }
+}

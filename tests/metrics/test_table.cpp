@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <random>
 
 using namespace navbench::metrics;
@@ -206,4 +207,95 @@ TEST(Summary, WritesSummaryJson) {
   const auto j = nlohmann::json::parse(in);
   EXPECT_EQ(j["agents"][1]["agent"], "b");
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "summary.json.tmp"));
+}
+
+namespace {
+// The fixture's rows in the Table 2 layout: a ran with MPM H, WayNet RGBD-M,
+// worker Cl; b has no such modules ("-").
+std::vector<AblationRow> ablationFixture() {
+  const auto rows = aggregate(fixture());
+  return {{Ablation{"H", "RGBD-M", "Cl"}, rows[0]}, {Ablation{}, rows[1]}};
+}
+}  // namespace
+
+TEST(AblationTable, MarkdownExact) {
+  const std::string expected =
+      "| Path | MPM | WayNet | LLW | Agent | Easy Succ | Easy SPL | Medium Succ | Medium SPL | Hard Succ | "
+      "Hard SPL | Average Succ | Average SPL |\n"
+      "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|\n"
+      "| Straight | H | RGBD-M | Cl | a | 50.0 | 50.0 | 66.7 | 25.0 | 0.0 | 0.0 | 38.9 | 25.0 |\n"
+      "| Straight | - | - | - | b | 25.0 | 12.3 | - | - | - | - | - | - |\n"
+      "| Curved | H | RGBD-M | Cl | a | 100.0 | 80.0 | - | - | - | - | - | - |\n";
+  EXPECT_EQ(formatAblationTable(ablationFixture(), TableFormat::Markdown), expected);
+}
+
+TEST(AblationTable, CsvExact) {
+  const std::string expected =
+      "mpm,waynet,llw,agent,path_type,difficulty,episodes,success,spl\n"
+      "H,RGBD-M,Cl,a,straight,easy,2,50.0,50.0\n"
+      "H,RGBD-M,Cl,a,straight,medium,3,66.7,25.0\n"
+      "H,RGBD-M,Cl,a,straight,hard,1,0.0,0.0\n"
+      "H,RGBD-M,Cl,a,straight,average,6,38.9,25.0\n"
+      "H,RGBD-M,Cl,a,curved,easy,1,100.0,80.0\n"
+      "-,-,-,b,straight,easy,4,25.0,12.3\n";
+  EXPECT_EQ(formatAblationTable(ablationFixture(), TableFormat::Csv), expected);
+}
+
+TEST(AblationTable, LatexExact) {
+  const std::string expected =
+      "\\begin{tabular}{|c|c|c|l|cc|cc|cc||cc|}\n"
+      "\\hline\n"
+      "MPM & WayNet & LLW & Agent & \\multicolumn{2}{c|}{Easy} & \\multicolumn{2}{c|}{Medium} & "
+      "\\multicolumn{2}{c||}{Hard} & \\multicolumn{2}{c|}{Average} \\\\\n"
+      " & & & & Succ$\\uparrow$ & SPL$\\uparrow$ & Succ$\\uparrow$ & SPL$\\uparrow$ & Succ$\\uparrow$ & "
+      "SPL$\\uparrow$ & Succ$\\uparrow$ & SPL$\\uparrow$ \\\\\n"
+      "\\hline\n"
+      "\\multicolumn{12}{|l|}{\\textbf{Straight}} \\\\\n"
+      "\\hline\n"
+      "H & RGBD-M & Cl & a & 50.0 & 50.0 & 66.7 & 25.0 & 0.0 & 0.0 & 38.9 & 25.0 \\\\\n"
+      "- & - & - & b & 25.0 & 12.3 & - & - & - & - & - & - \\\\\n"
+      "\\hline\n"
+      "\\multicolumn{12}{|l|}{\\textbf{Curved}} \\\\\n"
+      "\\hline\n"
+      "H & RGBD-M & Cl & a & 100.0 & 80.0 & - & - & - & - & - & - \\\\\n"
+      "\\hline\n"
+      "\\end{tabular}\n";
+  EXPECT_EQ(formatAblationTable(ablationFixture(), TableFormat::Latex), expected);
+}
+
+TEST(AblationTable, JsonLeadsEachRowWithItsModules) {
+  const auto j = nlohmann::ordered_json::parse(ablationTableJson(ablationFixture()));
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["mpm"], "H");
+  EXPECT_EQ(j[0]["waynet"], "RGBD-M");
+  EXPECT_EQ(j[0]["llw"], "Cl");
+  EXPECT_EQ(j[0]["agent"], "a");
+  EXPECT_EQ(j[0]["straight"]["medium"]["episodes"], 3);
+  EXPECT_EQ(j[1]["mpm"], "-");
+  EXPECT_EQ(j[0].begin().key(), "mpm");
+}
+
+TEST(AblationTable, ModulesOfAgentOptionsAreThePapersLabels) {
+  const auto of = [](std::map<std::string, std::string> options) {
+    return ablationOfOptions(options, "run/config.yaml");
+  };
+  EXPECT_EQ(of({{"mpm", "H"}, {"waynet", "rgbd-m"}, {"worker", "cl"}}), (Ablation{"H", "RGBD-M", "Cl"}));
+  EXPECT_EQ(of({{"mpm", "none"}, {"waynet", "3rgbd"}, {"worker", "det"}}), (Ablation{"-", "3 RGBD", "Det"}));
+  EXPECT_EQ(of({{"mpm", "c"}, {"waynet", "3RGBD-M"}, {"worker", "Det"}}), (Ablation{"C", "3 RGBD-M", "Det"}));
+  EXPECT_EQ(of({{"mpm", "A"}, {"waynet", "rgb"}}), (Ablation{"A", "RGB", "-"}));
+  EXPECT_EQ(of({{"waynet", "rgbd"}}).waynet, "RGBD");
+  // Random and oracle have none of these options.
+  EXPECT_EQ(of({{"seed", "0"}, {"stop_radius", "0.75"}}), Ablation{});
+  EXPECT_EQ(of({}), Ablation{});
+  try {
+    of({{"mpm", "Q"}});
+    FAIL() << "no error";
+  } catch (const navbench::Error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("run/config.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("agent_options.mpm 'Q'"), std::string::npos) << what;
+    EXPECT_NE(what.find("none, C, A, H"), std::string::npos) << what;
+  }
+  EXPECT_THROW(of({{"waynet", "depth"}}), navbench::Error);
+  EXPECT_THROW(of({{"worker", "rl"}}), navbench::Error);
 }

@@ -1,0 +1,314 @@
+// The `feudalnav` agent's model and per-episode state (FeudalNavAgent.h).
+#include "agents/feudalnav/FeudalNavAgent.h"
+
+#include "agents/DetWorker.h"
+#include "agents/feudalnav/FeudalNavNets.h"
+#include "agents/feudalnav/GoalMatch.h"
+#include "agents/feudalnav/HlmTraining.h"
+#include "agents/feudalnav/KeypointClusters.h"
+#include "agents/feudalnav/TorchIo.h"
+#include "agents/feudalnav/WayNetView.h"
+#include "core/Error.h"
+#include "learn/TorchThreads.h"
+
+#include <opencv2/imgproc.hpp>
+#include <torch/torch.h>
+
+#include <algorithm>
+#include <deque>
+#include <filesystem>
+
+namespace navbench::feudalnav {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr double kClickWidth = 640.0, kClickHeight = 480.0;  // waypoints are in the protocol's 640x480 pixels
+constexpr int kClusterWindow = 24;  // C: an observation is matched against the newest centres only
+
+class FeudalNavModel;
+
+/// One episode's state.
+class FeudalNavState final : public agents::Agent {
+ public:
+  explicit FeudalNavState(const FeudalNavModel& model);
+  void reset(const agents::EpisodeStart& start) override;
+  sim::Action act(const agents::StepObservation& obs) override;
+
+  const FeudalNavModel& model;
+  std::optional<MemoryProxyMap> map;
+  std::deque<std::vector<float>> frames;  // WayNet-size frames, newest first (at most 3)
+  std::vector<float> encoder_frame;       // at the encoder's size
+  std::vector<float> goal_feature;
+  Features goal;
+  std::vector<sim::Action> pending;       // Det's second action
+  // C: the episode's online clusters (centres' keypoints, newest last).
+  std::vector<Features> centres;
+  std::vector<int> centre_ids;
+  cv::Mat crop, view;                     // map view scratch
+};
+
+class FeudalNavModel final : public agents::AgentModel {
+ public:
+  explicit FeudalNavModel(const FeudalNavOptions& o) : options(o) {
+    learn::configureTorchThreads(o.torch_threads);
+    const fs::path dir = fs::path(o.model).parent_path();
+    const nlohmann::json m = readJson(o.model);
+    if (m.value("kind", std::string()) != "feudalnav")
+      fail("'{}' is not a FeudalNav model (kind '{}')", o.model, m.value("kind", std::string()));
+    try {
+      goal = goalConfigFromJson(m.at("goal"));
+      const fs::path hlm = dir / m.at("hlm").get<std::string>();
+      const nlohmann::json hm = readJson(hlm / "model.json");
+      encoder = loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
+      imitator = loadIsomapImitator(hlm.string(), o.torch_threads);
+      mpm = mpmConfigFromJson(hm.at("config").at("mpm"));
+      if (o.map) mpm.variant = *o.map;
+      if (hm.contains("clusters")) cluster_alpha = hm["clusters"].value("alpha", cluster_alpha);
+      const std::string name = wayNetDirName(o.map, o.waynet);
+      const fs::path wdir = dir / name;
+      if (!fs::exists(wdir / "model.json"))
+        fail("FeudalNav model '{}' has no {}: train it with `navbench train feudalnav --waynets {} --resume`",
+             dir.string(), name, name.substr(7));
+      const nlohmann::json wm = readJson(wdir / "model.json");
+      waynet_preset = wayNetPresetFromJson(wm.at("config").at("preset"));
+      waynet = WayNet(o.waynet, waynet_preset);
+      loadModule(*waynet, wdir / "waynet.pt");
+      waynet->eval();
+      if (o.worker == WorkerKind::Cl) {
+        const fs::path kdir = dir / m.at("worker").get<std::string>();
+        const nlohmann::json km = readJson(kdir / "model.json");
+        worker_preset = workerPresetFromJson(km.at("config").at("preset"));
+        worker = WorkerNet(worker_preset);
+        loadModule(*worker, kdir / "worker.pt");
+        worker->eval();
+      }
+    } catch (const nlohmann::json::exception& e) {
+      fail("'{}': malformed FeudalNav manifest: {}", o.model, e.what());
+    }
+    matcher.emplace(goalMatcherConfig(goal));
+    KeypointMatcherConfig cc;  // the clusters' matcher: ORB at 320x240, as clusters.json was made
+    cluster_matcher.emplace(cc);
+  }
+
+  std::unique_ptr<agents::Agent> newAgent() const override { return std::make_unique<FeudalNavState>(*this); }
+  void actBatch(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                std::vector<sim::Action>& actions, std::vector<std::string>& errors) const override;
+
+  /// The features of frames (count x 4 x H x W at the encoder's size).
+  void encode(const std::vector<const float*>& frames, std::vector<float>& out) const {
+    demos::FrameBatch b;
+    b.width = encoder->width();
+    b.height = encoder->height();
+    const size_t size = static_cast<size_t>(4 * b.width * b.height);
+    b.samples.resize(frames.size());
+    b.rgbd.resize(frames.size() * size);
+    for (size_t k = 0; k < frames.size(); ++k) std::copy_n(frames[k], size, b.rgbd.begin() + static_cast<std::ptrdiff_t>(k * size));
+    encoder->encode(b, out);  // stateless forward: safe from many workers
+  }
+  Features describeForGoal(const cv::Mat& rgb) const {
+    if (rgb.cols == goal.match_width && rgb.rows == goal.match_height) return matcher->describe(rgb);
+    cv::Mat resized;
+    cv::resize(rgb, resized, cv::Size(goal.match_width, goal.match_height), 0, 0, cv::INTER_AREA);
+    return matcher->describe(resized);
+  }
+  Features describeForClusters(const cv::Mat& rgb) const {
+    cv::Mat resized;
+    cv::resize(rgb, resized, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
+    return cluster_matcher->describe(resized);
+  }
+
+  FeudalNavOptions options;
+  GoalConfig goal;
+  MemoryProxyMapConfig mpm;
+  double cluster_alpha = 0.35;
+  WayNetPreset waynet_preset;
+  WorkerPreset worker_preset;
+  std::unique_ptr<LatentEncoder> encoder;
+  std::unique_ptr<IsomapImitator> imitator;
+  mutable WayNet waynet{nullptr};    // eval-mode forward changes nothing: safe from many workers
+  mutable WorkerNet worker{nullptr};
+  std::optional<KeypointMatcher> matcher, cluster_matcher;
+};
+
+FeudalNavState::FeudalNavState(const FeudalNavModel& m) : model(m) {
+  if (m.options.map) map.emplace(m.mpm);
+}
+
+void FeudalNavState::reset(const agents::EpisodeStart& start) {
+  if (map) map->reset();
+  frames.clear();
+  pending.clear();
+  centres.clear();
+  centre_ids.clear();
+  goal = model.describeForGoal(start.goal.rgb);
+  encoder_frame.resize(static_cast<size_t>(4 * model.encoder->width() * model.encoder->height()));
+  frameFromImages(start.goal.rgb, start.goal.depth, model.encoder->width(), model.encoder->height(),
+                  encoder_frame.data());
+  model.encode({encoder_frame.data()}, goal_feature);
+}
+
+sim::Action FeudalNavState::act(const agents::StepObservation& obs) {
+  std::vector<sim::Action> actions(1);
+  std::vector<std::string> errors(1);
+  model.actBatch({this}, {obs}, actions, errors);
+  if (!errors[0].empty()) fail("{}", errors[0]);
+  return actions[0];
+}
+
+/// Det's actions for a waypoint, the first now and the second pending; a
+/// waypoint the rule gives no action for (ahead but blocked, or low) turns
+/// towards its side.
+sim::Action detAction(FeudalNavState& s, const agents::Click& click, const cv::Mat& depth) {
+  const agents::Click scaled{click.u * depth.cols / kClickWidth, click.v * depth.rows / kClickHeight};
+  const agents::DetActions a = agents::detWorkerActions(scaled, depth);
+  if (a.count == 0) return click.u < kClickWidth / 2 ? sim::Action::TurnLeft : sim::Action::TurnRight;
+  if (a.count == 2) s.pending.push_back(a[1]);
+  return a[0];
+}
+
+void FeudalNavModel::actBatch(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                              std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
+  torch::NoGradGuard no_grad;
+  const int W = waynet_preset.width, H = waynet_preset.height;
+  const size_t frame_size = static_cast<size_t>(4 * W * H);
+  const bool same_size = encoder->width() == W && encoder->height() == H;
+  std::vector<size_t> deciders;
+  std::vector<const float*> enc_frames;
+  for (size_t i = 0; i < agents.size(); ++i) {
+    auto& s = static_cast<FeudalNavState&>(*agents[i]);
+    if (!s.pending.empty()) {
+      actions[i] = s.pending.front();
+      s.pending.erase(s.pending.begin());
+      continue;
+    }
+    try {
+      std::vector<float> f(frame_size);
+      frameFromImages(obs[i].rgb, obs[i].depth, W, H, f.data());
+      s.frames.push_front(std::move(f));
+      while (s.frames.size() < 3) s.frames.push_back(s.frames.front());  // the first decision repeats its frame
+      if (s.frames.size() > 3) s.frames.pop_back();
+      if (!same_size) frameFromImages(obs[i].rgb, obs[i].depth, encoder->width(), encoder->height(), s.encoder_frame.data());
+      enc_frames.push_back(same_size ? s.frames.front().data() : s.encoder_frame.data());
+      deciders.push_back(i);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+    }
+  }
+  if (deciders.empty()) return;
+  std::vector<float> features, xy;
+  encode(enc_frames, features);
+  const int dim = encoder->dimension();
+  imitator->project(features.data(), deciders.size(), xy);
+
+  // Goal, map, and who needs WayNet.
+  std::vector<size_t> need_waynet;
+  std::vector<agents::Click> waypoint(agents.size());
+  std::vector<char> decided(agents.size(), 0);
+  for (size_t k = 0; k < deciders.size(); ++k) {
+    const size_t i = deciders[k];
+    auto& s = static_cast<FeudalNavState&>(*agents[i]);
+    try {
+      const Eigen::Vector2f q(xy[2 * k], xy[2 * k + 1]);
+      if (s.map) {
+        int cluster = -1;
+        if (mpm.variant == MpmVariant::Clusters) {
+          const Features f = describeForClusters(obs[i].rgb);
+          double best = -1.0;
+          const size_t first = s.centres.size() > kClusterWindow ? s.centres.size() - kClusterWindow : 0;
+          for (size_t c = first; c < s.centres.size(); ++c) {
+            const double conf = cluster_matcher->match(f, s.centres[c], cluster_alpha).confidence;
+            if (conf >= cluster_alpha && conf > best) {
+              best = conf;
+              cluster = s.centre_ids[c];
+            }
+          }
+          if (cluster < 0) {
+            cluster = s.map->clusters();
+            s.centres.push_back(f);
+            s.centre_ids.push_back(cluster);
+          }
+        }
+        s.map->add(q, cluster);
+      }
+      double dot = 0.0;
+      for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
+      if (1.0 - dot <= goal.gate) {
+        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb), obs[i].depth, s.goal, goal);
+        if (goalStops(e, goal)) {
+          actions[i] = sim::Action::Stop;
+          decided[i] = 1;
+          continue;
+        }
+        if (goalOverrides(e, goal)) {
+          waypoint[i] = {e.mean_point.x * kClickWidth / goal.match_width, e.mean_point.y * kClickHeight / goal.match_height};
+          continue;
+        }
+      }
+      if (s.map) mapView(*s.map, q, waynet_preset, s.crop, s.view);
+      need_waynet.push_back(i);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+      decided[i] = 1;
+    }
+  }
+
+  // WayNet, batched.
+  if (!need_waynet.empty()) {
+    const int channels = wayNetChannels(options.waynet);
+    std::vector<float> input(need_waynet.size() * static_cast<size_t>(channels * W * H));
+    for (size_t k = 0; k < need_waynet.size(); ++k) {
+      auto& s = static_cast<FeudalNavState&>(*agents[need_waynet[k]]);
+      const float* f[3] = {s.frames[0].data(), s.frames[1].data(), s.frames[2].data()};
+      packWayNetInput(options.waynet, f, s.view, W, H, input.data() + k * static_cast<size_t>(channels * W * H));
+    }
+    const torch::Tensor pred =
+        waynet->forward(torch::from_blob(input.data(), {static_cast<int64_t>(need_waynet.size()), channels, H, W}))
+            .contiguous();
+    const float* p = pred.data_ptr<float>();
+    for (size_t k = 0; k < need_waynet.size(); ++k)
+      waypoint[need_waynet[k]] = {p[2 * k] * kClickWidth, p[2 * k + 1] * kClickHeight};
+  }
+
+  // The worker.
+  std::vector<size_t> acting;
+  for (size_t i : deciders)
+    if (!decided[i]) acting.push_back(i);
+  if (options.worker == WorkerKind::Det) {
+    for (size_t i : acting) {
+      try {
+        actions[i] = detAction(static_cast<FeudalNavState&>(*agents[i]), waypoint[i], obs[i].depth);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
+    return;
+  }
+  if (acting.empty()) return;
+  const size_t dsize = static_cast<size_t>(worker_preset.depth_width * worker_preset.depth_height);
+  std::vector<float> depth(acting.size() * dsize), wp(2 * acting.size());
+  for (size_t k = 0; k < acting.size(); ++k) {
+    auto& s = static_cast<FeudalNavState&>(*agents[acting[k]]);
+    packWorkerDepth(s.frames.front().data() + 3 * static_cast<size_t>(W * H), W, H, worker_preset, depth.data() + k * dsize);
+    wp[2 * k] = static_cast<float>(waypoint[acting[k]].u / kClickWidth);
+    wp[2 * k + 1] = static_cast<float>(waypoint[acting[k]].v / kClickHeight);
+  }
+  const auto n = static_cast<int64_t>(acting.size());
+  const torch::Tensor cls =
+      worker->forward(torch::from_blob(depth.data(), {n, static_cast<int64_t>(dsize)}), torch::from_blob(wp.data(), {n, 2}))
+          .argmax(1)
+          .contiguous();
+  const int64_t* c = cls.data_ptr<int64_t>();
+  static constexpr sim::Action kActions[kWorkerClasses] = {sim::Action::MoveForward, sim::Action::TurnLeft,
+                                                           sim::Action::TurnRight};
+  for (size_t k = 0; k < acting.size(); ++k) actions[acting[k]] = kActions[c[k]];
+}
+
+}  // namespace
+
+std::shared_ptr<const agents::AgentModel> loadFeudalNavModel(const FeudalNavOptions& options) {
+  return std::make_shared<FeudalNavModel>(options);
+}
+
+}  // namespace navbench::feudalnav

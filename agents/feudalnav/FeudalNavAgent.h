@@ -1,0 +1,33 @@
+#pragma once
+// The `feudalnav` agent (torch-free header; the model lives in the torch
+// plugin). Each decision, for every episode of a worker's batch at once:
+//  1. the frame's HLM feature (SMoG encoder) and its map location (isomap
+//     imitator); the memory proxy map grows by it;
+//  2. where the feature is within the gate of the goal's, the frame's
+//     keypoints against the goal image (GoalMatch.h): STOP by the stop rule,
+//     or the matched keypoints' mean as the waypoint (override);
+//  3. otherwise WayNet's waypoint, from the frame(s) and the map view;
+//  4. the worker turns the waypoint into actions: Det's 0-2 (the second one
+//     is taken at the next step without a new decision; none: a turn towards
+//     the waypoint's side), or Cl's one.
+// It never reads pose (privileged() is false) and draws no random numbers.
+#include "agents/Agent.h"
+#include "agents/AgentRegistry.h"
+#include "agents/feudalnav/FeudalNavConfig.h"
+
+#include <functional>
+#include <memory>
+
+namespace navbench::feudalnav {
+
+/// The model of `options` (its directory's model.json and components).
+/// Throws navbench::Error naming a missing component and how to train it.
+std::shared_ptr<const agents::AgentModel> loadFeudalNavModel(const FeudalNavOptions& options);
+
+/// The registry entry: `feudalnav` with options model, mpm, waynet, worker,
+/// torch_threads; `load` builds the model (the CLI passes the plugin's
+/// loadFeudalNavModel). `default_model` is the shipped model directory.
+agents::AgentInfo describeFeudalNavAgent(std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load,
+                                         std::string default_model);
+
+}  // namespace navbench::feudalnav

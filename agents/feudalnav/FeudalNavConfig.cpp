@@ -1,0 +1,135 @@
+#include "agents/feudalnav/FeudalNavConfig.h"
+
+#include "core/Error.h"
+
+#include <array>
+
+namespace navbench::feudalnav {
+
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WayNetPreset, name, width, height, resnet_width, epochs, batch, lr,
+                                                crop_width, crop_height, frame_fraction)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WorkerPreset, name, depth_width, depth_height, epochs, batch, lr)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(GoalConfig, alpha_k, alpha_m, psi, stop_depth_m, min_inliers, gate,
+                                                match_width, match_height, max_features)
+
+namespace {
+
+struct InputInfo {
+  WayNetInput input;
+  const char* name;
+  const char* label;
+  int frames;
+  bool depth, map;
+};
+constexpr std::array<InputInfo, 5> kInputs{{{WayNetInput::Rgb, "rgb", "RGB", 1, false, false},
+                                            {WayNetInput::Rgbd, "rgbd", "RGBD", 1, true, false},
+                                            {WayNetInput::Rgbd3, "3rgbd", "3 RGBD", 3, true, false},
+                                            {WayNetInput::RgbdM, "rgbd-m", "RGBD-M", 1, true, true},
+                                            {WayNetInput::Rgbd3M, "3rgbd-m", "3 RGBD-M", 3, true, true}}};
+
+const InputInfo& info(WayNetInput input) { return kInputs[static_cast<size_t>(input)]; }
+
+/// `from` parsed into T with `what` naming the source in errors.
+template <class T>
+T parsed(const nlohmann::json& from, T defaults, const char* what) {
+  try {
+    nlohmann::json merged = defaults;
+    if (!from.is_object()) fail("{}: expected an object, got {}", what, from.dump());
+    for (const auto& [key, value] : from.items()) {
+      if (!merged.contains(key)) fail("{}: unknown field '{}'", what, key);
+      merged[key] = value;
+    }
+    return merged.get<T>();
+  } catch (const nlohmann::json::exception& e) {
+    fail("{}: {}", what, e.what());
+  }
+}
+
+}  // namespace
+
+const char* wayNetInputName(WayNetInput input) { return info(input).name; }
+const char* wayNetInputLabel(WayNetInput input) { return info(input).label; }
+int wayNetFrames(WayNetInput input) { return info(input).frames; }
+bool wayNetUsesDepth(WayNetInput input) { return info(input).depth; }
+bool wayNetUsesMap(WayNetInput input) { return info(input).map; }
+int wayNetChannels(WayNetInput input) {
+  return info(input).frames * (info(input).depth ? 4 : 3) + (info(input).map ? 3 : 0);
+}
+
+WayNetInput parseWayNetInput(const std::string& name) {
+  for (const InputInfo& i : kInputs)
+    if (name == i.name) return i.input;
+  fail("unknown waynet input '{}' (expected rgb, rgbd, 3rgbd, rgbd-m or 3rgbd-m)", name);
+}
+
+const char* workerName(WorkerKind worker) { return worker == WorkerKind::Det ? "det" : "cl"; }
+const char* workerLabel(WorkerKind worker) { return worker == WorkerKind::Det ? "Det" : "Cl"; }
+WorkerKind parseWorker(const std::string& name) {
+  if (name == "det") return WorkerKind::Det;
+  if (name == "cl") return WorkerKind::Cl;
+  fail("unknown worker '{}' (expected det or cl)", name);
+}
+
+std::optional<MpmVariant> parseMapChoice(const std::string& name) {
+  if (name == "none") return std::nullopt;
+  if (name != "H" && name != "C" && name != "A") fail("unknown mpm '{}' (expected none, H, C or A)", name);
+  return parseMpmVariant(name);
+}
+std::string mapChoiceName(const std::optional<MpmVariant>& map) { return map ? mpmVariantName(*map) : "none"; }
+
+std::string wayNetDirName(const std::optional<MpmVariant>& map, WayNetInput input) {
+  return "waynet-" + mapChoiceName(map) + "-" + wayNetInputName(input);
+}
+
+WayNetPreset wayNetPreset(const std::string& name) {
+  // quick: tests (seconds). cpu: 2 cores, ~1 min an epoch on the paper
+  // demos. paper: the paper's 640x480, full-width ResNet-18, 250 epochs at
+  // batch 16, lr 1e-4.
+  if (name == "quick") return {"quick", 48, 36, 8, 3, 16, 2e-3, 640, 480, 1.0};
+  if (name == "cpu") return {"cpu", 96, 72, 16, 12, 32, 5e-4, 640, 480, 1.0};
+  if (name == "paper") return {"paper", 640, 480, 64, 250, 16, 1e-4, 640, 480, 1.0};
+  fail("unknown waynet preset '{}' (expected quick, cpu or paper)", name);
+}
+
+WorkerPreset workerPreset(const std::string& name) {
+  if (name == "quick") return {"quick", 32, 24, 20, 64, 3e-3};
+  if (name == "cpu") return {"cpu", 32, 24, 8, 128, 1e-3};
+  if (name == "paper") return {"paper", 80, 60, 2, 128, 1e-4};
+  fail("unknown worker preset '{}' (expected quick, cpu or paper)", name);
+}
+
+nlohmann::json wayNetPresetJson(const WayNetPreset& p) { return p; }
+WayNetPreset wayNetPresetFromJson(const nlohmann::json& j) {
+  return parsed<WayNetPreset>(j, wayNetPreset("cpu"), "waynet config");
+}
+nlohmann::json workerPresetJson(const WorkerPreset& p) { return p; }
+WorkerPreset workerPresetFromJson(const nlohmann::json& j) {
+  return parsed<WorkerPreset>(j, workerPreset("cpu"), "worker config");
+}
+nlohmann::json goalConfigJson(const GoalConfig& g) { return g; }
+GoalConfig goalConfigFromJson(const nlohmann::json& j) {
+  GoalConfig g = parsed<GoalConfig>(j, GoalConfig{}, "goal config");
+  for (double v : {g.alpha_k, g.alpha_m, g.psi})
+    if (!(v >= 0.0 && v <= 1.0)) fail("goal config: alpha_k, alpha_m and psi must lie in [0, 1], got {}", v);
+  if (!(g.stop_depth_m > 0.0) || !(g.gate >= 0.0) || g.match_width < 16 || g.match_height < 16 || g.max_features < 8)
+    fail("goal config: stop_depth_m > 0, gate >= 0, match size >= 16 and max_features >= 8 are required");
+  return g;
+}
+
+std::string AblationRow::configName() const {
+  return mapChoiceName(map) + "-" + wayNetInputName(waynet) + "-" + workerName(worker);
+}
+
+const std::vector<AblationRow>& ablationRows() {
+  using I = WayNetInput;
+  using W = WorkerKind;
+  const auto H = MpmVariant::Heat, C = MpmVariant::Clusters, A = MpmVariant::All;
+  static const std::vector<AblationRow> rows = {
+      {std::nullopt, I::Rgb, W::Det}, {std::nullopt, I::Rgbd, W::Det}, {std::nullopt, I::Rgbd3, W::Det},
+      {C, I::RgbdM, W::Det},          {C, I::Rgbd3M, W::Det},          {A, I::RgbdM, W::Det},
+      {A, I::Rgbd3M, W::Det},         {H, I::RgbdM, W::Det},           {H, I::Rgbd3M, W::Det},
+      {H, I::RgbdM, W::Cl},           {H, I::Rgbd3M, W::Cl}};
+  return rows;
+}
+
+}  // namespace navbench::feudalnav

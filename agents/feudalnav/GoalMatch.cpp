@@ -1,0 +1,55 @@
+#include "agents/feudalnav/GoalMatch.h"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+namespace navbench::feudalnav {
+
+GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
+                          const Features& goal, const GoalConfig& config) {
+  GoalEvidence e;
+  e.median_depth = std::numeric_limits<double>::infinity();
+  const MatchResult m = matcher.match(current, goal);
+  if (m.inliers < config.min_inliers) return e;
+  e.confidence = m.confidence;
+  e.inliers = m.inliers;
+  const cv::Size size = current.image_size;
+  const double sx = static_cast<double>(depth.cols) / size.width, sy = static_cast<double>(depth.rows) / size.height;
+  std::vector<float> depths;
+  cv::Point2f sum(0.0f, 0.0f);
+  for (const cv::Point2f& p : m.points_a) {
+    sum += p;
+    const int x = std::clamp(static_cast<int>(p.x * sx), 0, depth.cols - 1);
+    const int y = std::clamp(static_cast<int>(p.y * sy), 0, depth.rows - 1);
+    const float d = depth.at<float>(y, x);
+    if (d > 0.0f) depths.push_back(d);  // 0: no geometry
+  }
+  e.mean_point = sum * (1.0f / static_cast<float>(m.points_a.size()));
+  if (!depths.empty()) {
+    std::nth_element(depths.begin(), depths.begin() + static_cast<std::ptrdiff_t>(depths.size() / 2), depths.end());
+    e.median_depth = depths[depths.size() / 2];
+  }
+  std::vector<cv::Point2f> hull;
+  cv::convexHull(m.points_a, hull);
+  e.area_ratio = cv::contourArea(hull) / (static_cast<double>(size.width) * size.height);
+  return e;
+}
+
+bool goalStops(const GoalEvidence& e, const GoalConfig& c) {
+  return e.inliers > 0 && e.confidence >= c.alpha_m && (e.median_depth <= c.stop_depth_m || e.area_ratio >= c.psi);
+}
+
+bool goalOverrides(const GoalEvidence& e, const GoalConfig& c) { return e.inliers > 0 && e.confidence >= c.alpha_k; }
+
+KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config) {
+  KeypointMatcherConfig k;
+  k.detector = Detector::Orb;
+  k.max_features = config.max_features;
+  return k;
+}
+
+}  // namespace navbench::feudalnav

@@ -1,0 +1,36 @@
+#pragma once
+// FeudalNav's goal recognition (torch-free): the current frame's keypoints
+// matched against the goal image's (KeypointMatcher.h, both at
+// GoalConfig's match size), reduced to what the stop rule and the waypoint
+// override read (FeudalNavConfig.h, GoalConfig).
+#include "agents/feudalnav/FeudalNavConfig.h"
+#include "agents/feudalnav/KeypointMatcher.h"
+
+#include <opencv2/core.hpp>
+
+namespace navbench::feudalnav {
+
+struct GoalEvidence {
+  double confidence = 0.0;   ///< the matcher's; 0 below GoalConfig::min_inliers
+  int inliers = 0;
+  double median_depth = 0.0; ///< meters at the matched keypoints of the current frame; +inf without a match
+  double area_ratio = 0.0;   ///< psi: the matched keypoints' convex hull over the image area
+  cv::Point2f mean_point;    ///< mean matched keypoint in the current frame, pixels of the match size
+};
+
+/// The evidence of `current` (keypoints of the current frame) against
+/// `goal`; `depth` is the current frame's depth (CV_32FC1 meters, any size:
+/// keypoints are scaled to it).
+GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
+                          const Features& goal, const GoalConfig& config);
+
+/// The stop rule: confidence >= alpha_m and (median depth <= stop_depth_m
+/// or area ratio >= psi).
+bool goalStops(const GoalEvidence& e, const GoalConfig& config);
+/// The override: confidence >= alpha_k.
+bool goalOverrides(const GoalEvidence& e, const GoalConfig& config);
+
+/// The matcher goal recognition uses (ORB, GoalConfig::max_features).
+KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config);
+
+}  // namespace navbench::feudalnav

@@ -1,0 +1,37 @@
+#pragma once
+// FeudalNav's goal thresholds (GoalConfig), calibrated on episodes the
+// generator makes in train homes, never on the test homes: a shortest-path
+// follower walks each episode while the current frame is matched against
+// its goal image (and, as negatives, against another episode's goal), and
+//  - alpha_k: the lowest confidence at which at most 2% of frames more than
+//    3 m from the goal (and of unrelated goals) override the waypoint;
+//  - alpha_m and psi: the stop rule with the most stops within 1 m of the
+//    goal among those that fire on at most 0.5% of frames farther away;
+//  - gate: the latent cosine distance passed by 98% of frames within 2 m.
+#include "agents/feudalnav/FeudalNavConfig.h"
+
+#include <cstdint>
+#include <string>
+
+namespace navbench::app {
+
+struct GoalCalibrationRequest {
+  std::string scenes;   ///< train homes (.glb)
+  std::string hlm_dir;  ///< its SMoG encoder gives the latent gate
+  std::string out;      ///< goal_calibration.json (samples' summary and the thresholds)
+  int episodes = 60;    ///< generated over the first homes, spread over the six splits
+  int homes = 10;
+  uint64_t seed = 0;
+  int threads = 0;
+  bool resume = false;  ///< an existing `out` is read back
+};
+
+struct GoalCalibration {
+  feudalnav::GoalConfig config;
+  std::string json;  ///< what was written
+};
+
+/// Throws navbench::Error for missing homes or a malformed existing file.
+GoalCalibration calibrateGoal(const GoalCalibrationRequest& request);
+
+}  // namespace navbench::app

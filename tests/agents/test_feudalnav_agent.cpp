@@ -1,0 +1,84 @@
+// The shipped FeudalNav (models/feudalnav-cpu) through the CLI on the quick
+// test episodes: it loads from a fresh checkout, and the first episode of
+// every split reproduces the records committed beside the weights exactly;
+// two workers in lockstep batches give the same records as one worker
+// alone (each worker keeps one torch thread).
+#include "support/RunCli.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+
+namespace navbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = NAVBENCH_EVAL_DATA;
+const std::string kModel = std::string(NAVBENCH_SOURCE_DIR) + "/models/feudalnav-cpu";
+
+/// Records by (path type, difficulty, episode id), wall time dropped.
+std::map<std::string, nlohmann::json> records(const fs::path& jsonl) {
+  std::map<std::string, nlohmann::json> out;
+  std::ifstream in(jsonl);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json r = nlohmann::json::parse(line);
+    r.erase("wall_seconds");
+    out[r.at("path_type").get<std::string>() + "/" + r.at("difficulty").get<std::string>() + "/" +
+        r.at("episode_id").get<std::string>()] = r;
+  }
+  return out;
+}
+
+fs::path runFeudalNav(const std::string& name, const std::string& extra) {
+  const fs::path out = fs::path(::testing::TempDir()) / ("feudalnav_" + name);
+  fs::remove_all(out);
+  const testing::CliResult r = testing::runCli("eval --agent feudalnav --episodes " + kData +
+                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 1 --out " +
+                                               out.string() + " --progress quiet " + extra);
+  EXPECT_EQ(r.code, 0) << r.output;
+  return out / "episodes.jsonl";
+}
+
+TEST(FeudalNavShipped, ReproducesItsCommittedRecords) {
+  const auto expected = records(kModel + "/quick_records.jsonl");
+  ASSERT_EQ(expected.size(), 6u);
+  const auto got = records(runFeudalNav("one", "--threads 1"));
+  ASSERT_EQ(got.size(), expected.size());
+  for (const auto& [key, record] : expected) {
+    ASSERT_TRUE(got.count(key)) << key;
+    EXPECT_EQ(got.at(key), record) << key;
+  }
+  int stopped = 0;
+  for (const auto& [key, record] : got) stopped += record.at("stop_called").get<bool>() ? 1 : 0;
+  EXPECT_GT(stopped, 0) << "the goal stop rule never fired";
+}
+
+TEST(FeudalNavShipped, TwoWorkersInBatchesGiveTheSameRecords) {
+  const auto one = records(kModel + "/quick_records.jsonl");
+  const auto batched = records(runFeudalNav("batched", "--threads 2 --batch 3"));
+  ASSERT_EQ(batched.size(), one.size());
+  int differ = 0;
+  for (const auto& [key, record] : one) differ += batched.count(key) && batched.at(key) == record ? 0 : 1;
+  // At most 1% may differ where float batching flips a decision: of 6, none.
+  EXPECT_EQ(differ, 0);
+}
+
+TEST(FeudalNavShipped, AMissingWayNetIsAClearError) {
+  const fs::path cfg = fs::path(::testing::TempDir()) / "feudalnav_c.yaml";
+  std::ofstream(cfg) << "mpm: C\nwaynet: rgbd-m\nworker: det\n";
+  const fs::path out = fs::path(::testing::TempDir()) / "feudalnav_missing";
+  fs::remove_all(out);
+  const testing::CliResult r = testing::runCli("eval --agent feudalnav --agent-config " + cfg.string() +
+                                               " --episodes " + kData + "/episodes/quick-s0-n3 --scenes " + kData +
+                                               "/scenes --limit 1 --out " + out.string() + " --progress quiet");
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("waynet-C-rgbd-m"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace navbench
