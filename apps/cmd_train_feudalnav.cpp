@@ -17,6 +17,7 @@
 #include "core/FileHash.h"
 #include "eval/RunDirectory.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -138,12 +139,22 @@ void trainFeudalNav(const TrainFeudalNavOptions& o) {
     r.provenance = provenance;
     std::fprintf(stderr, "train feudalnav: %s ...\n", fs::path(r.out).filename().c_str());
     const feudalnav::WayNetTrainResult res = torchPlugin().trainWayNet(data, r);
-    waynets[fs::path(r.out).filename().string()] = {
-        {"pixel_error_640x480", res.figures.value("pixel_error_640x480", 0.0)},
-        {"centre_click_pixel_error", res.figures.value("centre_click_pixel_error", 0.0)}};
     std::printf("%s: held-out pixel error %.1f px at 640x480 (centre click %.1f px)\n",
                 fs::path(r.out).filename().c_str(), res.figures.value("pixel_error_640x480", 0.0),
                 res.figures.value("centre_click_pixel_error", 0.0));
+  }
+
+  // Every WayNet the directory holds (earlier sessions' too), for the manifest.
+  std::vector<fs::path> dirs;
+  for (const auto& e : fs::directory_iterator(out))
+    if (e.path().filename().string().rfind("waynet-", 0) == 0 && fs::exists(e.path() / "model.json"))
+      dirs.push_back(e.path());
+  std::sort(dirs.begin(), dirs.end());
+  for (const fs::path& d : dirs) {
+    std::ifstream in(d / "model.json");
+    const nlohmann::json f = nlohmann::json::parse(in).value("figures", nlohmann::json::object());
+    waynets[d.filename().string()] = {{"pixel_error_640x480", f.value("pixel_error_640x480", 0.0)},
+                                      {"centre_click_pixel_error", f.value("centre_click_pixel_error", 0.0)}};
   }
 
   // Stage 3: the Cl worker.

@@ -15,6 +15,7 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <deque>
 #include <filesystem>
 
@@ -43,6 +44,9 @@ class FeudalNavState final : public agents::Agent {
   std::vector<float> goal_feature;
   Features goal;
   std::vector<sim::Action> pending;       // Det's second action
+  long decisions = 0;                     // since reset
+  int turns = 0;                          // turns in a row
+  sim::Action last = sim::Action::Stop;   // the previous action
   // C: the episode's online clusters (centres' keypoints, newest last).
   std::vector<Features> centres;
   std::vector<int> centre_ids;
@@ -94,7 +98,33 @@ class FeudalNavModel final : public agents::AgentModel {
 
   std::unique_ptr<agents::Agent> newAgent() const override { return std::make_unique<FeudalNavState>(*this); }
   void actBatch(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
-                std::vector<sim::Action>& actions, std::vector<std::string>& errors) const override;
+                std::vector<sim::Action>& actions, std::vector<std::string>& errors) const override {
+    decide(agents, obs, actions, errors);
+    for (size_t i = 0; i < agents.size(); ++i) {
+      auto& s = static_cast<FeudalNavState&>(*agents[i]);
+      const auto clear = [&] { return agents::detWindowDepth(obs[i].depth) > agents::DetWorkerConfig{}.min_clearance; };
+      if (errors[i].empty() && options.no_reversal &&
+          ((actions[i] == sim::Action::TurnLeft && s.last == sim::Action::TurnRight) ||
+           (actions[i] == sim::Action::TurnRight && s.last == sim::Action::TurnLeft))) {
+        actions[i] = clear() ? sim::Action::MoveForward : s.last;
+        s.pending.clear();
+      }
+      s.last = actions[i];
+      const bool turn = actions[i] == sim::Action::TurnLeft || actions[i] == sim::Action::TurnRight;
+      if (!errors[i].empty() || !turn) {
+        s.turns = 0;
+        continue;
+      }
+      if (options.max_turns > 0 && ++s.turns > options.max_turns && clear()) {
+        actions[i] = sim::Action::MoveForward;
+        s.last = actions[i];
+        s.pending.clear();
+        s.turns = 0;
+      }
+    }
+  }
+  void decide(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+              std::vector<sim::Action>& actions, std::vector<std::string>& errors) const;
 
   /// The features of frames (count x 4 x H x W at the encoder's size).
   void encode(const std::vector<const float*>& frames, std::vector<float>& out) const {
@@ -140,6 +170,9 @@ void FeudalNavState::reset(const agents::EpisodeStart& start) {
   if (map) map->reset();
   frames.clear();
   pending.clear();
+  decisions = 0;
+  turns = 0;
+  last = sim::Action::Stop;
   centres.clear();
   centre_ids.clear();
   goal = model.describeForGoal(start.goal.rgb);
@@ -168,8 +201,8 @@ sim::Action detAction(FeudalNavState& s, const agents::Click& click, const cv::M
   return a[0];
 }
 
-void FeudalNavModel::actBatch(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
-                              std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
+void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                            std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
   torch::NoGradGuard no_grad;
   const int W = waynet_preset.width, H = waynet_preset.height;
   const size_t frame_size = static_cast<size_t>(4 * W * H);
@@ -234,7 +267,7 @@ void FeudalNavModel::actBatch(const std::vector<agents::Agent*>& agents, const s
       }
       double dot = 0.0;
       for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
-      if (1.0 - dot <= goal.gate) {
+      if (s.decisions++ % options.goal_every == 0 && 1.0 - dot <= goal.gate) {
         const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb), obs[i].depth, s.goal, goal);
         if (goalStops(e, goal)) {
           actions[i] = sim::Action::Stop;

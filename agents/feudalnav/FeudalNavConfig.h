@@ -104,6 +104,15 @@ struct FeudalNavOptions {
   WayNetInput waynet = WayNetInput::RgbdM;
   WorkerKind worker = WorkerKind::Cl;
   int torch_threads = 1;                   ///< per evaluation worker
+  int goal_every = 2;                      ///< match the goal every k-th decision (keypoints are the costliest step; the paper: 1)
+  /// After this many turns in a row (24 = a full circle) the next turn
+  /// becomes MOVE_FORWARD where the Det rule's depth window is clear
+  /// (0 = never): a spin breaker, not in the paper.
+  int max_turns = 0;
+  /// A turn straight after the opposite turn (the left-right dithering a
+  /// click regressor falls into) becomes MOVE_FORWARD where the depth window
+  /// is clear, else repeats the previous turn: not in the paper.
+  bool no_reversal = true;
 };
 
 /// Table 2's 11 rows in the paper's order, as (map, input, worker).

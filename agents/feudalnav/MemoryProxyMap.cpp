@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace navbench::feudalnav {
 namespace {
@@ -114,6 +115,18 @@ MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(con
     palette_[static_cast<size_t>(i)] = {c[2], c[1], c[0]};
   }
   palette_[0] = {0, 0, 0};
+  // H: the smallest float reaching each level 1..255 (heatLevel is
+  // monotonic), nudged to the exact float boundary of the formula.
+  if (config_.variant == MpmVariant::Heat) {
+    level_from_.resize(255);
+    for (int k = 1; k <= 255; ++k) {
+      float t = static_cast<float>(-config_.saturation * std::log(1.0 - (k - 0.5) / 255.0));
+      if (!std::isfinite(t)) t = std::numeric_limits<float>::max();
+      while (heatLevel(t) < k && t < std::numeric_limits<float>::max()) t = std::nextafter(t, std::numeric_limits<float>::infinity());
+      while (t > 0.0f && heatLevel(std::nextafter(t, 0.0f)) >= k) t = std::nextafter(t, 0.0f);
+      level_from_[static_cast<size_t>(k - 1)] = t;
+    }
+  }
   const size_t window = static_cast<size_t>(2.0 * std::ceil(config_.truncate_sigmas * config_.sigma_px)) + 3;
   weights_x_.resize(window);
   weights_y_.resize(window);
@@ -137,15 +150,17 @@ bool MemoryProxyMap::onCanvas(const Eigen::Vector2f& pixel) const {
   return u >= 0.0 && u < config_.width && v >= 0.0 && v < config_.height;
 }
 
+int MemoryProxyMap::heatLevel(float m) const {
+  const int level = static_cast<int>(std::lround(255.0 * (1.0 - std::exp(-static_cast<double>(m) / config_.saturation))));
+  return std::clamp(level, 0, 255);
+}
+
 cv::Vec3b MemoryProxyMap::colour(float m) const {
   if (m == 0.0f) return {0, 0, 0};
-  int level;
-  if (config_.variant == MpmVariant::Heat) {
-    level = static_cast<int>(std::lround(255.0 * (1.0 - std::exp(-static_cast<double>(m) / config_.saturation))));
-  } else {
-    level = m > 0.5f ? 255 : 0;
-  }
-  return palette_[static_cast<size_t>(std::clamp(level, 0, 255))];
+  if (config_.variant != MpmVariant::Heat) return palette_[m > 0.5f ? 255 : 0];
+  // heatLevel(m) without exp: the number of level thresholds at or below m.
+  const auto level = std::upper_bound(level_from_.begin(), level_from_.end(), m) - level_from_.begin();
+  return palette_[static_cast<size_t>(level)];
 }
 
 void MemoryProxyMap::render(const cv::Rect& from, cv::Mat& to) const {

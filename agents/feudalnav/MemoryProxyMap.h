@@ -121,12 +121,14 @@ class MemoryProxyMap {
   void addGaussian(const Eigen::Vector2f& pixel);
   void addDisc(const Eigen::Vector2f& pixel, double radius);
   cv::Vec3b colour(float m) const;                    // a value's RGB
+  int heatLevel(float m) const;                       // H: the value's level, 0..255
   void render(const cv::Rect& from, cv::Mat& to) const;  // canvas ROI -> CV_8UC3 of its size
   bool onCanvas(const Eigen::Vector2f& pixel) const;
 
   MemoryProxyMapConfig config_;
   cv::Mat canvas_;    // CV_32FC1, M
   std::vector<cv::Vec3b> palette_;  // 256 colours, level 0 black
+  std::vector<float> level_from_;   // H: level_from_[k - 1] is the least value of level k
   std::vector<float> weights_x_, weights_y_;  // H: separable Gaussian scratch
   std::vector<Centre> centres_;
   Eigen::Vector2f last_{0.0f, 0.0f};

@@ -268,3 +268,36 @@ TEST(MemoryProxyMap, VariantNames) {
 
 }  // namespace
 }  // namespace navbench::feudalnav
+
+namespace navbench::feudalnav {
+namespace {
+
+TEST(MemoryProxyMap, HeatColoursFollowTheFormulaAtEveryPixel) {
+  // The renderer looks levels up by thresholds; the formula, evaluated
+  // directly, must give the same level for every value the canvas holds.
+  MemoryProxyMapConfig c;
+  c.width = c.height = 256;
+  c.sigma_px = 20.0;
+  c.saturation = 3.7;
+  MemoryProxyMap map(c);
+  for (int k = 0; k < 9; ++k) map.add({0.1f * static_cast<float>(k % 3), -0.07f * static_cast<float>(k)});
+  cv::Mat levels(1, 256, CV_8UC1), palette;
+  for (int i = 0; i < 256; ++i) levels.at<uchar>(0, i) = static_cast<uchar>(i);
+  cv::applyColorMap(levels, palette, cv::COLORMAP_INFERNO);
+  const cv::Mat view = map.crop({0.0f, 0.0f}, c.width, c.height);  // the whole canvas, unmarked
+  int checked = 0;
+  for (int r = 0; r < c.height; r += 3)
+    for (int col = 0; col < c.width; col += 3) {
+      const float m = map.canvas().at<float>(r, col);
+      if (m == 0.0f) continue;
+      const int level = std::clamp(static_cast<int>(std::lround(255.0 * (1.0 - std::exp(-m / c.saturation)))), 0, 255);
+      const cv::Vec3b bgr = palette.at<cv::Vec3b>(0, level);
+      const cv::Vec3b want = level == 0 ? cv::Vec3b(0, 0, 0) : cv::Vec3b(bgr[2], bgr[1], bgr[0]);
+      ASSERT_EQ(view.at<cv::Vec3b>(r, col), want) << "value " << m << " at " << r << "," << col;
+      ++checked;
+    }
+  EXPECT_GT(checked, 1000);
+}
+
+}  // namespace
+}  // namespace navbench::feudalnav
