@@ -9,7 +9,9 @@
 //  3. otherwise WayNet's waypoint, from the frame(s) and the map view;
 //  4. the worker turns the waypoint into actions: Det's 0-2 (the second one
 //     is taken at the next step without a new decision; none: a turn towards
-//     the waypoint's side), or Cl's one.
+//     the waypoint's side), or Cl's one;
+//  5. FeudalNavOptions' turn rules (ours, not the paper's): no turn straight
+//     after the opposite one (no_reversal), a spin breaker (max_turns).
 // It never reads pose (privileged() is false) and draws no random numbers.
 #include "agents/Agent.h"
 #include "agents/AgentRegistry.h"
@@ -25,7 +27,7 @@ namespace navbench::feudalnav {
 std::shared_ptr<const agents::AgentModel> loadFeudalNavModel(const FeudalNavOptions& options);
 
 /// The registry entry: `feudalnav` with options model, mpm, waynet, worker,
-/// torch_threads; `load` builds the model (the CLI passes the plugin's
+/// goal_every, no_reversal, max_turns, torch_threads; `load` builds the model (the CLI passes the plugin's
 /// loadFeudalNavModel). `default_model` is the shipped model directory.
 agents::AgentInfo describeFeudalNavAgent(std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load,
                                          std::string default_model);
