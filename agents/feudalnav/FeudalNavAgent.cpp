@@ -217,11 +217,16 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       continue;
     }
     try {
-      std::vector<float> f(frame_size);
+      // The oldest of the three frames' buffer takes the newest (no allocation after the first decision).
+      std::vector<float> f;
+      if (s.frames.size() == 3) {
+        f = std::move(s.frames.back());
+        s.frames.pop_back();
+      }
+      f.resize(frame_size);
       frameFromImages(obs[i].rgb, obs[i].depth, W, H, f.data());
       s.frames.push_front(std::move(f));
       while (s.frames.size() < 3) s.frames.push_back(s.frames.front());  // the first decision repeats its frame
-      if (s.frames.size() > 3) s.frames.pop_back();
       if (!same_size) frameFromImages(obs[i].rgb, obs[i].depth, encoder->width(), encoder->height(), s.encoder_frame.data());
       enc_frames.push_back(same_size ? s.frames.front().data() : s.encoder_frame.data());
       deciders.push_back(i);

@@ -23,6 +23,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <set>
 
 namespace navbench::feudalnav {
@@ -93,6 +94,7 @@ std::vector<uint8_t> mapViews(const demos::DemoFrames& data, const WayNetTrainRe
   for (size_t s = 0; s < spans.size(); ++s) spans[s].second = s + 1 < spans.size() ? spans[s + 1].first : data.size();
   const auto t0 = Clock::now();
   std::atomic<size_t> done{0};
+  std::mutex progress;
   parallelFor(spans.size(), r.threads > 0 ? r.threads : hardwareThreads(), [&](size_t s, int) {
     MemoryProxyMap map(mc);
     std::map<int, int> local;  // clusters.json id -> this trajectory's centre id
@@ -110,6 +112,7 @@ std::vector<uint8_t> mapViews(const demos::DemoFrames& data, const WayNetTrainRe
       mapView(map, q, r.preset, crop, view);
       std::copy_n(view.ptr<uint8_t>(), view_bytes, views.begin() + static_cast<std::ptrdiff_t>(i * view_bytes));
     }
+    const std::lock_guard<std::mutex> lock(progress);  // stageProgress keeps its own clock
     stageProgress("train waynet: map views", done += 1, spans.size(), t0);
   });
   return views;
@@ -335,11 +338,7 @@ WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRe
   m["config"] = {{"preset", wayNetPresetJson(p)}, {"input", wayNetInputName(r.input)}, {"mpm", mapChoiceName(r.map)},
                  {"channels", wayNetChannels(r.input)}, {"output", "sigmoid (u / 640, v / 480)"}, {"loss", "mse"},
                  {"seed", r.seed}};
-  nlohmann::json deviations = nlohmann::json::object();
-  const nlohmann::json pj = wayNetPresetJson(wayNetPreset("paper")), mine = wayNetPresetJson(p);
-  for (const auto& [key, value] : pj.items())
-    if (key != "name" && mine[key] != value) deviations[key] = {{"paper", value}, {"here", mine[key]}};
-  m["deviations_from_paper"] = deviations;
+  m["deviations_from_paper"] = deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name");
   m["data"] = {{"demos", fs::absolute(r.demos_dir).string()}, {"manifest_fnv1a64", dataManifestHash(r.demos_dir)},
                {"hlm", fs::absolute(r.hlm_dir).string()},    {"train_decisions", train.size()},
                {"decisions_per_epoch", per_epoch},            {"held_out_homes", r.held_out_homes}};
@@ -495,11 +494,7 @@ WorkerTrainResult trainWorker(const demos::DemoFrames& data, const WorkerTrainRe
                  {"loss", "class-weighted cross-entropy"},
                  {"label", "the decision's first action (forward, left, right)"},
                  {"seed", r.seed}};
-  nlohmann::json deviations = nlohmann::json::object();
-  const nlohmann::json pj = workerPresetJson(workerPreset("paper")), mine = workerPresetJson(p);
-  for (const auto& [key, value] : pj.items())
-    if (key != "name" && mine[key] != value) deviations[key] = {{"paper", value}, {"here", mine[key]}};
-  m["deviations_from_paper"] = deviations;
+  m["deviations_from_paper"] = deviationsFromPaper(workerPresetJson(workerPreset("paper")), workerPresetJson(p), "name");
   m["data"] = {{"demos", fs::absolute(r.demos_dir).string()}, {"manifest_fnv1a64", dataManifestHash(r.demos_dir)},
                {"train_decisions", train.size()}, {"held_out_homes", r.held_out_homes}};
   m["figures"] = figures;

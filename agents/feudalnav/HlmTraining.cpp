@@ -585,12 +585,7 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r)
                              {"output", "standardised isomap coordinates (1 unit = 1 SD)"}};
   // The map's pixels per imitator unit and sizes: WayNet learns on maps drawn with them.
   m["config"]["mpm"] = mpmConfigJson(mpm);
-  const HlmPreset paper = hlmPreset("paper");
-  nlohmann::json deviations = nlohmann::json::object();
-  const nlohmann::json pj = hlmPresetJson(paper), mine = hlmPresetJson(p);
-  for (const auto& [key, value] : pj.items())
-    if (key != "preset" && mine[key] != value) deviations[key] = {{"paper", value}, {"here", mine[key]}};
-  m["deviations_from_paper"] = deviations;
+  m["deviations_from_paper"] = deviationsFromPaper(hlmPresetJson(hlmPreset("paper")), hlmPresetJson(p), "preset");
   const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
   m["data"] = {{"demos", fs::absolute(r.demos_dir).string()},
                {"manifest_fnv1a64", fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none")},

@@ -81,4 +81,11 @@ void stageProgress(const char* stage, size_t done, size_t total, Clock::time_poi
   std::fflush(stderr);
 }
 
+nlohmann::json deviationsFromPaper(const nlohmann::json& paper, const nlohmann::json& mine, const char* name_key) {
+  nlohmann::json deviations = nlohmann::json::object();
+  for (const auto& [key, value] : paper.items())
+    if (key != name_key && mine[key] != value) deviations[key] = {{"paper", value}, {"here", mine[key]}};
+  return deviations;
+}
+
 }  // namespace navbench::feudalnav

@@ -25,6 +25,9 @@ nlohmann::json readJson(const std::filesystem::path& path);
 void writeFloats(const std::filesystem::path& path, const std::vector<float>& v);
 /// Exactly `count` floats, else navbench::Error naming the file.
 std::vector<float> readFloats(const std::filesystem::path& path, size_t count);
+/// The settings of `mine` that differ from `paper` (same keys), each as
+/// {"paper": ..., "here": ...}; `name_key` (the preset's name) is skipped.
+nlohmann::json deviationsFromPaper(const nlohmann::json& paper, const nlohmann::json& mine, const char* name_key);
 /// "STAGE: done/total rate/s ETA" on stderr: redrawn on a terminal, every
 /// 10 s otherwise; the last call (done == total) ends the line.
 void stageProgress(const char* stage, size_t done, size_t total, Clock::time_point t0);
