@@ -273,7 +273,8 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       double dot = 0.0;
       for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
       if (s.decisions++ % options.goal_every == 0 && 1.0 - dot <= goal.gate) {
-        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb), obs[i].depth, s.goal, goal);
+        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb), obs[i].depth, s.goal, goal,
+                                            std::min(goal.alpha_k, goal.alpha_m));
         if (goalStops(e, goal)) {
           actions[i] = sim::Action::Stop;
           decided[i] = 1;

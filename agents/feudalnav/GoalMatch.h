@@ -20,9 +20,11 @@ struct GoalEvidence {
 
 /// The evidence of `current` (keypoints of the current frame) against
 /// `goal`; `depth` is the current frame's depth (CV_32FC1 meters, any size:
-/// keypoints are scaled to it).
+/// keypoints are scaled to it). A match that cannot reach `min_confidence`
+/// skips the geometric check and returns no evidence (the agent passes the
+/// lower of alpha_k and alpha_m: below it neither rule reads the evidence).
 GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
-                          const Features& goal, const GoalConfig& config);
+                          const Features& goal, const GoalConfig& config, double min_confidence = 0.0);
 
 /// The stop rule: confidence >= alpha_m and (median depth <= stop_depth_m
 /// or area ratio >= psi).

@@ -6,12 +6,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace navbench::feudalnav {
 namespace {
 
 constexpr int kMaxSide = 16384;
+constexpr int kLutShift = 15;  // H: colour() buckets floats by their top 16 bits (sign 0, exponent, 7 of mantissa)
+
+uint32_t floatBits(float f) {
+  uint32_t u;
+  std::memcpy(&u, &f, sizeof u);
+  return u;
+}
 
 void requirePositive(double v, const char* field) {
   if (!(std::isfinite(v) && v > 0.0)) fail("MemoryProxyMap: {} = {} must be a finite number > 0", field, v);
@@ -126,6 +134,15 @@ MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(con
       while (t > 0.0f && heatLevel(std::nextafter(t, 0.0f)) >= k) t = std::nextafter(t, 0.0f);
       level_from_[static_cast<size_t>(k - 1)] = t;
     }
+    // Positive floats order as their bit patterns, so a bucket of them is a
+    // value range; its least member's level starts colour()'s search.
+    level_lut_.resize(size_t{1} << (31 - kLutShift));
+    for (size_t b = 0; b < level_lut_.size(); ++b) {
+      const auto bits = static_cast<uint32_t>(b << kLutShift);
+      float least;
+      std::memcpy(&least, &bits, sizeof least);
+      level_lut_[b] = static_cast<uint8_t>(std::upper_bound(level_from_.begin(), level_from_.end(), least) - level_from_.begin());
+    }
   }
   const size_t window = static_cast<size_t>(2.0 * std::ceil(config_.truncate_sigmas * config_.sigma_px)) + 3;
   weights_x_.resize(window);
@@ -158,16 +175,20 @@ int MemoryProxyMap::heatLevel(float m) const {
 cv::Vec3b MemoryProxyMap::colour(float m) const {
   if (m == 0.0f) return {0, 0, 0};
   if (config_.variant != MpmVariant::Heat) return palette_[m > 0.5f ? 255 : 0];
-  // heatLevel(m) without exp: the number of level thresholds at or below m.
-  const auto level = std::upper_bound(level_from_.begin(), level_from_.end(), m) - level_from_.begin();
-  return palette_[static_cast<size_t>(level)];
+  if (!(m > 0.0f)) return {0, 0, 0};  // M >= 0; level 0 as heatLevel gives
+  // heatLevel(m) without exp: the number of level thresholds at or below m,
+  // counted on from the level of m's bucket (a bucket spans 1/128 of its
+  // value, less than the gap between levels, so a step at most).
+  size_t level = level_lut_[floatBits(m) >> kLutShift];
+  while (level < level_from_.size() && m >= level_from_[level]) ++level;
+  return palette_[level];
 }
 
 void MemoryProxyMap::render(const cv::Rect& from, cv::Mat& to) const {
   for (int r = 0; r < from.height; ++r) {
     const float* src = canvas_.ptr<float>(from.y + r) + from.x;
     cv::Vec3b* dst = to.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < from.width; ++c) dst[c] = colour(src[c]);
+    for (int c = 0; c < from.width; ++c) dst[c] = src[c] == 0.0f ? cv::Vec3b(0, 0, 0) : colour(src[c]);  // most are unvisited
   }
 }
 

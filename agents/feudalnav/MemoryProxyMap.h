@@ -32,6 +32,7 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -129,6 +130,7 @@ class MemoryProxyMap {
   cv::Mat canvas_;    // CV_32FC1, M
   std::vector<cv::Vec3b> palette_;  // 256 colours, level 0 black
   std::vector<float> level_from_;   // H: level_from_[k - 1] is the least value of level k
+  std::vector<uint8_t> level_lut_;  // H: the level of the least float of each (bits >> 15) bucket
   std::vector<float> weights_x_, weights_y_;  // H: separable Gaussian scratch
   std::vector<Centre> centres_;
   Eigen::Vector2f last_{0.0f, 0.0f};

@@ -1,8 +1,8 @@
 // The shipped FeudalNav (models/feudalnav-cpu) through the CLI on the quick
-// test episodes: it loads from a fresh checkout, and the first episode of
-// every split reproduces the records committed beside the weights exactly;
-// two workers in lockstep batches give the same records as one worker
-// alone (each worker keeps one torch thread).
+// test episodes: it loads from a fresh checkout, and the first two episodes
+// of every split (12) reproduce the records committed beside the weights
+// exactly; two workers in lockstep batches of 4 give the same records as one
+// worker alone (each worker keeps one torch thread).
 #include "support/RunCli.h"
 
 #include <gtest/gtest.h>
@@ -38,7 +38,7 @@ fs::path runFeudalNav(const std::string& name, const std::string& extra) {
   const fs::path out = fs::path(::testing::TempDir()) / ("feudalnav_" + name);
   fs::remove_all(out);
   const testing::CliResult r = testing::runCli("eval --agent feudalnav --episodes " + kData +
-                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 1 --out " +
+                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 2 --out " +
                                                out.string() + " --progress quiet " + extra);
   EXPECT_EQ(r.code, 0) << r.output;
   return out / "episodes.jsonl";
@@ -46,7 +46,7 @@ fs::path runFeudalNav(const std::string& name, const std::string& extra) {
 
 TEST(FeudalNavShipped, ReproducesItsCommittedRecords) {
   const auto expected = records(kModel + "/quick_records.jsonl");
-  ASSERT_EQ(expected.size(), 6u);
+  ASSERT_EQ(expected.size(), 12u);
   const auto got = records(runFeudalNav("one", "--threads 1"));
   ASSERT_EQ(got.size(), expected.size());
   for (const auto& [key, record] : expected) {
@@ -60,11 +60,11 @@ TEST(FeudalNavShipped, ReproducesItsCommittedRecords) {
 
 TEST(FeudalNavShipped, TwoWorkersInBatchesGiveTheSameRecords) {
   const auto one = records(kModel + "/quick_records.jsonl");
-  const auto batched = records(runFeudalNav("batched", "--threads 2 --batch 3"));
+  const auto batched = records(runFeudalNav("batched", "--threads 2 --batch 4"));
   ASSERT_EQ(batched.size(), one.size());
   int differ = 0;
   for (const auto& [key, record] : one) differ += batched.count(key) && batched.at(key) == record ? 0 : 1;
-  // At most 1% may differ where float batching flips a decision: of 6, none.
+  // At most 1% may differ where float batching flips a decision: of 12, none.
   EXPECT_EQ(differ, 0);
 }
 
