@@ -18,3 +18,4 @@ target_link_libraries(navbench_agents
 
 # Learned agents, one directory each.
 add_subdirectory(feudalnav)
+add_subdirectory(sling)
