@@ -1,6 +1,7 @@
 #include "apps/AgentCatalog.h"
 
 #include "agents/feudalnav/FeudalNavAgent.h"
+#include "agents/sling/LastMile.h"
 #include "apps/TorchPlugin.h"
 
 namespace navbench::app {
@@ -13,6 +14,8 @@ const agents::AgentRegistry& agentCatalog() {
     r.add(feudalnav::describeFeudalNavAgent(
         [](const feudalnav::FeudalNavOptions& o) { return torchPlugin().loadFeudalNav(o); },
         NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json"));
+    // Wrappers: SLING's last mile around an agent above.
+    r.add(sling::lastMileAgentInfo(*r.find("feudalnav")));
     return r;
   }();
   return catalog;

@@ -16,7 +16,7 @@ add_executable(navbench
   DemoSheet.cpp
 )
 navbench_include_root(navbench apps)
-target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps CLI11::CLI11
+target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps navbench_sling CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 
 # Commands that need libtorch call it through a plugin loaded on demand

@@ -62,6 +62,7 @@ navbench_add_test(test_memory_proxy_map agents/test_memory_proxy_map.cpp LIBS na
 navbench_add_test(test_keypoint_matcher agents/test_keypoint_matcher.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_feudalnav_tiers agents/test_feudalnav_tiers.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_sling_goal_pose agents/test_sling_goal_pose.cpp LIBS navbench_sling navbench_scenes)
+navbench_add_test(test_sling_last_mile agents/test_sling_last_mile.cpp LIBS navbench_sling navbench_scenes)
 navbench_add_test(test_click_expert demos/test_click_expert.cpp LIBS navbench_demos navbench_scenes)
 navbench_add_test(test_demos CLI demos/test_demos.cpp LIBS navbench_demos navbench_scenes nlohmann_json::nlohmann_json)
 # Frame loading and training read the quick demonstration set: the
