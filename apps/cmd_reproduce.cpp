@@ -76,8 +76,9 @@ std::vector<ReproduceRun> reproduceRuns(const ReproduceOptions& o, const fs::pat
   };
   std::vector<ReproduceRun> runs;
   if (o.table == 1) {
+    // FeudalNav and its wrappers (feudalnav+sling) read --models.
     for (const std::string& agent : agentCatalog().names())
-      runs.push_back({agent, agent == "feudalnav" ? feudalnavConfig(agent, "") : "", agent});
+      runs.push_back({agent, agent.rfind("feudalnav", 0) == 0 ? feudalnavConfig(agent, "") : "", agent});
     return runs;
   }
   if (o.table != 2) fail("--table must be 1 or 2, got {}", o.table);

@@ -14,28 +14,13 @@
 #include "scenes/HomeGenerator.h"
 #include "scenes/SceneSet.h"
 #include "sim/Renderer.h"
+#include "support/TestScenes.h"
 
 namespace navbench::sling {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
 constexpr float kCameraHeight = 1.25f;
-
-/// True when (x, z) is inside a room with `margin` to spare and `margin`
-/// away from every obstacle.
-bool clear(const scenes::HomeLayout& l, float x, float z, float margin) {
-  bool in_room = false;
-  for (const auto& r : l.rooms) {
-    const auto& f = r.footprint;
-    in_room = in_room || (x > f.x0 + margin && x < f.x1 - margin && z > f.z0 + margin && z < f.z1 - margin);
-  }
-  if (!in_room) return false;
-  for (const auto& o : l.obstacles) {
-    const auto& f = o.footprint;
-    if (x > f.x0 - margin && x < f.x1 + margin && z > f.z0 - margin && z < f.z1 + margin) return false;
-  }
-  return true;
-}
 
 TEST(SlingGoalPose, RecoversAKnownRelativePoseFromTwoRenders) {
   const sim::CameraSpec cam;
@@ -57,7 +42,7 @@ TEST(SlingGoalPose, RecoversAKnownRelativePoseFromTwoRenders) {
         const Eigen::Vector3f fwd = here.forward(), right = fwd.cross(Eigen::Vector3f::UnitY()).normalized();
         const Eigen::Vector3f there =
             here.position + fwd * static_cast<float>(ahead) - right * static_cast<float>(left);
-        if (!clear(home.layout, there.x(), there.z(), 0.35f)) continue;
+        if (!testing::clearSpot(home.layout, there.x(), there.z(), 0.35f)) continue;
         cv::Mat rgb, depth, goal_rgb, goal_depth;
         renderer.render(here.position + Eigen::Vector3f(0, kCameraHeight, 0), here.yaw, &rgb, &depth);
         renderer.render(there + Eigen::Vector3f(0, kCameraHeight, 0), here.yaw + static_cast<float>(turn), &goal_rgb,

@@ -15,27 +15,12 @@
 #include "scenes/SceneSet.h"
 #include "sim/CollisionWorld.h"
 #include "sim/Simulator.h"
+#include "support/TestScenes.h"
 
 namespace navbench::sling {
 namespace {
 
 constexpr double kDeg = M_PI / 180.0;
-
-/// True when (x, z) is inside a room with `margin` to spare and `margin`
-/// away from every obstacle.
-bool clear(const scenes::HomeLayout& l, float x, float z, float margin) {
-  bool in_room = false;
-  for (const auto& r : l.rooms) {
-    const auto& f = r.footprint;
-    in_room = in_room || (x > f.x0 + margin && x < f.x1 - margin && z > f.z0 + margin && z < f.z1 - margin);
-  }
-  if (!in_room) return false;
-  for (const auto& o : l.obstacles) {
-    const auto& f = o.footprint;
-    if (x > f.x0 - margin && x < f.x1 + margin && z > f.z0 - margin && z < f.z1 + margin) return false;
-  }
-  return true;
-}
 
 TEST(SlingLastMile, DeadReckoningRotatesAndAdvancesTheTarget) {
   const LastMileConfig c;
@@ -137,7 +122,7 @@ TEST(SlingLastMile, DrivesToAGoalAheadAndStopsWithinTheRadius) {
         goal.position += start.forward() * 1.5f;
         // The way must be open: the goal spot clear of furniture, nothing
         // within 2.6 m at eye level ahead, the near floor window clear.
-        if (!clear(home.layout, goal.position.x(), goal.position.z(), 0.35f)) continue;
+        if (!testing::clearSpot(home.layout, goal.position.x(), goal.position.z(), 0.35f)) continue;
         const cv::Mat& depth = sim.reset(start).depth;
         if (depth.at<float>(depth.rows / 2, depth.cols / 2) < 2.6f || agents::detWindowDepth(depth) < 1.0) continue;
         const sim::Observation goal_view = sim.renderAt(goal);

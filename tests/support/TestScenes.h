@@ -1,6 +1,7 @@
 #pragma once
 // Hand-built scenes with known geometry for tests: exact wall distances,
 // doorway widths and pillar positions, so assertions can be computed by hand.
+#include "scenes/HomeGenerator.h"
 #include "scenes/MeshBuilder.h"
 #include "sim/Scene.h"
 
@@ -70,6 +71,22 @@ inline sim::Scene twoRoomsWithDoor(float door_width, float height = 2.5f) {
   addObstacle(s, -0.1f, -3.0f, 0.1f, -half, height);
   addObstacle(s, -0.1f, half, 0.1f, 3.0f, height);
   return s;
+}
+
+/// True when (x, z) lies inside a room of a generated home with `margin` to
+/// spare and `margin` away from every obstacle's footprint.
+inline bool clearSpot(const scenes::HomeLayout& l, float x, float z, float margin) {
+  bool in_room = false;
+  for (const auto& r : l.rooms) {
+    const auto& f = r.footprint;
+    in_room = in_room || (x > f.x0 + margin && x < f.x1 - margin && z > f.z0 + margin && z < f.z1 - margin);
+  }
+  if (!in_room) return false;
+  for (const auto& o : l.obstacles) {
+    const auto& f = o.footprint;
+    if (x > f.x0 - margin && x < f.x1 + margin && z > f.z0 - margin && z < f.z1 + margin) return false;
+  }
+  return true;
 }
 
 inline std::shared_ptr<const sim::Scene> share(sim::Scene s) {
