@@ -2,11 +2,13 @@
 // hand-computed answers; the wrapped agent acts (and sees every frame) while
 // there is no estimate, and its errors stay its own; in a generated train home
 // the wrapper, around an agent that only turns, drives to goals 1.5 m ahead and
-// every time it stops it is within the success radius.
+// every time it stops it is within the success radius; the registry entry
+// "<agent>+sling" checks its options and names a bad one.
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cmath>
+#include <functional>
 
 #include "agents/DetWorker.h"
 #include "agents/sling/LastMile.h"
@@ -155,6 +157,31 @@ TEST(SlingLastMile, DrivesToAGoalAheadAndStopsWithinTheRadius) {
   // Every stop is within the success radius; most goals are recognised.
   EXPECT_GE(stopped, 3) << "of " << episodes;
   EXPECT_EQ(reached, stopped);
+}
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(SlingLastMile, RegistryEntryWrapsAnAgentAndChecksItsOptions) {
+  agents::AgentRegistry r = agents::AgentRegistry::builtin();
+  r.add(lastMileAgentInfo(*r.find("random")));
+  const agents::AgentSpec spec = r.resolve("random+sling", "sling_stop_radius_m: 0.3\n", "inline");
+  EXPECT_NE(spec.optionsYaml().find("sling_stop_radius_m: 0.3"), std::string::npos) << spec.optionsYaml();
+  EXPECT_TRUE(spec.sensors().rgb && spec.sensors().depth);
+  EXPECT_NE(spec.model()->newAgent(), nullptr);
+  for (const char* bad : {"sling_stop_radius_m: 1.5", "sling_aim_deg: 0", "sling_min_matches: 3", "sling_hfov_deg: nan"}) {
+    const std::string msg = errorOf([&] { r.resolve("random+sling", bad, "my.yaml"); });
+    EXPECT_NE(msg.find("my.yaml"), std::string::npos) << bad << ": " << msg;
+    EXPECT_NE(msg.find(std::string(bad).substr(0, std::string(bad).find(':'))), std::string::npos) << msg;
+  }
+  EXPECT_NE(errorOf([&] { r.resolve("random+sling", "sling_stop_radus_m: 0.3", "my.yaml"); }).find("sling_stop_radus_m"),
+            std::string::npos);
 }
 
 }  // namespace
