@@ -1,12 +1,13 @@
 #include "agents/sling/GoalPose.h"
 
-#include <algorithm>
-#include <cmath>
+#include "core/Error.h"
+
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
-#include <vector>
 
-#include "core/Error.h"
+#include <algorithm>
+#include <cmath>
+#include <vector>
 
 namespace navbench::sling {
 

@@ -4,9 +4,9 @@
 // camera's pose recovered from those 3-D/2-D pairs by PnP with RANSAC. The
 // answer is in the agent's own frame (no pose is read): how far the goal
 // camera stands, in which direction, and which way it faces.
-#include <opencv2/core.hpp>
-
 #include "agents/feudalnav/KeypointMatcher.h"
+
+#include <opencv2/core.hpp>
 
 namespace navbench::sling {
 

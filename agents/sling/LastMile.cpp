@@ -1,9 +1,9 @@
 #include "agents/sling/LastMile.h"
 
-#include <cmath>
-
 #include "agents/DetWorker.h"
 #include "core/Error.h"
+
+#include <cmath>
 
 namespace navbench::sling {
 

@@ -7,11 +7,11 @@
 // simulator's pose). With no estimate, or a stale one, or the way ahead
 // blocked, the wrapped agent acts (batched as it would be alone) and its
 // actions are dead-reckoned too.
-#include <memory>
-
 #include "agents/Agent.h"
 #include "agents/AgentRegistry.h"
 #include "agents/sling/GoalPose.h"
+
+#include <memory>
 
 namespace navbench::sling {
 

@@ -4,17 +4,18 @@
 // 10 cm and 5 degrees (a repeated picture or a tiny cluster of matches once
 // gave metres off: the goal-depth and spread checks reject them). No
 // keypoints, no estimate; bad input is an error.
-#include <gtest/gtest.h>
-
-#include <cmath>
-#include <cstdio>
-
 #include "agents/sling/GoalPose.h"
+
 #include "core/Error.h"
 #include "scenes/HomeGenerator.h"
 #include "scenes/SceneSet.h"
 #include "sim/Renderer.h"
 #include "support/TestScenes.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
 
 namespace navbench::sling {
 namespace {

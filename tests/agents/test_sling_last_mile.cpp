@@ -4,20 +4,21 @@
 // the wrapper, around an agent that only turns, drives to goals 1.5 m ahead and
 // every time it stops it is within the success radius; the registry entry
 // "<agent>+sling" checks its options and names a bad one.
-#include <gtest/gtest.h>
-
-#include <atomic>
-#include <cmath>
-#include <functional>
+#include "agents/sling/LastMile.h"
 
 #include "agents/DetWorker.h"
-#include "agents/sling/LastMile.h"
 #include "core/Error.h"
 #include "scenes/HomeGenerator.h"
 #include "scenes/SceneSet.h"
 #include "sim/CollisionWorld.h"
 #include "sim/Simulator.h"
 #include "support/TestScenes.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <functional>
 
 namespace navbench::sling {
 namespace {
