@@ -203,7 +203,7 @@ sim::Action detAction(FeudalNavState& s, const agents::Click& click, const cv::M
 
 void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
                             std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
-  torch::NoGradGuard no_grad;
+  c10::InferenceMode inference;  // no autograd bookkeeping per op (the same kernels: the same numbers)
   const int W = waynet_preset.width, H = waynet_preset.height;
   const size_t frame_size = static_cast<size_t>(4 * W * H);
   const bool same_size = encoder->width() == W && encoder->height() == H;
