@@ -173,9 +173,8 @@ int MemoryProxyMap::heatLevel(float m) const {
 }
 
 cv::Vec3b MemoryProxyMap::colour(float m) const {
-  if (m == 0.0f) return {0, 0, 0};
+  if (!(m > 0.0f)) return {0, 0, 0};  // unvisited (M >= 0): level 0
   if (config_.variant != MpmVariant::Heat) return palette_[m > 0.5f ? 255 : 0];
-  if (!(m > 0.0f)) return {0, 0, 0};  // M >= 0; level 0 as heatLevel gives
   // heatLevel(m) without exp: the number of level thresholds at or below m,
   // counted on from the level of m's bucket (a bucket spans 1/128 of its
   // value, less than the gap between levels, so a step at most).
@@ -188,7 +187,7 @@ void MemoryProxyMap::render(const cv::Rect& from, cv::Mat& to) const {
   for (int r = 0; r < from.height; ++r) {
     const float* src = canvas_.ptr<float>(from.y + r) + from.x;
     cv::Vec3b* dst = to.ptr<cv::Vec3b>(r);
-    for (int c = 0; c < from.width; ++c) dst[c] = src[c] == 0.0f ? cv::Vec3b(0, 0, 0) : colour(src[c]);  // most are unvisited
+    for (int c = 0; c < from.width; ++c) dst[c] = colour(src[c]);
   }
 }
 

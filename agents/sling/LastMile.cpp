@@ -164,9 +164,7 @@ bool driveTowards(const GoalTarget& t, const cv::Mat& depth, const LastMileConfi
     action = bearing > 0 ? sim::Action::TurnLeft : sim::Action::TurnRight;
     return true;
   }
-  agents::DetWorkerConfig window;
-  window.min_clearance = config.min_clearance_m;
-  if (agents::detWindowDepth(depth, window) <= config.min_clearance_m)
+  if (agents::detWindowDepth(depth) <= config.min_clearance_m)  // Det's window, our clearance
     return false;  // blocked: the wrapped agent steers
   action = sim::Action::MoveForward;
   return true;
