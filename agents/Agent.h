@@ -67,6 +67,16 @@ class PrivilegedInfo {
   virtual sim::Pose pose() = 0;
 };
 
+/// The agent's true pose, for agents whose AgentInfo says uses_pose (as
+/// NRNS's metric-map baseline reads it): a sensor like Habitat's
+/// GPS+compass. Such agents are fair entries but marked in tables.
+class PoseSensor {
+ public:
+  virtual ~PoseSensor() = default;
+  /// The pose the agent stands at now (meters, radians).
+  virtual sim::Pose pose() const = 0;
+};
+
 /// Everything an agent learns at the start of an episode.
 struct EpisodeStart {
   GoalObservation goal;
@@ -76,6 +86,9 @@ struct EpisodeStart {
   /// Non-null only for agents whose privileged() is true; valid until the
   /// episode ends.
   PrivilegedInfo* privileged = nullptr;
+  /// Non-null only for agents whose AgentInfo says uses_pose; valid until
+  /// the episode ends.
+  const PoseSensor* pose = nullptr;
 };
 
 /// One episode's state of a policy. One instance runs one episode at a time

@@ -35,6 +35,9 @@ struct AgentInfo {
   std::function<ModelLoader(AgentOptions& options)> configure;
   /// Sensors the agent reads (goal image included); unused ones are not rendered.
   Sensors sensors;
+  /// Reads the true pose through EpisodeStart::pose (not privileged: the
+  /// paper's metric-map baseline did); tables mark its rows with a dagger.
+  bool uses_pose = false;
 };
 
 /// A chosen agent with validated, resolved options. Its model is loaded on
@@ -44,6 +47,7 @@ class AgentSpec {
   AgentSpec(AgentInfo info, const AgentOptions& resolved, ModelLoader loader);
   const std::string& name() const { return info_.name; }
   bool privileged() const { return info_.privileged; }
+  bool usesPose() const { return info_.uses_pose; }
   const Sensors& sensors() const { return info_.sensors; }
   /// The options with every default filled in, as YAML (written to config.yaml).
   const std::string& optionsYaml() const { return options_yaml_; }

@@ -19,3 +19,4 @@ target_link_libraries(navbench_agents
 # Learned agents, one directory each.
 add_subdirectory(feudalnav)
 add_subdirectory(sling)
+add_subdirectory(bc)

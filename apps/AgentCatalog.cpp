@@ -1,5 +1,6 @@
 #include "apps/AgentCatalog.h"
 
+#include "agents/bc/BcConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
 #include "agents/sling/LastMile.h"
 #include "apps/TorchPlugin.h"
@@ -14,8 +15,13 @@ const agents::AgentRegistry& agentCatalog() {
     r.add(feudalnav::describeFeudalNavAgent(
         [](const feudalnav::FeudalNavOptions& o) { return torchPlugin().loadFeudalNav(o); },
         NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json"));
+    for (const bc::BcKind kind : {bc::BcKind::Gru, bc::BcKind::MetricMap})
+      r.add(bc::describeBcAgent(
+          kind, [](const bc::BcOptions& o) { return torchPlugin().loadBc(o); },
+          std::string(NAVBENCH_SOURCE_DIR "/models/") + bc::bcKindName(kind) + "-cpu/model.json"));
     // Wrappers: SLING's last mile around an agent above.
     r.add(sling::lastMileAgentInfo(*r.find("feudalnav")));
+    r.add(sling::lastMileAgentInfo(*r.find("bc_gru")));
     return r;
   }();
   return catalog;

@@ -16,13 +16,13 @@ add_executable(navbench
   DemoSheet.cpp
 )
 navbench_include_root(navbench apps)
-target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps navbench_sling CLI11::CLI11
+target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps navbench_sling navbench_bc CLI11::CLI11
   nlohmann_json::nlohmann_json yaml-cpp)
 
 # Commands that need libtorch call it through a plugin loaded on demand
 # (TorchPlugin.h): the executable itself never links torch.
-target_sources(navbench PRIVATE cmd_train.cpp cmd_train_hlm.cpp cmd_train_feudalnav.cpp GoalCalibration.cpp cmd_viz_hlm.cpp TorchPlugin.cpp)
-# The shipped FeudalNav weights (models/feudalnav-cpu) are the default model of the feudalnav agent.
+target_sources(navbench PRIVATE cmd_train.cpp cmd_train_hlm.cpp cmd_train_feudalnav.cpp cmd_train_bc.cpp GoalCalibration.cpp cmd_viz_hlm.cpp TorchPlugin.cpp)
+# The shipped weights (models/<agent>-cpu) are the default models of the learned agents.
 target_compile_definitions(navbench PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(navbench PRIVATE navbench_learn_headers ${CMAKE_DL_LIBS})
 if(NAVBENCH_TORCH)
@@ -31,7 +31,7 @@ if(NAVBENCH_TORCH)
   # entry point is exported.
   add_library(navbench_torch MODULE TorchEntryPoints.cpp)
   navbench_include_root(navbench_torch apps)
-  target_link_libraries(navbench_torch PRIVATE navbench_learn navbench_feudalnav_hlm navbench_feudalnav_tiers navbench_warnings)
+  target_link_libraries(navbench_torch PRIVATE navbench_learn navbench_feudalnav_hlm navbench_feudalnav_tiers navbench_bc_torch navbench_warnings)
   set_target_properties(navbench_torch PROPERTIES
     LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps
     CXX_VISIBILITY_PRESET hidden)

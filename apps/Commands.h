@@ -36,6 +36,7 @@ void registerTrainCommand(CLI::App& app);
 void registerTrainHlmCommand(CLI::App& train);
 /// `navbench train feudalnav ...`: FeudalNav end to end (cmd_train_feudalnav.cpp).
 void registerTrainFeudalNavCommand(CLI::App& train);
+void registerTrainBcCommand(CLI::App& train);
 /// `navbench viz latent|mpm ...`: the HLM's Fig. 3 and Fig. 2 (cmd_viz_hlm.cpp).
 void registerVizCommand(CLI::App& app);
 /// `navbench bench hlm ...`: the HLM's per-step cost and match_ms (cmd_viz_hlm.cpp).

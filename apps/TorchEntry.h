@@ -4,6 +4,7 @@
 // The CLI loads it only for commands that need torch (apps/TorchPlugin.h),
 // so the others start without loading libtorch (about 0.5 s per process).
 // Torch-free header.
+#include "agents/bc/BcConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
 #include "agents/feudalnav/FeudalNavTraining.h"
 #include "agents/feudalnav/HlmTraining.h"
@@ -15,7 +16,7 @@
 namespace navbench::app {
 
 struct TorchEntryPoints {
-  int version = 3;  ///< bumped when the table changes; checked by the loader
+  int version = 4;  ///< bumped when the table changes; checked by the loader
   learn::ClickTrainResult (*trainClickNet)(const demos::DemoFrames& data, const learn::ClickTrainRequest& request,
                                            const std::function<void(int)>& after_epoch) = nullptr;
   feudalnav::HlmTrainResult (*trainHlm)(const demos::DemoFrames& data,
@@ -29,9 +30,11 @@ struct TorchEntryPoints {
   feudalnav::WorkerTrainResult (*trainWorker)(const demos::DemoFrames& data,
                                               const feudalnav::WorkerTrainRequest& request) = nullptr;
   std::shared_ptr<const agents::AgentModel> (*loadFeudalNav)(const feudalnav::FeudalNavOptions& options) = nullptr;
+  bc::BcTrainResult (*trainBc)(const demos::DemoFrames& data, const bc::BcTrainRequest& request) = nullptr;
+  std::shared_ptr<const agents::AgentModel> (*loadBc)(const bc::BcOptions& options) = nullptr;
 };
 
-inline constexpr int kTorchEntryPointsVersion = 3;
+inline constexpr int kTorchEntryPointsVersion = 4;
 
 }  // namespace navbench::app
 

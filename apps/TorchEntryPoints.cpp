@@ -7,6 +7,7 @@ navbench_torch_entry_points() {
       navbench::app::kTorchEntryPointsVersion, &navbench::learn::trainClickNet, &navbench::feudalnav::trainHlm,
       &navbench::feudalnav::loadLatentEncoder, &navbench::feudalnav::loadIsomapImitator,
       &navbench::feudalnav::trainWayNet,       &navbench::feudalnav::trainWorker,
-      &navbench::feudalnav::loadFeudalNavModel};
+      &navbench::feudalnav::loadFeudalNavModel, &navbench::bc::trainBc,
+      &navbench::bc::loadBcModel};
   return &table;
 }

@@ -1,7 +1,8 @@
-// `navbench demos generate --scenes DIR --preset quick|paper [--seed S]
-//  [--threads K] [--export-images] --out DIR`: point-click exploration
-// demonstrations in train homes (demos/), optionally with LAVN-layout image
-// folders. `navbench demos stats DIR [--json] [--heatmap PNG]`: what a set
+// `navbench demos generate --scenes DIR [--kind exploration|shortest-path]
+//  --preset quick|cpu|paper [--seed S] [--threads K] [--export-images]
+//  --out DIR`: point-click exploration demonstrations in train homes
+// (demos/), optionally with LAVN-layout image folders, or shortest-path
+// walks of image-goal episodes made there (ShortestPathDemos.h). `navbench demos stats DIR [--json] [--heatmap PNG]`: what a set
 // holds and where its clicks fall. `navbench demos show DIR --trajectory N
 // --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (DemoSheet.h).
 #include "apps/Commands.h"
@@ -14,6 +15,7 @@
 #include "demos/DemoGenerator.h"
 #include "demos/FrameLoader.h"
 #include "demos/LavnExport.h"
+#include "demos/ShortestPathDemos.h"
 #include "demos/Trajectory.h"
 #include "sim/Renderer.h"
 
@@ -48,13 +50,29 @@ void writePngAtomic(const std::string& path, const cv::Mat& rgb) {
 }
 
 struct GenerateOptions {
-  std::string scenes, preset = "quick", out;
+  std::string scenes, kind = "exploration", preset = "quick", out;
   uint64_t seed = 0;
   int threads = 0;
   bool export_images = false;
 };
 
+void generateShortestPath(const GenerateOptions& o) {
+  if (o.export_images) fail("--export-images is for exploration sets (LAVN's layout), not --kind shortest-path");
+  demos::ShortestPathRequest req;
+  req.preset = demos::shortestPathPreset(o.preset);
+  req.out = o.out;
+  req.seed = o.seed;
+  req.threads = o.threads;
+  const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, req.preset.scenes);
+  const demos::DemoSummary sum = demos::generateShortestPathDemos(scenes, req);
+  std::printf("wrote %d shortest-path episodes, %lld steps (%s preset, seed %llu) to %s in %.1f s\n", sum.trajectories,
+              sum.decisions, req.preset.name.c_str(), static_cast<unsigned long long>(o.seed), o.out.c_str(),
+              sum.seconds);
+}
+
 void generate(const GenerateOptions& o) {
+  if (o.kind == "shortest-path") return generateShortestPath(o);
+  if (o.kind != "exploration") fail("--kind '{}' is not exploration or shortest-path", o.kind);
   const demos::DemoPreset preset = demos::demoPreset(o.preset);
   const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, preset.scenes);
   demos::DemoRequest req;
@@ -199,9 +217,15 @@ void registerDemosCommand(CLI::App& app) {
   CLI::App* demos = app.add_subcommand("demos", "point-click exploration demonstrations in train homes");
   demos->require_subcommand(1);
   auto g = std::make_shared<GenerateOptions>();
-  CLI::App* gen = demos->add_subcommand("generate", "explore train homes with the click expert");
+  CLI::App* gen = demos->add_subcommand(
+      "generate", "explore train homes with the click expert, or walk image-goal episodes there by shortest path");
   gen->add_option("--scenes", g->scenes, "directory of train homes (.glb; test homes are refused)")->required();
-  gen->add_option("--preset", g->preset, "quick (6 trajectories, 3 homes) or paper (117)")->capture_default_str();
+  gen->add_option("--kind", g->kind, "exploration (point clicks) or shortest-path (episodes walked, for BC)")
+      ->capture_default_str();
+  gen->add_option("--preset", g->preset,
+                  "exploration: quick (6 trajectories, 3 homes) or paper (117); shortest-path: quick (12 episodes), "
+                  "cpu (3,000) or paper (5,004)")
+      ->capture_default_str();
   gen->add_option("--seed", g->seed, "seed of starts and clicks")->capture_default_str();
   gen->add_option("--threads", g->threads, "worker threads (0 = one per core)")->capture_default_str();
   gen->add_option("--out", g->out, "output directory")->required();

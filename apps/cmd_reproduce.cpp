@@ -161,7 +161,10 @@ void reproduce(const ReproduceOptions& o) {
     std::fflush(stdout);
     return;
   }
-  const auto rows = metrics::aggregate(all);
+  auto rows = metrics::aggregate(all);
+  for (auto& row : rows)
+    if (const agents::AgentInfo* info = agentCatalog().find(row.agent); info && info->uses_pose)
+      row.agent += metrics::kUsesPoseMark;
   writeTables(out, rows);
   auto withPaper = rows;
   for (auto& r : metrics::paperTableRows(1)) withPaper.push_back(r);

@@ -50,7 +50,10 @@ RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
                    log.file.string().c_str(), log.duplicates);
     }
     if (log.records.empty()) fail("'{}' holds no episode records", log.file.string());
+    const bool pose = std::filesystem::exists(std::filesystem::path(dir) / eval::kRunConfigFileName) &&
+                      eval::readRunConfig(dir).uses_pose;
     for (metrics::TableRow& row : metrics::aggregate(log.records)) {
+      if (pose) row.agent += metrics::kUsesPoseMark;
       int invalid = 0;
       for (auto p : kPathTypes) {
         for (auto d : kDifficulties) invalid += row.at(p, metrics::columnOf(d)).invalid;

@@ -68,6 +68,7 @@ void registerTrainCommand(CLI::App& app) {
   click->callback([o] { trainClickNet(*o); });
   registerTrainHlmCommand(*train);
   registerTrainFeudalNavCommand(*train);
+  registerTrainBcCommand(*train);
 }
 
 }  // namespace navbench::app

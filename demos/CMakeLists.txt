@@ -1,7 +1,8 @@
 # navbench_demos: point-click exploration demonstrations in the train homes
 # (the click expert, its seen map, trajectory files, their click heat map
-# and LAVN-layout image export). Knows no episodes and
-# no scene files: callers hand it loaded scenes.
+# and LAVN-layout image export), and shortest-path walks of image-goal
+# episodes made in the train homes. Knows no scene files: callers hand it
+# loaded scenes.
 add_library(navbench_demos
   SeenMap.cpp
   ClickExpert.cpp
@@ -10,8 +11,9 @@ add_library(navbench_demos
   FrameLoader.cpp
   ClickHeatmap.cpp
   LavnExport.cpp
+  ShortestPathDemos.cpp
 )
 navbench_include_root(navbench_demos demos)
 target_link_libraries(navbench_demos
-  PUBLIC navbench_nav navbench_agents navbench_sim
+  PUBLIC navbench_nav navbench_agents navbench_sim navbench_episodes
   PRIVATE navbench_warnings nlohmann_json::nlohmann_json)

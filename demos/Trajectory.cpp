@@ -24,6 +24,10 @@ sim::Action parseAction(const std::string& name, const std::string& path) {
 
 }  // namespace
 
+const char* trajectoryKindName(TrajectoryKind kind) {
+  return kind == TrajectoryKind::ShortestPath ? "shortest_path" : "exploration";
+}
+
 void writeFileAtomic(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
@@ -40,6 +44,16 @@ void writeFileAtomic(const std::string& path, const std::string& text) {
 
 void writeTrajectory(const std::string& path, const Trajectory& t) {
   json j;
+  const bool clicks = t.kind == TrajectoryKind::Exploration;
+  if (!clicks) j["kind"] = trajectoryKindName(t.kind);
+  if (t.goal) {
+    const sim::Pose& g = t.goal->pose;
+    j["goal"] = {{"episode_id", t.goal->episode_id},
+                 {"split", t.goal->split},
+                 {"position", {g.position.x(), g.position.y(), g.position.z()}},
+                 {"yaw", g.yaw},
+                 {"length_shortest", t.goal->length_shortest}};
+  }
   j["scene_id"] = t.scene_id;
   j["scene_hash"] = t.scene_hash;
   j["seed"] = t.seed;
@@ -51,12 +65,12 @@ void writeTrajectory(const std::string& path, const Trajectory& t) {
       actions.push_back(sim::actionName(d.actions[i]));
       collided.push_back(d.collided[static_cast<size_t>(i)]);
     }
-    steps.push_back({{"position", {d.pose.position.x(), d.pose.position.y(), d.pose.position.z()}},
-                     {"yaw", d.pose.yaw},
-                     {"click", {d.click.u, d.click.v}},
-                     {"actions", actions},
-                     {"collided", collided},
-                     {"room", d.room}});
+    json step = {{"position", {d.pose.position.x(), d.pose.position.y(), d.pose.position.z()}}, {"yaw", d.pose.yaw}};
+    if (clicks) step["click"] = {d.click.u, d.click.v};
+    step["actions"] = actions;
+    step["collided"] = collided;
+    step["room"] = d.room;
+    steps.push_back(std::move(step));
   }
   j["decisions"] = steps;
   writeFileAtomic(path, j.dump() + "\n");
@@ -74,8 +88,31 @@ Trajectory readTrajectory(const std::string& path) {
     fail("demonstration '{}' is not valid JSON: {}", path, e.what());
   }
   Trajectory t;
-  std::string field = "scene_id";
+  std::string field = "kind";
   try {
+    const std::string kind = j.value("kind", std::string("exploration"));
+    if (kind == "shortest_path")
+      t.kind = TrajectoryKind::ShortestPath;
+    else if (kind != "exploration")
+      fail("demonstration '{}': kind '{}' is not exploration or shortest_path", path, kind);
+    if (j.contains("goal")) {
+      field = "goal";
+      const json& g = j.at("goal");
+      TrajectoryGoal goal;
+      goal.episode_id = g.at("episode_id").get<std::string>();
+      goal.split = g.at("split").get<std::string>();
+      const auto p = g.at("position").get<std::vector<float>>();
+      if (p.size() != 3) fail("demonstration '{}': goal.position needs 3 numbers", path);
+      goal.pose.position = Eigen::Vector3f(p[0], p[1], p[2]);
+      goal.pose.yaw = g.at("yaw").get<float>();
+      goal.length_shortest = g.at("length_shortest").get<double>();
+      if (!goal.pose.isFinite() || !std::isfinite(goal.length_shortest))
+        fail("demonstration '{}': goal has a non-finite pose or length_shortest", path);
+      t.goal = goal;
+    }
+    if (t.kind == TrajectoryKind::ShortestPath && !t.goal)
+      fail("demonstration '{}': a shortest_path trajectory needs a goal", path);
+    field = "scene_id";
     t.scene_id = j.at("scene_id").get<std::string>();
     field = "scene_hash";
     t.scene_hash = j.at("scene_hash").get<std::string>();
@@ -92,9 +129,11 @@ Trajectory readTrajectory(const std::string& path) {
       if (p.size() != 3) fail("demonstration '{}': {}.position needs 3 numbers", path, field);
       d.pose.position = Eigen::Vector3f(p[0], p[1], p[2]);
       d.pose.yaw = s.at("yaw").get<float>();
-      const auto click = s.at("click").get<std::vector<double>>();
-      if (click.size() != 2) fail("demonstration '{}': {}.click needs 2 numbers", path, field);
-      d.click = {click[0], click[1]};
+      if (t.kind == TrajectoryKind::Exploration) {
+        const auto click = s.at("click").get<std::vector<double>>();
+        if (click.size() != 2) fail("demonstration '{}': {}.click needs 2 numbers", path, field);
+        d.click = {click[0], click[1]};
+      }
       const auto actions = s.at("actions").get<std::vector<std::string>>();
       const auto collided = s.at("collided").get<std::vector<bool>>();
       if (actions.size() > 2 || collided.size() != actions.size())

@@ -55,6 +55,7 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   c["agent"] = spec.name();
   c["agent_options"] = YAML::Load(spec.optionsYaml());
   c["privileged"] = spec.privileged();
+  if (spec.usesPose()) c["uses_pose"] = true;
   c["episodes"] = absolute(o.episodes_dir);
   c["episodes_count"] = eps.size();
   c["episodes_fingerprint"] = datasetFingerprint(eps);

@@ -59,6 +59,12 @@ class EpisodePrivileged final : public agents::PrivilegedInfo {
   nav::ShortestPathFollower follower_;
 };
 
+/// The pose sensor of agents that use pose: the slot's simulator, read live.
+struct SimulatorPose final : agents::PoseSensor {
+  const sim::Simulator* sim = nullptr;
+  sim::Pose pose() const override { return sim->pose(); }
+};
+
 /// One episode slot of a worker: a simulator for the scene it is on, the
 /// agent's per-episode state and the running episode's tallies.
 struct Slot {
@@ -67,6 +73,7 @@ struct Slot {
   std::unique_ptr<sim::Simulator> sim;
   std::unique_ptr<agents::Agent> agent;
   std::unique_ptr<EpisodePrivileged> privileged;
+  std::unique_ptr<SimulatorPose> pose;  // for agents that use pose
   const sim::Observation* obs = nullptr;
   metrics::EpisodeResult record;
   metrics::EpisodeEnd end;
@@ -211,6 +218,11 @@ class Worker {
       es.goal.depth = goalObs.depth;
       es.seed = episodeSeed(ep);
       es.privileged = slot.privileged.get();
+      if (spec_.usesPose()) {
+        if (!slot.pose) slot.pose = std::make_unique<SimulatorPose>();
+        slot.pose->sim = slot.sim.get();
+        es.pose = slot.pose.get();
+      }
       slot.agent->reset(es);
     } catch (const std::exception& e) {
       slot.end.agent_error = true;

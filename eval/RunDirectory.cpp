@@ -252,6 +252,13 @@ RunConfig readRunConfig(const fs::path& run_dir) {
   }
   RunConfig config;
   config.agent = agent.Scalar();
+  if (const YAML::Node pose = root["uses_pose"]) {
+    try {
+      config.uses_pose = pose.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail("{}: 'uses_pose' must be true or false, got {}", file.string(), flowText(pose));
+    }
+  }
   for (const auto& option : options) {
     const std::string key = option.first.IsScalar() ? option.first.Scalar() : flowText(option.first);
     config.agent_options[key] = option.second.IsScalar() ? option.second.Scalar() : flowText(option.second);

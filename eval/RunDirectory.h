@@ -96,6 +96,7 @@ struct RunConfig {
   /// The agent's resolved options (`agent_options`): scalars as their text,
   /// sequences and mappings as one-line YAML.
   std::map<std::string, std::string> agent_options;
+  bool uses_pose = false;  ///< `uses_pose: true`: the agent read the true pose (tables mark it with a dagger)
 };
 
 /// Reads RUN_DIR/config.yaml. Throws navbench::Error naming the file when it

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <memory>
 #include <mutex>
 #include <sstream>
 
@@ -227,7 +228,9 @@ const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, cons
   }
   shuffle_ = before;
   const size_t total_here = all.size();
-  demos::FramePrefetcher loader(data, std::move(all), config_.width, config_.height, config_.render_workers);
+  std::unique_ptr<demos::FramePrefetcher> loader;
+  if (config_.render)
+    loader = std::make_unique<demos::FramePrefetcher>(data, all, config_.width, config_.height, config_.render_workers);
   TrainProgress progress(config_.label, config_.epochs, per_epoch.front());
   demos::FrameBatch batch;
   size_t done_here = 0;
@@ -237,7 +240,10 @@ const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, cons
     double sum = 0.0;
     const size_t iterations = per_epoch[static_cast<size_t>(e - first)];
     for (size_t it = 0; it < iterations; ++it) {
-      if (!loader.next(batch)) fail("trainer: the frame loader ended early");
+      if (!loader)
+        batch.samples = all[done_here];
+      else if (!loader->next(batch))
+        fail("trainer: the frame loader ended early");
       const double loss = step(batch);
       if (!std::isfinite(loss)) fail("trainer: the loss is {} at epoch {} iteration {}", loss, e + 1, it + 1);
       sum += loss;

@@ -33,6 +33,9 @@ struct TrainerConfig {
   int batch_size = 32;
   int width = 128, height = 96;  ///< frame size rendered for the model
   int render_workers = 1;      ///< FramePrefetcher threads
+  /// false: no frames are rendered; each step gets a batch holding only its
+  /// sample indices (models that learn from precomputed features).
+  bool render = true;
   uint64_t seed = 0;           ///< seeds the shuffles
   bool resume = false;         ///< continue from the newest checkpoint
   std::string label = "train"; ///< prefixes progress lines

@@ -25,6 +25,10 @@ namespace navbench::metrics {
 
 enum class TableFormat { Markdown, Csv, Latex };
 
+/// Appended to the row label of an agent that read the true pose (as
+/// NRNS's metric-map baseline did): fair, but not pose-free.
+inline constexpr const char* kUsesPoseMark = " \u2020";
+
 /// "md", "csv", "latex".
 std::string_view tableFormatName(TableFormat format);
 /// Inverse of tableFormatName; throws navbench::Error naming the value.

@@ -25,7 +25,7 @@ set(layering_table
   "episodes: core sim nav"
   "metrics: core"
   "agents: core sim"
-  "demos: core sim nav agents"
+  "demos: core sim nav agents episodes"
   "learn: core demos"
   "agents/*: core sim agents demos learn"
   "eval: core sim scenes nav episodes metrics agents"

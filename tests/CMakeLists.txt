@@ -63,6 +63,7 @@ navbench_add_test(test_keypoint_matcher agents/test_keypoint_matcher.cpp LIBS na
 navbench_add_test(test_feudalnav_tiers agents/test_feudalnav_tiers.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_sling_goal_pose agents/test_sling_goal_pose.cpp LIBS navbench_sling navbench_scenes)
 navbench_add_test(test_sling_last_mile agents/test_sling_last_mile.cpp LIBS navbench_sling navbench_scenes)
+navbench_add_test(test_bc agents/test_bc.cpp LIBS navbench_bc navbench_scenes)
 navbench_add_test(test_click_expert demos/test_click_expert.cpp LIBS navbench_demos navbench_scenes)
 navbench_add_test(test_demos CLI demos/test_demos.cpp LIBS navbench_demos navbench_scenes nlohmann_json::nlohmann_json)
 # Frame loading and training read the quick demonstration set: the
@@ -83,6 +84,8 @@ if(NAVBENCH_TORCH)
   navbench_add_test(test_contrastive agents/test_contrastive.cpp LIBS navbench_feudalnav_hlm)
   navbench_add_test(test_feudalnav_nets agents/test_feudalnav_nets.cpp LIBS navbench_feudalnav_tiers)
   navbench_add_demos_test(test_cmd_train_hlm agents/test_cmd_train_hlm.cpp LIBS nlohmann_json::nlohmann_json)
+  navbench_add_demos_test(test_bc_train agents/test_bc_train.cpp LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_bc_train PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp
@@ -122,5 +125,10 @@ if(NAVBENCH_TORCH)
   navbench_add_test(test_feudalnav_agent CLI FIXTURE eval_quick agents/test_feudalnav_agent.cpp
     LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_feudalnav_agent PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
+    NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The shipped BC baselines, likewise.
+  navbench_add_test(test_bc_agents CLI FIXTURE eval_quick agents/test_bc_agents.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_bc_agents PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
     NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()

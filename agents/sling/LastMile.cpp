@@ -180,6 +180,7 @@ agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner) {
   info.name = inner.name + "+sling";
   info.summary = inner.summary + "; SLING's last mile (keypoints + PnP to the goal, no pose)";
   info.privileged = inner.privileged;
+  info.uses_pose = inner.uses_pose;
   info.sensors = {true, true};
   info.configure = [inner](agents::AgentOptions& o) {
     LastMileConfig c;

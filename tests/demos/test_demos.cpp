@@ -18,6 +18,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <memory>
 #include <sstream>
 
@@ -120,6 +121,36 @@ TEST(Demos, QuickSetIsTheSameOnOneAndTwoThreadsAndReadsBack) {
   EXPECT_GT(mix["forward"].get<long long>(), 0);
   EXPECT_GT(mix["turn_forward"].get<long long>() + mix["turn"].get<long long>(), 0);
   EXPECT_EQ(j["heatmap"], (a / "click_heatmap.png").string());
+}
+
+TEST(Demos, ShortestPathSetIsTheSameOnOneAndTwoThreadsAndEndsEachWalkWithStop) {
+  const fs::path a = tmp("sp1"), b = tmp("sp2");
+  const std::string args = "demos generate --kind shortest-path --scenes " + trainHomes().string() + " --preset quick";
+  auto r = runCli(args + " --threads 1 --out " + a.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  r = runCli(args + " --threads 2 --out " + b.string());
+  ASSERT_EQ(r.code, 0) << r.output;
+  const std::vector<std::string> files = demoFiles(a.string());
+  ASSERT_EQ(files.size(), 12u);  // 2 per split
+  std::map<std::string, int> splits;
+  for (const std::string& f : files) {
+    EXPECT_EQ(readFile(f), readFile(b / fs::path(f).filename())) << f;
+    const Trajectory t = readTrajectory(f);
+    ASSERT_EQ(t.kind, TrajectoryKind::ShortestPath) << f;
+    ASSERT_TRUE(t.goal.has_value()) << f;
+    ++splits[t.goal->split];
+    ASSERT_FALSE(t.decisions.empty());
+    EXPECT_EQ(t.decisions.back().actions[0], sim::Action::Stop) << f;
+    // The walk ends on the goal pose, where the goal image is rendered.
+    EXPECT_LT((t.decisions.back().pose.position - t.goal->pose.position).norm(), 0.15f) << f;
+    EXPECT_GE(t.goal->length_shortest, 1.5);
+  }
+  EXPECT_EQ(splits.size(), 6u);
+  EXPECT_EQ(readFile(a / "manifest.json"), readFile(b / "manifest.json"));
+  EXPECT_EQ(nlohmann::json::parse(readFile(a / "manifest.json"))["kind"], "shortest_path");
+  r = runCli("demos generate --kind teleport --scenes " + trainHomes().string() + " --out " + tmp("bad").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("teleport"), std::string::npos) << r.output;
 }
 
 TEST(Demos, ClickHeatmapIsBrightestWhereTheClicksAre) {
