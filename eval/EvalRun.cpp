@@ -6,6 +6,7 @@
 #include "metrics/Spl.h"
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
+#include "metrics/Table.h"
 #include "core/Error.h"
 #include "core/Hash.h"
 
@@ -205,6 +206,8 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);
+  if (spec.usesPose())
+    for (auto& row : outcome.table) row.agent += metrics::kUsesPoseMark;
   metrics::writeSummary(dir.path(), outcome.records);
   writeTables(dir.path(), outcome.table);
   return outcome;

@@ -230,7 +230,8 @@ const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, cons
   const size_t total_here = all.size();
   std::unique_ptr<demos::FramePrefetcher> loader;
   if (config_.render)
-    loader = std::make_unique<demos::FramePrefetcher>(data, all, config_.width, config_.height, config_.render_workers);
+    loader = std::make_unique<demos::FramePrefetcher>(data, std::move(all), config_.width, config_.height,
+                                                      config_.render_workers);
   TrainProgress progress(config_.label, config_.epochs, per_epoch.front());
   demos::FrameBatch batch;
   size_t done_here = 0;
