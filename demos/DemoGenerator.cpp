@@ -21,14 +21,29 @@ DemoPreset demoPreset(const std::string& name) {
   fail("unknown demonstration preset '{}' (expected quick or paper)", name);
 }
 
-DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& r) {
-  if (all.empty()) fail("demos: no scenes to explore");
-  const size_t n_scenes = r.preset.scenes > 0 ? std::min<size_t>(all.size(), static_cast<size_t>(r.preset.scenes))
-                                              : all.size();
+size_t beginSet(const std::vector<DemoScene>& all, int cap, const std::string& out, const char* what) {
+  if (all.empty()) fail("demos: no scenes for {}", what);
   std::error_code ec;
-  fs::create_directories(r.out, ec);
-  if (ec) fail("demos: cannot create '{}': {}", r.out, ec.message());
-  fs::remove(fs::path(r.out) / "manifest.json", ec);  // incomplete until rewritten
+  fs::create_directories(out, ec);
+  if (ec) fail("demos: cannot create '{}': {}", out, ec.message());
+  fs::remove(fs::path(out) / "manifest.json", ec);  // incomplete until rewritten
+  return cap > 0 ? std::min<size_t>(all.size(), static_cast<size_t>(cap)) : all.size();
+}
+
+void finishSet(nlohmann::ordered_json m, const std::vector<DemoScene>& all, size_t scenes,
+               const std::vector<std::string>& files, long long decisions, long long actions,
+               const std::string& out) {
+  nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
+  for (size_t i = 0; i < scenes; ++i) hashes[all[i].id] = all[i].hash;
+  m["scenes"] = hashes;
+  m["trajectories"] = files;
+  m["decisions"] = decisions;
+  m["actions"] = actions;
+  writeFileAtomic((fs::path(out) / "manifest.json").string(), m.dump(2) + "\n");
+}
+
+DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& r) {
+  const size_t n_scenes = beginSet(all, r.preset.scenes, r.out, "exploration");
   const auto t0 = std::chrono::steady_clock::now();
   ExpertConfig expert = r.expert;
   expert.max_decisions = r.preset.max_decisions;
@@ -67,19 +82,13 @@ DemoSummary generateDemos(const std::vector<DemoScene>& all, const DemoRequest& 
   m["generator_version"] = 2;  // 2: first-leg clicks, 0.35 m planning clearance, starts where it can plan, one-way turns when cornered
   m["render_size"] = {r.width, r.height};
   m["click_size"] = {expert.click_camera.width, expert.click_camera.height};
-  nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
-  for (size_t i = 0; i < n_scenes; ++i) hashes[all[i].id] = all[i].hash;
-  m["scenes"] = hashes;
-  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  std::vector<std::string> files;
   for (size_t k = 0; k < done.size(); ++k) {
     files.push_back(fmt::format("trajectory_{:04d}.json", k));
     sum.decisions += static_cast<long long>(done[k].decisions.size());
     for (const Decision& d : done[k].decisions) sum.actions += d.actions.count;
   }
-  m["trajectories"] = files;
-  m["decisions"] = sum.decisions;
-  m["actions"] = sum.actions;
-  writeFileAtomic((fs::path(r.out) / "manifest.json").string(), m.dump(2) + "\n");
+  finishSet(std::move(m), all, n_scenes, files, sum.decisions, sum.actions, r.out);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -9,6 +9,8 @@
 #include "nav/Geodesic.h"
 #include "nav/NavigableSpace.h"
 
+#include <nlohmann/json.hpp>
+
 #include <array>
 #include <functional>
 #include <memory>
@@ -60,6 +62,20 @@ struct DemoSummary {
 /// Generates the set into request.out; throws navbench::Error for no scene,
 /// an unwritable directory or a scene the expert cannot start in.
 DemoSummary generateDemos(const std::vector<DemoScene>& scenes, const DemoRequest& request);
+
+/// Starts writing a set into `out`: creates it and removes its manifest (a
+/// set is incomplete until the manifest is rewritten). Returns how many of
+/// `all` the set uses: the first `cap`, or all of them when cap <= 0. Throws
+/// navbench::Error for no scene (`what` names the set's kind) or a directory
+/// that cannot be made.
+size_t beginSet(const std::vector<DemoScene>& all, int cap, const std::string& out, const char* what);
+
+/// Finishes a set: `manifest` (the generator's own keys) gains "scenes" (id
+/// -> hash of the first `scenes` homes), "trajectories" (`files`),
+/// "decisions" and "actions", and is written last, atomically.
+void finishSet(nlohmann::ordered_json manifest, const std::vector<DemoScene>& all, size_t scenes,
+               const std::vector<std::string>& files, long long decisions, long long actions,
+               const std::string& out);
 
 /// The trajectory files of a complete set (manifest.json present), in order.
 /// Throws navbench::Error naming the directory when it is not one.

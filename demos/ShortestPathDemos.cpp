@@ -56,13 +56,7 @@ Trajectory walkEpisode(sim::Simulator& sim, const nav::Geodesic& geodesic, const
 }
 
 DemoSummary generateShortestPathDemos(const std::vector<DemoScene>& all, const ShortestPathRequest& r) {
-  if (all.empty()) fail("demos: no scenes for shortest-path episodes");
-  const size_t n_scenes = r.preset.scenes > 0 ? std::min<size_t>(all.size(), static_cast<size_t>(r.preset.scenes))
-                                              : all.size();
-  std::error_code ec;
-  fs::create_directories(r.out, ec);
-  if (ec) fail("demos: cannot create '{}': {}", r.out, ec.message());
-  fs::remove(fs::path(r.out) / "manifest.json", ec);  // incomplete until rewritten
+  const size_t n_scenes = beginSet(all, r.preset.scenes, r.out, "shortest-path episodes");
   const auto t0 = std::chrono::steady_clock::now();
 
   std::vector<episodes::GeneratorScene> scenes;
@@ -107,19 +101,13 @@ DemoSummary generateShortestPathDemos(const std::vector<DemoScene>& all, const S
   int missing = 0;
   for (int s : generator.shortfall()) missing += s;
   m["shortfall"] = missing;
-  nlohmann::ordered_json hashes = nlohmann::ordered_json::object();
-  for (size_t i = 0; i < n_scenes; ++i) hashes[all[i].id] = all[i].hash;
-  m["scenes"] = hashes;
-  nlohmann::ordered_json files = nlohmann::ordered_json::array();
+  std::vector<std::string> files;
   for (size_t k = 0; k < done.size(); ++k) {
     files.push_back(fmt::format("trajectory_{:05d}.json", k));
     sum.decisions += static_cast<long long>(done[k].decisions.size());
   }
   sum.actions = sum.decisions;
-  m["trajectories"] = files;
-  m["decisions"] = sum.decisions;
-  m["actions"] = sum.actions;
-  writeFileAtomic((fs::path(r.out) / "manifest.json").string(), m.dump(2) + "\n");
+  finishSet(std::move(m), all, n_scenes, files, sum.decisions, sum.actions, r.out);
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return sum;
 }

@@ -6,6 +6,7 @@
 // `navbench table` marks its row) while bc_gru's does not, and a model that
 // lost its encoder is a clear error.
 #include "support/RunCli.h"
+#include "support/TestFiles.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -23,18 +24,6 @@ namespace fs = std::filesystem;
 const std::string kData = NAVBENCH_EVAL_DATA;
 const std::string kModels = std::string(NAVBENCH_SOURCE_DIR) + "/models";
 
-std::map<std::string, nlohmann::json> records(const fs::path& jsonl) {
-  std::map<std::string, nlohmann::json> out;
-  std::ifstream in(jsonl);
-  for (std::string line; std::getline(in, line);) {
-    nlohmann::json r = nlohmann::json::parse(line);
-    r.erase("wall_seconds");
-    out[r.at("path_type").get<std::string>() + "/" + r.at("difficulty").get<std::string>() + "/" +
-        r.at("episode_id").get<std::string>()] = r;
-  }
-  return out;
-}
-
 fs::path runAgent(const std::string& agent, const std::string& name, const std::string& extra) {
   const fs::path out = fs::path(::testing::TempDir()) / (agent + "_" + name);
   fs::remove_all(out);
@@ -49,11 +38,11 @@ class BcShipped : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BcShipped, ReproducesItsCommittedRecordsAloneAndInBatchesAndSaysWhetherItUsedPose) {
   const std::string agent = GetParam();
-  const auto expected = records(kModels + "/" + agent + "-cpu/quick_records.jsonl");
+  const auto expected = testing::episodeRecords(kModels + "/" + agent + "-cpu/quick_records.jsonl");
   ASSERT_EQ(expected.size(), 6u);
   for (const std::string& name : {std::string("one"), std::string("batched")}) {
     const fs::path run = runAgent(agent, name, name == "one" ? "--threads 1" : "--threads 2 --batch 3");
-    const auto got = records(run / "episodes.jsonl");
+    const auto got = testing::episodeRecords(run / "episodes.jsonl");
     ASSERT_EQ(got.size(), expected.size()) << name;
     for (const auto& [key, record] : expected) {
       ASSERT_TRUE(got.count(key)) << key;

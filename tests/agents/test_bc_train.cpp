@@ -3,6 +3,7 @@
 // (step accuracy against the follower's actions), resume redoes nothing,
 // and the wrong kind of set or a missing encoder is a clear error.
 #include "support/RunCli.h"
+#include "support/TestFiles.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -16,6 +17,8 @@ namespace navbench {
 namespace {
 
 namespace fs = std::filesystem;
+using navbench::testing::fileBytes;
+using navbench::testing::readJson;
 using navbench::testing::runCli;
 
 const fs::path kData = NAVBENCH_DEMOS_DATA;
@@ -23,16 +26,6 @@ const std::string kEncoder = std::string(NAVBENCH_SOURCE_DIR) + "/models/feudaln
 
 fs::path tmpDir(const std::string& name) {
   return fs::temp_directory_path() / ("navbench_train_bc_" + std::to_string(::getpid())) / name;
-}
-
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string fileBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 std::string trainArgs(const std::string& agent, const fs::path& out, const std::string& set = "shortest") {

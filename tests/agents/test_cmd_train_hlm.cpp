@@ -3,6 +3,7 @@
 // runs and writes what model.json promises, resume redoes nothing, the
 // figures are real correlations, and bad files are named.
 #include "support/RunCli.h"
+#include "support/TestFiles.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -17,6 +18,8 @@ namespace navbench {
 namespace {
 
 namespace fs = std::filesystem;
+using navbench::testing::fileBytes;
+using navbench::testing::readJson;
 using navbench::testing::runCli;
 
 const fs::path kData = NAVBENCH_DEMOS_DATA;
@@ -27,16 +30,6 @@ std::string setArgs() {
 
 fs::path tmpDir(const std::string& name) {
   return fs::temp_directory_path() / ("navbench_train_hlm_" + std::to_string(::getpid())) / name;
-}
-
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  return nlohmann::json::parse(in);
-}
-
-std::string fileBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
 }
 
 class TrainHlmCli : public ::testing::Test {

@@ -4,6 +4,7 @@
 // exactly; two workers in lockstep batches of 4 give the same records as one
 // worker alone (each worker keeps one torch thread).
 #include "support/RunCli.h"
+#include "support/TestFiles.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -21,19 +22,6 @@ namespace fs = std::filesystem;
 const std::string kData = NAVBENCH_EVAL_DATA;
 const std::string kModel = std::string(NAVBENCH_SOURCE_DIR) + "/models/feudalnav-cpu";
 
-/// Records by (path type, difficulty, episode id), wall time dropped.
-std::map<std::string, nlohmann::json> records(const fs::path& jsonl) {
-  std::map<std::string, nlohmann::json> out;
-  std::ifstream in(jsonl);
-  for (std::string line; std::getline(in, line);) {
-    nlohmann::json r = nlohmann::json::parse(line);
-    r.erase("wall_seconds");
-    out[r.at("path_type").get<std::string>() + "/" + r.at("difficulty").get<std::string>() + "/" +
-        r.at("episode_id").get<std::string>()] = r;
-  }
-  return out;
-}
-
 fs::path runFeudalNav(const std::string& name, const std::string& extra) {
   const fs::path out = fs::path(::testing::TempDir()) / ("feudalnav_" + name);
   fs::remove_all(out);
@@ -45,9 +33,9 @@ fs::path runFeudalNav(const std::string& name, const std::string& extra) {
 }
 
 TEST(FeudalNavShipped, ReproducesItsCommittedRecords) {
-  const auto expected = records(kModel + "/quick_records.jsonl");
+  const auto expected = testing::episodeRecords(kModel + "/quick_records.jsonl");
   ASSERT_EQ(expected.size(), 12u);
-  const auto got = records(runFeudalNav("one", "--threads 1"));
+  const auto got = testing::episodeRecords(runFeudalNav("one", "--threads 1"));
   ASSERT_EQ(got.size(), expected.size());
   for (const auto& [key, record] : expected) {
     ASSERT_TRUE(got.count(key)) << key;
@@ -59,8 +47,8 @@ TEST(FeudalNavShipped, ReproducesItsCommittedRecords) {
 }
 
 TEST(FeudalNavShipped, TwoWorkersInBatchesGiveTheSameRecords) {
-  const auto one = records(kModel + "/quick_records.jsonl");
-  const auto batched = records(runFeudalNav("batched", "--threads 2 --batch 4"));
+  const auto one = testing::episodeRecords(kModel + "/quick_records.jsonl");
+  const auto batched = testing::episodeRecords(runFeudalNav("batched", "--threads 2 --batch 4"));
   ASSERT_EQ(batched.size(), one.size());
   int differ = 0;
   for (const auto& [key, record] : one) differ += batched.count(key) && batched.at(key) == record ? 0 : 1;

@@ -9,6 +9,7 @@
 #include "scenes/MeshLoader.h"
 #include "sim/Simulator.h"
 #include "support/RunCli.h"
+#include "support/TestFiles.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -28,6 +29,7 @@ namespace navbench::demos {
 namespace {
 
 namespace fs = std::filesystem;
+using navbench::testing::readJson;
 using navbench::testing::runCli;
 
 fs::path tmp(const std::string& name) {
@@ -62,12 +64,6 @@ const fs::path& quickSet() {
     return d;
   }();
   return dir;
-}
-
-nlohmann::json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  EXPECT_TRUE(in) << p;
-  return nlohmann::json::parse(in);
 }
 
 /// A simulator in train home `scene_id` rendering width x height RGB-D.
