@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <limits>
 
 #if defined(__GNUC__) && defined(__x86_64__)
 #include <immintrin.h>
@@ -57,7 +58,106 @@ void squaredL2Eigen(const cv::Mat& a, const cv::Mat& b, std::vector<float>& out)
   dist.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(staging.norm_b.data(), b.rows);
 }
 
+template <typename T>
+void nearestTwoScalar(const T* dist, size_t na, size_t nb, NearestTwo<T>& o) {
+  const T kNone = std::numeric_limits<T>::max();
+  o.row_best.assign(na, kNone), o.row_second.assign(na, kNone), o.row_arg.assign(na, -1);
+  o.col_best.assign(nb, kNone), o.col_second.assign(nb, kNone), o.col_arg.assign(nb, -1);
+  for (size_t i = 0; i < na; ++i) {
+    const T* d = dist + i * nb;
+    T best = kNone, second = kNone;
+    int arg = -1;
+    for (size_t j = 0; j < nb; ++j) {
+      const T v = d[j];
+      if (v < best) {
+        second = best;
+        best = v;
+        arg = static_cast<int>(j);
+      } else if (v < second) {
+        second = v;
+      }
+      if (v < o.col_best[j]) {
+        o.col_second[j] = o.col_best[j];
+        o.col_best[j] = v;
+        o.col_arg[j] = static_cast<int>(i);
+      } else if (v < o.col_second[j]) {
+        o.col_second[j] = v;
+      }
+    }
+    o.row_best[i] = best;
+    o.row_second[i] = second;
+    o.row_arg[i] = arg;
+  }
+}
+
 #ifdef NAVBENCH_X86_KERNELS
+
+/// nearestTwoScalar eight columns at a time, branch-free: a value below the
+/// best moves the best to second (min(max(v, best), second) is that second
+/// in both cases). A row keeps eight lanes (columns j = lane mod 8), merged
+/// at the end: the least best, the lowest index among equal bests.
+__attribute__((target("avx2"))) void nearestTwoAvx2(const int32_t* dist, size_t na, size_t nb, NearestTwo<int32_t>& o) {
+  constexpr int32_t kNone = std::numeric_limits<int32_t>::max();
+  o.row_best.assign(na, kNone), o.row_second.assign(na, kNone), o.row_arg.assign(na, -1);
+  o.col_best.assign(nb, kNone), o.col_second.assign(nb, kNone), o.col_arg.assign(nb, -1);
+  const size_t nb8 = nb / 8 * 8;
+  int32_t* cb = o.col_best.data();
+  int32_t* cs = o.col_second.data();
+  int* ca = o.col_arg.data();
+  for (size_t i = 0; i < na; ++i) {
+    const int32_t* d = dist + i * nb;
+    __m256i rb = _mm256_set1_epi32(kNone), rs = rb, ra = _mm256_set1_epi32(-1);
+    __m256i idx = _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7);
+    const __m256i vi = _mm256_set1_epi32(static_cast<int>(i)), eight = _mm256_set1_epi32(8);
+    for (size_t j = 0; j < nb8; j += 8, idx = _mm256_add_epi32(idx, eight)) {
+      const __m256i v = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(d + j));
+      const __m256i lt = _mm256_cmpgt_epi32(rb, v);
+      rs = _mm256_min_epi32(_mm256_max_epi32(v, rb), rs);
+      rb = _mm256_min_epi32(rb, v);
+      ra = _mm256_blendv_epi8(ra, idx, lt);
+      auto* pb = reinterpret_cast<__m256i*>(cb + j);
+      auto* ps = reinterpret_cast<__m256i*>(cs + j);
+      auto* pa = reinterpret_cast<__m256i*>(ca + j);
+      const __m256i b = _mm256_loadu_si256(pb);
+      const __m256i clt = _mm256_cmpgt_epi32(b, v);
+      _mm256_storeu_si256(ps, _mm256_min_epi32(_mm256_max_epi32(v, b), _mm256_loadu_si256(ps)));
+      _mm256_storeu_si256(pb, _mm256_min_epi32(b, v));
+      _mm256_storeu_si256(pa, _mm256_blendv_epi8(_mm256_loadu_si256(pa), vi, clt));
+    }
+    alignas(32) int32_t lb[8], ls[8], la[8];
+    _mm256_store_si256(reinterpret_cast<__m256i*>(lb), rb);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(ls), rs);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(la), ra);
+    int32_t best = kNone, second = kNone;
+    int arg = -1;
+    for (int l = 0; l < 8; ++l) {
+      if (la[l] < 0) continue;
+      second = std::min(std::max(best, lb[l]), std::min(second, ls[l]));
+      if (lb[l] < best || (lb[l] == best && la[l] < arg)) arg = la[l];
+      best = std::min(best, lb[l]);
+    }
+    for (size_t j = nb8; j < nb; ++j) {  // the tail, scalar, as nearestTwoScalar
+      const int32_t v = d[j];
+      if (v < best) {
+        second = best;
+        best = v;
+        arg = static_cast<int>(j);
+      } else if (v < second) {
+        second = v;
+      }
+      if (v < cb[j]) {
+        cs[j] = cb[j];
+        cb[j] = v;
+        ca[j] = static_cast<int>(i);
+      } else if (v < cs[j]) {
+        cs[j] = v;
+      }
+    }
+    o.row_best[i] = best;
+    o.row_second[i] = second;
+    o.row_arg[i] = arg;
+  }
+}
 
 /// Register-blocked product: 4 rows of a against 16 columns of b^T per
 /// block, 8 accumulators, then |x|^2 + |y|^2 - 2 x.y on the way out. `at` is
@@ -169,6 +269,15 @@ void squaredL2Matrix(const cv::Mat& a, const cv::Mat& b, std::vector<float>& out
 #endif
   squaredL2Eigen(a, b, out);
 }
+
+void nearestTwo(const int32_t* dist, size_t na, size_t nb, NearestTwo<int32_t>& out, DistanceKernel kernel) {
+#ifdef NAVBENCH_X86_KERNELS
+  if (kernel == DistanceKernel::Best && kHaveAvx2) return nearestTwoAvx2(dist, na, nb, out);
+#endif
+  nearestTwoScalar(dist, na, nb, out);
+}
+
+void nearestTwo(const float* dist, size_t na, size_t nb, NearestTwo<float>& out) { nearestTwoScalar(dist, na, nb, out); }
 
 void hammingMatrix(const cv::Mat& a, const cv::Mat& b, std::vector<int32_t>& out, DistanceKernel kernel) {
   checkPair(a, b, "hammingMatrix");

@@ -29,4 +29,20 @@ void squaredL2Matrix(const cv::Mat& a, const cv::Mat& b, std::vector<float>& out
 void hammingMatrix(const cv::Mat& a, const cv::Mat& b, std::vector<int32_t>& out,
                    DistanceKernel kernel = DistanceKernel::Best);
 
+/// Each row's and each column's two nearest in an na x nb distance matrix:
+/// the least value, the second least (a tie counts twice) and the first index
+/// holding the least (-1 and the type's maximum when there is none).
+template <typename T>
+struct NearestTwo {
+  std::vector<T> row_best, row_second, col_best, col_second;
+  std::vector<int> row_arg, col_arg;
+};
+
+/// NearestTwo of `dist` (na x nb, row-major); Best reads Hamming matrices
+/// eight columns at a time with AVX2 where the CPU has it, with the same
+/// answer as the scalar pass. `out`'s capacity is reused.
+void nearestTwo(const int32_t* dist, size_t na, size_t nb, NearestTwo<int32_t>& out,
+                DistanceKernel kernel = DistanceKernel::Best);
+void nearestTwo(const float* dist, size_t na, size_t nb, NearestTwo<float>& out);
+
 }  // namespace navbench::feudalnav

@@ -35,50 +35,22 @@ cv::Ptr<cv::Feature2D> makeDetector(const KeypointMatcherConfig& c) {
 }
 
 /// Mutual nearest neighbours that pass the ratio test in both directions,
-/// read off one full na x nb distance matrix `dist` (rows of T; smaller is
-/// nearer). `ratio` applies to the matrix's values (squared for squared
-/// distances).
+/// read off the two nearest of every row and column of the na x nb distance
+/// matrix (smaller is nearer). `ratio` applies to the matrix's values
+/// (squared for squared distances).
 template <typename T>
-void mutualRatioMatches(const Features& a, const Features& b, const T* dist, double ratio,
+void mutualRatioMatches(const Features& a, const Features& b, const NearestTwo<T>& n, double ratio,
                         std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
-  const size_t na = a.size(), nb = b.size();
   const T kNone = std::numeric_limits<T>::max();
-  std::vector<T> row_best(na, kNone), row_second(na, kNone), col_best(nb, kNone), col_second(nb, kNone);
-  std::vector<int> row_arg(na, -1), col_arg(nb, -1);
-  for (size_t i = 0; i < na; ++i) {
-    const T* d = dist + i * nb;
-    T best = kNone, second = kNone;
-    int arg = -1;
-    for (size_t j = 0; j < nb; ++j) {
-      const T v = d[j];
-      if (v < best) {
-        second = best;
-        best = v;
-        arg = static_cast<int>(j);
-      } else if (v < second) {
-        second = v;
-      }
-      if (v < col_best[j]) {
-        col_second[j] = col_best[j];
-        col_best[j] = v;
-        col_arg[j] = static_cast<int>(i);
-      } else if (v < col_second[j]) {
-        col_second[j] = v;
-      }
-    }
-    row_best[i] = best;
-    row_second[i] = second;
-    row_arg[i] = arg;
-  }
   // A lone candidate (second == kNone) passes: there is nothing to confuse it with.
   auto passes = [&](T best, T second) {
     return second == kNone || static_cast<double>(best) < ratio * static_cast<double>(second);
   };
-  for (size_t i = 0; i < na; ++i) {
-    const int j = row_arg[i];
-    if (j < 0 || col_arg[static_cast<size_t>(j)] != static_cast<int>(i)) continue;
-    if (!passes(row_best[i], row_second[i])) continue;
-    if (!passes(col_best[static_cast<size_t>(j)], col_second[static_cast<size_t>(j)])) continue;
+  for (size_t i = 0; i < a.size(); ++i) {
+    const int j = n.row_arg[i];
+    if (j < 0 || n.col_arg[static_cast<size_t>(j)] != static_cast<int>(i)) continue;
+    if (!passes(n.row_best[i], n.row_second[i])) continue;
+    if (!passes(n.col_best[static_cast<size_t>(j)], n.col_second[static_cast<size_t>(j)])) continue;
     pa.push_back(a.keypoints[i].pt);
     pb.push_back(b.keypoints[static_cast<size_t>(j)].pt);
   }
@@ -89,6 +61,8 @@ void mutualRatioMatches(const Features& a, const Features& b, const T* dist, dou
 struct Scratch {
   std::vector<float> l2;
   std::vector<int32_t> hamming;
+  NearestTwo<float> l2_nearest;
+  NearestTwo<int32_t> hamming_nearest;
 };
 thread_local Scratch scratch;
 
@@ -97,10 +71,12 @@ void tentativeMatches(const Features& a, const Features& b, const KeypointMatche
                       std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
   if (c.detector == Detector::Orb) {
     hammingMatrix(a.descriptors, b.descriptors, scratch.hamming);
-    mutualRatioMatches(a, b, scratch.hamming.data(), c.ratio, pa, pb);
+    nearestTwo(scratch.hamming.data(), a.size(), b.size(), scratch.hamming_nearest);
+    mutualRatioMatches(a, b, scratch.hamming_nearest, c.ratio, pa, pb);
   } else {
     squaredL2Matrix(a.descriptors, b.descriptors, scratch.l2);
-    mutualRatioMatches(a, b, scratch.l2.data(), c.ratio * c.ratio, pa, pb);  // squared distances, squared ratio
+    nearestTwo(scratch.l2.data(), a.size(), b.size(), scratch.l2_nearest);
+    mutualRatioMatches(a, b, scratch.l2_nearest, c.ratio * c.ratio, pa, pb);  // squared distances, squared ratio
   }
 }
 

@@ -53,6 +53,23 @@ void span(double centre, double reach, int size, int& lo, int& hi) {
   lo = static_cast<int>(a), hi = static_cast<int>(b);
 }
 
+// Columns [a, b] of [c0, c1] with (c - u)^2 + dy2 <= reach2: a round
+// window's row. The square root only guesses the ends; the predicate itself
+// settles them, so the row holds exactly the pixels the test admits. False
+// when the row holds none.
+bool roundRow(double u, double dy2, double reach2, int c0, int c1, int& a, int& b) {
+  const auto in = [&](int c) { return (c - u) * (c - u) + dy2 <= reach2; };
+  if (!(dy2 <= reach2)) return false;
+  const double half = std::sqrt(reach2 - dy2);
+  a = static_cast<int>(std::clamp(std::ceil(u - half), static_cast<double>(c0), static_cast<double>(c1)));
+  b = static_cast<int>(std::clamp(std::floor(u + half), static_cast<double>(c0), static_cast<double>(c1)));
+  while (a > c0 && in(a - 1)) --a;
+  while (a <= b && !in(a)) ++a;
+  while (b < c1 && in(b + 1)) ++b;
+  while (b >= a && !in(b)) --b;
+  return a <= b;
+}
+
 }  // namespace
 
 const char* mpmVariantName(MpmVariant variant) {
@@ -114,6 +131,7 @@ MemoryProxyMapConfig mpmConfigFromJson(const nlohmann::json& j) {
 MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(config) {
   validate(config_);
   canvas_ = cv::Mat::zeros(config_.height, config_.width, CV_32FC1);
+  rendered_ = cv::Mat::zeros(config_.height, config_.width, CV_8UC3);  // M = 0 renders black
   cv::Mat levels(1, 256, CV_8UC1), bgr;
   for (int i = 0; i < 256; ++i) levels.at<uchar>(0, i) = static_cast<uchar>(i);
   cv::applyColorMap(levels, bgr, cv::COLORMAP_INFERNO);
@@ -151,6 +169,7 @@ MemoryProxyMap::MemoryProxyMap(const MemoryProxyMapConfig& config) : config_(con
 
 void MemoryProxyMap::reset() {
   canvas_.setTo(0.0f);
+  rendered_.setTo(cv::Scalar::all(0));
   centres_.clear();
   last_ = {0.0f, 0.0f};
   observations_ = 0;
@@ -191,50 +210,56 @@ void MemoryProxyMap::render(const cv::Rect& from, cv::Mat& to) const {
   }
 }
 
-void MemoryProxyMap::addGaussian(const Eigen::Vector2f& pixel) {
+cv::Rect MemoryProxyMap::addGaussian(const Eigen::Vector2f& pixel) {
   const double reach = config_.truncate_sigmas * config_.sigma_px, u = pixel.x(), v = pixel.y();
   int c0, c1, r0, r1;
   span(u, reach, config_.width, c0, c1);
   span(v, reach, config_.height, r0, r1);
-  if (c0 > c1 || r0 > r1) return;
+  if (c0 > c1 || r0 > r1) return {};
   // exp(-(dx^2 + dy^2) / 2 sigma^2) = exp(-dx^2 / 2 sigma^2) exp(-dy^2 / 2 sigma^2).
   const double k = -0.5 / (config_.sigma_px * config_.sigma_px);
   for (int c = c0; c <= c1; ++c) weights_x_[static_cast<size_t>(c - c0)] = static_cast<float>(std::exp(k * (c - u) * (c - u)));
   for (int r = r0; r <= r1; ++r) weights_y_[static_cast<size_t>(r - r0)] = static_cast<float>(std::exp(k * (r - v) * (r - v)));
   const double reach2 = reach * reach;
   for (int r = r0; r <= r1; ++r) {
-    float* row = canvas_.ptr<float>(r);
     const double dy2 = (r - v) * (r - v);
-    for (int c = c0; c <= c1; ++c) {
-      if ((c - u) * (c - u) + dy2 > reach2) continue;  // a round window
-      row[c] += weights_y_[static_cast<size_t>(r - r0)] * weights_x_[static_cast<size_t>(c - c0)];
-    }
+    int a, b;
+    if (!roundRow(u, dy2, reach2, c0, c1, a, b)) continue;
+    float* row = canvas_.ptr<float>(r);
+    const float wy = weights_y_[static_cast<size_t>(r - r0)];
+    const float* wx = weights_x_.data() - c0;
+    for (int c = a; c <= b; ++c) row[c] += wy * wx[c];  // a branch-free row: vectorised
   }
+  return {c0, r0, c1 - c0 + 1, r1 - r0 + 1};
 }
 
-void MemoryProxyMap::addDisc(const Eigen::Vector2f& pixel, double radius) {
+cv::Rect MemoryProxyMap::addDisc(const Eigen::Vector2f& pixel, double radius) {
   const double u = pixel.x(), v = pixel.y();
   int c0, c1, r0, r1;
   span(u, radius, config_.width, c0, c1);
   span(v, radius, config_.height, r0, r1);
+  if (c0 > c1 || r0 > r1) return {};
   const double radius2 = radius * radius;
-  for (int r = r0; r <= r1 && c0 <= c1; ++r) {
-    float* row = canvas_.ptr<float>(r);
+  for (int r = r0; r <= r1; ++r) {
     const double dy2 = (r - v) * (r - v);
-    for (int c = c0; c <= c1; ++c)
-      if ((c - u) * (c - u) + dy2 <= radius2) row[c] = 1.0f;
+    int a, b;
+    if (!roundRow(u, dy2, radius2, c0, c1, a, b)) continue;
+    float* row = canvas_.ptr<float>(r);
+    std::fill(row + a, row + b + 1, 1.0f);
   }
+  return {c0, r0, c1 - c0 + 1, r1 - r0 + 1};
 }
 
 bool MemoryProxyMap::add(const Eigen::Vector2f& location, int cluster) {
   if (!location.allFinite()) fail("MemoryProxyMap::add: location ({}, {}) is not finite", location.x(), location.y());
   Eigen::Vector2f drawn = location;
+  cv::Rect changed;
   switch (config_.variant) {
     case MpmVariant::Heat:
-      addGaussian(toPixel(location));
+      changed = addGaussian(toPixel(location));
       break;
     case MpmVariant::All:
-      addDisc(toPixel(location), config_.disc_radius_px);
+      changed = addDisc(toPixel(location), config_.disc_radius_px);
       break;
     case MpmVariant::Clusters: {
       if (cluster < 0 || cluster > clusters())
@@ -247,9 +272,13 @@ bool MemoryProxyMap::add(const Eigen::Vector2f& location, int cluster) {
       // The disc only grows, so drawing the larger one over the old suffices.
       const double radius = std::min(config_.cluster_max_radius_px,
                                      config_.cluster_radius_px + config_.cluster_growth_px * centre.visits);
-      addDisc(toPixel(drawn), radius);
+      changed = addDisc(toPixel(drawn), radius);
       break;
     }
+  }
+  if (!changed.empty()) {
+    cv::Mat to = rendered_(changed);
+    render(changed, to);
   }
   last_ = location;
   ++observations_;
@@ -285,8 +314,7 @@ void MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height, 
   const double ay = std::max(0.0, y0), by = std::min<double>(config_.height, y0 + height);
   if (!(ax < bx && ay < by)) return;
   const cv::Rect from(static_cast<int>(ax), static_cast<int>(ay), static_cast<int>(bx - ax), static_cast<int>(by - ay));
-  cv::Mat to = out(cv::Rect(static_cast<int>(ax - x0), static_cast<int>(ay - y0), from.width, from.height));
-  render(from, to);
+  rendered_(from).copyTo(out(cv::Rect(static_cast<int>(ax - x0), static_cast<int>(ay - y0), from.width, from.height)));
 }
 
 cv::Mat MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height) const {
@@ -296,8 +324,7 @@ cv::Mat MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int heigh
 }
 
 cv::Mat MemoryProxyMap::picture() const {
-  cv::Mat out(config_.height, config_.width, CV_8UC3);
-  render(cv::Rect(0, 0, config_.width, config_.height), out);
+  cv::Mat out = rendered_.clone();
   const Eigen::Vector2f p = toPixel(last_);
   if (observations_ > 0 && onCanvas(p)) {
     const int radius = std::max(4, static_cast<int>(std::lround(config_.variant == MpmVariant::Heat ? config_.sigma_px : config_.disc_radius_px)));

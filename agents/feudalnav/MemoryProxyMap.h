@@ -23,8 +23,9 @@
 // episode length; C and A: v = M, 0 or 1) quantised to 256 levels and
 // colour-mapped with INFERNO, level 0 black. Unvisited and off-canvas pixels
 // are (0, 0, 0). The paper plots its maps "in RGB"; a colormap keeps that
-// 3-channel input while carrying one value per pixel. Pixels are rendered
-// when asked for (a crop renders only its own), so an update only adds to M.
+// 3-channel input while carrying one value per pixel. The rendered canvas is
+// kept beside M and re-rendered where an update drew (a window is half a
+// crop's pixels), so a crop is a copy.
 //
 // Sizes (sigma, radii) are in canvas pixels. The paper's "sigma = 1" gives no
 // unit; read here as one map unit of sigma_px pixels [unverified].
@@ -119,8 +120,9 @@ class MemoryProxyMap {
     Eigen::Vector2f location;
     int visits = 0;
   };
-  void addGaussian(const Eigen::Vector2f& pixel);
-  void addDisc(const Eigen::Vector2f& pixel, double radius);
+  // Each returns the canvas rectangle it drew in (empty when off the canvas).
+  cv::Rect addGaussian(const Eigen::Vector2f& pixel);
+  cv::Rect addDisc(const Eigen::Vector2f& pixel, double radius);
   cv::Vec3b colour(float m) const;                    // a value's RGB
   int heatLevel(float m) const;                       // H: the value's level, 0..255
   void render(const cv::Rect& from, cv::Mat& to) const;  // canvas ROI -> CV_8UC3 of its size
@@ -128,6 +130,7 @@ class MemoryProxyMap {
 
   MemoryProxyMapConfig config_;
   cv::Mat canvas_;    // CV_32FC1, M
+  cv::Mat rendered_;  // CV_8UC3, M rendered, kept current by add()
   std::vector<cv::Vec3b> palette_;  // 256 colours, level 0 black
   std::vector<float> level_from_;   // H: level_from_[k - 1] is the least value of level k
   std::vector<uint8_t> level_lut_;  // H: the level of the least float of each (bits >> 15) bucket

@@ -11,7 +11,9 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <thread>
 
 namespace navbench::feudalnav {
@@ -249,6 +251,45 @@ TEST(KeypointDistance, HammingKernelsEqualTheBitCount) {
   }
   std::vector<int32_t> out;
   EXPECT_THROW(hammingMatrix(randomDescriptors(1, 2, 32), randomDescriptors(2, 2, 16), out), Error);
+}
+
+// Against a sort of each row and column: the least, the second least (ties
+// count twice) and the first index of the least. Small values give many
+// ties; widths off the 8-lane blocks exercise the tails.
+TEST(KeypointDistance, NearestTwoKernelsEqualASortedReference) {
+  for (const auto& [na, nb] : {std::pair{1, 1}, {3, 7}, {17, 9}, {40, 64}, {33, 101}}) {
+    for (const int spread : {3, 1000}) {
+      SeededRng rng(static_cast<uint64_t>(na * 1000 + nb + spread));
+      std::vector<int32_t> dist(static_cast<size_t>(na * nb));
+      for (auto& v : dist) v = static_cast<int32_t>(rng.range(0, spread));
+      auto two = [](std::vector<int32_t> v, int& arg, const std::vector<int32_t>& order) {
+        arg = static_cast<int>(std::min_element(order.begin(), order.end()) - order.begin());
+        std::sort(v.begin(), v.end());
+        return std::pair{v[0], v.size() > 1 ? v[1] : std::numeric_limits<int32_t>::max()};
+      };
+      for (const DistanceKernel kernel : {DistanceKernel::Best, DistanceKernel::Portable}) {
+        NearestTwo<int32_t> n;
+        nearestTwo(dist.data(), static_cast<size_t>(na), static_cast<size_t>(nb), n, kernel);
+        for (int i = 0; i < na; ++i) {
+          const std::vector<int32_t> row(dist.begin() + i * nb, dist.begin() + (i + 1) * nb);
+          int arg = -1;
+          const auto [best, second] = two(row, arg, row);
+          ASSERT_EQ(n.row_best[static_cast<size_t>(i)], best) << na << "x" << nb << " row " << i;
+          ASSERT_EQ(n.row_second[static_cast<size_t>(i)], second) << na << "x" << nb << " row " << i;
+          ASSERT_EQ(n.row_arg[static_cast<size_t>(i)], arg) << na << "x" << nb << " row " << i;
+        }
+        for (int j = 0; j < nb; ++j) {
+          std::vector<int32_t> col;
+          for (int i = 0; i < na; ++i) col.push_back(dist[static_cast<size_t>(i * nb + j)]);
+          int arg = -1;
+          const auto [best, second] = two(col, arg, col);
+          ASSERT_EQ(n.col_best[static_cast<size_t>(j)], best) << na << "x" << nb << " column " << j;
+          ASSERT_EQ(n.col_second[static_cast<size_t>(j)], second) << na << "x" << nb << " column " << j;
+          ASSERT_EQ(n.col_arg[static_cast<size_t>(j)], arg) << na << "x" << nb << " column " << j;
+        }
+      }
+    }
+  }
 }
 
 /// Views of two places: crops of two big textures, seen again after small

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -271,6 +272,60 @@ TEST(MemoryProxyMap, VariantNames) {
 
 namespace navbench::feudalnav {
 namespace {
+
+TEST(MemoryProxyMap, WindowsHoldExactlyThePixelsWithinReach) {
+  // Every pixel of the canvas against the distance test, for windows whose
+  // centres are fractional and hang over the edges.
+  const std::vector<Eigen::Vector2f> points{{0.013f, -0.027f}, {4.87f, 3.91f}, {-5.2f, 0.5f}, {1.25f, -4.25f}};
+  for (const MpmVariant variant : {MpmVariant::Heat, MpmVariant::All}) {
+    const MemoryProxyMapConfig c = small(variant);
+    const double reach = variant == MpmVariant::Heat ? c.truncate_sigmas * c.sigma_px : c.disc_radius_px;
+    for (const auto& p : points) {
+      MemoryProxyMap map(c);
+      map.add(p);
+      const Eigen::Vector2f q = map.toPixel(p);
+      for (int row = 0; row < c.height; ++row)
+        for (int col = 0; col < c.width; ++col) {
+          const double dx = col - static_cast<double>(q.x()), dy = row - static_cast<double>(q.y());
+          ASSERT_EQ(map.canvas().at<float>(row, col) > 0.0f, dx * dx + dy * dy <= reach * reach)
+              << mpmVariantName(variant) << " pixel " << col << "," << row;
+        }
+    }
+  }
+}
+
+TEST(MemoryProxyMap, ViewsStayCurrentThroughUpdatesAndResets) {
+  // The rendered canvas is kept beside M; after any mix of updates, partly
+  // off-canvas ones and resets, every pixel of a whole-canvas view must be
+  // the colour of M there, computed afresh from the formula.
+  cv::Mat levels(1, 256, CV_8UC1), palette;
+  for (int i = 0; i < 256; ++i) levels.at<uchar>(0, i) = static_cast<uchar>(i);
+  cv::applyColorMap(levels, palette, cv::COLORMAP_INFERNO);
+  for (const MpmVariant variant : {MpmVariant::Heat, MpmVariant::Clusters, MpmVariant::All}) {
+    MemoryProxyMapConfig c = small(variant);
+    c.saturation = 2.3;
+    MemoryProxyMap map(c);
+    for (int round = 0; round < 2; ++round) {
+      for (int k = 0; k < 12; ++k) {
+        const Eigen::Vector2f p{-5.5f + 0.9f * static_cast<float>(k), 0.37f * static_cast<float>((k * 7) % 9) - 1.5f};
+        map.add(p, variant == MpmVariant::Clusters ? (k % 4 == 0 ? map.clusters() : map.clusters() - 1) : -1);
+      }
+      const cv::Mat view = map.crop(at(c.width / 2, c.height / 2), c.width, c.height);
+      for (int row = 0; row < c.height; ++row)
+        for (int col = 0; col < c.width; ++col) {
+          const float m = map.canvas().at<float>(row, col);
+          const int level = variant == MpmVariant::Heat
+                                ? std::clamp(static_cast<int>(std::lround(255.0 * (1.0 - std::exp(-m / c.saturation)))), 0, 255)
+                                : (m > 0.5f ? 255 : 0);
+          const cv::Vec3b bgr = palette.at<cv::Vec3b>(0, level);
+          const cv::Vec3b want = level == 0 ? cv::Vec3b(0, 0, 0) : cv::Vec3b(bgr[2], bgr[1], bgr[0]);
+          ASSERT_EQ(view.at<cv::Vec3b>(row, col), want) << mpmVariantName(variant) << " round " << round << " pixel " << col << "," << row;
+        }
+      map.reset();
+      EXPECT_EQ(cv::countNonZero(map.crop({0.0f, 0.0f}, c.width, c.height).reshape(1)), 0);
+    }
+  }
+}
 
 TEST(MemoryProxyMap, HeatColoursFollowTheFormulaAtEveryPixel) {
   // The renderer looks levels up by thresholds; the formula, evaluated
