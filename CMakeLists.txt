@@ -17,6 +17,7 @@ if(CCACHE_PROGRAM)
 endif()
 
 option(NAVBENCH_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(NAVBENCH_PYTHON "Build the Python module (Debian's pybind11-dev, python3-dev, python3-numpy)" ON)
 option(NAVBENCH_WITH_TORCH "Build learn/ and the learned agents (Debian's libtorch-dev)" ON)
 
 # Third-party libraries, all from Debian packages (scripts/install-deps.sh).
@@ -47,6 +48,25 @@ if(NAVBENCH_WITH_TORCH)
   endif()
 endif()
 set(NAVBENCH_TORCH ${Torch_FOUND})
+
+# Python bindings: optional, like torch. Debian's interpreter, which sees
+# Debian's numpy and pytest (another python3 may come first on PATH).
+if(NAVBENCH_PYTHON)
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 COMPONENTS Interpreter Development.Module Development.Embed)
+  find_package(pybind11 CONFIG QUIET)
+  if(NOT (Python3_FOUND AND pybind11_FOUND))
+    message(WARNING "pybind11 or the Python headers not found: the Python module is not built "
+                    "(scripts/install-deps.sh installs them; -DNAVBENCH_PYTHON=OFF silences this)")
+  endif()
+endif()
+if(NAVBENCH_PYTHON AND Python3_FOUND AND pybind11_FOUND)
+  set(NAVBENCH_PY ON)
+else()
+  set(NAVBENCH_PY OFF)
+endif()
 
 # Warnings for our own code only.
 add_library(navbench_warnings INTERFACE)
@@ -81,6 +101,9 @@ foreach(dir core sim scenes nav episodes metrics agents demos eval apps)
 endforeach()
 if(NAVBENCH_TORCH)
   add_subdirectory(learn)
+endif()
+if(NAVBENCH_PY)
+  add_subdirectory(python)
 endif()
 
 if(NAVBENCH_BUILD_TESTS)

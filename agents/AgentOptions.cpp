@@ -123,6 +123,19 @@ std::string AgentOptions::getModelFile(const std::string& key, const std::string
   return path;
 }
 
+std::string AgentOptions::takeAll() {
+  const YAML::Node& given = impl_->given;
+  if (!given || !given.IsMap() || given.size() == 0) return "";
+  for (const auto& kv : given) {
+    const std::string key = kv.first.as<std::string>();
+    asked_.insert(key);
+    impl_->resolved[key] = YAML::Clone(kv.second);
+  }
+  YAML::Emitter out;
+  out << given;
+  return out.c_str();
+}
+
 std::string AgentOptions::resolvedYaml() const {
   YAML::Emitter out;
   out << impl_->resolved;

@@ -41,6 +41,10 @@ class AgentOptions {
   /// Throws navbench::Error naming the source, key and path otherwise.
   std::string getModelFile(const std::string& key, const std::string& fallback);
 
+  /// Every given option, for agents that take arbitrary ones (Python agents'
+  /// keyword arguments): the given mapping as YAML text ("" when none), each
+  /// key counted as asked for and resolved as given.
+  std::string takeAll();
   /// Throws navbench::Error naming the source, every key that was given but
   /// never asked for, and the keys `agent` knows.
   void requireAllUsed(const std::string& agent) const;

@@ -5,6 +5,7 @@
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
+#include <deque>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
@@ -84,6 +85,18 @@ const AgentRegistry& AgentRegistry::builtin() {
   return registry;
 }
 
+struct AgentRegistry::Members {
+  std::mutex mutex;
+  std::deque<AgentInfo> made;
+};
+
+void AgentRegistry::addFamily(std::string prefix, std::string pattern,
+                              std::function<AgentInfo(const std::string& name)> make) {
+  NAVBENCH_ASSERT(!prefix.empty() && static_cast<bool>(make));
+  families_.push_back({std::move(prefix), std::move(pattern), std::move(make)});
+  if (!members_) members_ = std::make_shared<Members>();
+}
+
 void AgentRegistry::add(AgentInfo info) {
   if (info.name.empty()) fail("an agent needs a name");
   if (find(info.name)) fail("agent '{}' is registered twice", info.name);
@@ -101,13 +114,27 @@ const AgentInfo* AgentRegistry::find(const std::string& name) const {
   for (const AgentInfo& a : agents_) {
     if (a.name == name) return &a;
   }
+  for (const Family& f : families_) {
+    if (name.compare(0, f.prefix.size(), f.prefix) != 0) continue;
+    std::lock_guard<std::mutex> lock(members_->mutex);
+    for (const AgentInfo& a : members_->made)
+      if (a.name == name) return &a;
+    AgentInfo info = f.make(name);
+    NAVBENCH_ASSERT(info.name == name && static_cast<bool>(info.configure));
+    members_->made.push_back(std::move(info));
+    return &members_->made.back();
+  }
   return nullptr;
 }
 
 AgentSpec AgentRegistry::resolve(const std::string& name, const std::string& yaml, const std::string& source,
                                  const std::string& base_dir) const {
   const AgentInfo* info = find(name);
-  if (!info) fail("unknown agent '{}' (known agents: {})", name, fmt::join(names(), ", "));
+  if (!info) {
+    std::vector<std::string> known = names();
+    for (const Family& f : families_) known.push_back(f.pattern);
+    fail("unknown agent '{}' (known agents: {})", name, fmt::join(known, ", "));
+  }
   AgentOptions options(yaml, source, base_dir);
   ModelLoader loader = info->configure(options);
   options.requireAllUsed(name);

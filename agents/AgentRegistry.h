@@ -72,9 +72,15 @@ class AgentRegistry {
 
   /// Adds an agent; throws navbench::Error when the name is taken or empty.
   void add(AgentInfo info);
-  /// Names in registration order.
+  /// Adds a family of agents named `prefix` + anything (Python agents,
+  /// "py:module:Class"): `make` builds the AgentInfo of a full name, or
+  /// throws navbench::Error naming what is wrong with it. `pattern` shows
+  /// the form in the unknown-agent error.
+  void addFamily(std::string prefix, std::string pattern, std::function<AgentInfo(const std::string& name)> make);
+  /// Names in registration order (families' members are not listed).
   std::vector<std::string> names() const;
-  /// Null when unknown.
+  /// Null when unknown. A family member's info is made on first use and
+  /// kept (thread-safe); a malformed member name throws.
   const AgentInfo* find(const std::string& name) const;
 
   /// Resolves `name` with options `yaml` (a YAML mapping, "" = none) from
@@ -92,7 +98,14 @@ class AgentRegistry {
   AgentSpec resolveFile(const std::string& name, const std::string& path) const;
 
  private:
+  struct Family {
+    std::string prefix, pattern;
+    std::function<AgentInfo(const std::string&)> make;
+  };
   std::vector<AgentInfo> agents_;
+  std::vector<Family> families_;
+  struct Members;  // family members made so far (stable addresses, a mutex)
+  std::shared_ptr<Members> members_;
 };
 
 }  // namespace navbench::agents

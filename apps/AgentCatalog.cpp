@@ -3,6 +3,7 @@
 #include "agents/bc/BcConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
 #include "agents/sling/LastMile.h"
+#include "apps/PythonPlugin.h"
 #include "apps/TorchPlugin.h"
 
 namespace navbench::app {
@@ -22,6 +23,8 @@ const agents::AgentRegistry& agentCatalog() {
     // Wrappers: SLING's last mile around an agent above.
     r.add(sling::lastMileAgentInfo(*r.find("feudalnav")));
     r.add(sling::lastMileAgentInfo(*r.find("bc_gru")));
+    // Python agents, by module and class.
+    r.addFamily("py:", "py:<module>:<Class>", pythonAgentInfo);
     return r;
   }();
   return catalog;

@@ -14,6 +14,8 @@ add_executable(navbench
   cmd_hlm.cpp
   TrainHomes.cpp
   DemoSheet.cpp
+  Plugin.cpp
+  PythonPlugin.cpp
 )
 navbench_include_root(navbench apps)
 target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps navbench_sling navbench_bc CLI11::CLI11
@@ -25,6 +27,9 @@ target_sources(navbench PRIVATE cmd_train.cpp cmd_train_hlm.cpp cmd_train_feudal
 # The shipped weights (models/<agent>-cpu) are the default models of the learned agents.
 target_compile_definitions(navbench PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(navbench PRIVATE navbench_learn_headers ${CMAKE_DL_LIBS})
+if(NAVBENCH_PY)
+  add_dependencies(navbench navbench_python_agents)  # python/CMakeLists.txt
+endif()
 if(NAVBENCH_TORCH)
   add_dependencies(navbench navbench_torch)
   # The plugin (TorchEntry.h), next to the navbench executable. Only its

@@ -1,5 +1,6 @@
 // `navbench render --scene FILE [--up y|z] --position X,Y,Z --yaw DEG
-//  [--width W --height H] --out RGB.png [--depth-out DEPTH.png] [--json]`:
+//  [--width W --height H] --out RGB.png [--depth-out DEPTH.png]
+//  [--rgb-npy RGB.npy] [--depth-npy DEPTH.npy] [--json]`:
 // one RGB(-D) frame from an arbitrary pose, for people and for goal images.
 #include "apps/Commands.h"
 #include "scenes/MeshLoader.h"
@@ -29,6 +30,7 @@ struct RenderOptions {
   int height = 480;
   std::string out;
   std::string depth_out;
+  std::string rgb_npy, depth_npy;
   bool json = false;
 };
 
@@ -72,9 +74,12 @@ void runRender(const RenderOptions& o) {
   sim::Renderer renderer(scene, camera);
   const Eigen::Vector3f eye = feet + Eigen::Vector3f(0.0f, sim::SimulatorConfig{}.camera_height, 0.0f);
   cv::Mat rgb, depth;
-  renderer.render(eye, sim::degToRad(yaw_deg), &rgb, o.depth_out.empty() ? nullptr : &depth);
+  const bool want_depth = !o.depth_out.empty() || !o.depth_npy.empty();
+  renderer.render(eye, sim::degToRad(yaw_deg), &rgb, want_depth ? &depth : nullptr);
   sim::writePng(o.out, rgb);
   if (!o.depth_out.empty()) sim::writePng(o.depth_out, sim::colorizeDepth(depth));
+  if (!o.rgb_npy.empty()) sim::writeNpy(o.rgb_npy, rgb);
+  if (!o.depth_npy.empty()) sim::writeNpy(o.depth_npy, depth);
 
   const sim::RenderStats& stats = renderer.lastStats();
   if (o.json) {
@@ -109,6 +114,8 @@ void registerRenderCommand(CLI::App& app) {
   cmd->add_option("--height", opts->height, "image height in pixels")->capture_default_str();
   cmd->add_option("--out", opts->out, "RGB PNG to write")->required();
   cmd->add_option("--depth-out", opts->depth_out, "colour-mapped depth PNG to write");
+  cmd->add_option("--rgb-npy", opts->rgb_npy, "the RGB frame as a NumPy .npy file (H x W x 3 uint8)");
+  cmd->add_option("--depth-npy", opts->depth_npy, "depth in meters as a NumPy .npy file (H x W float32, exact)");
   cmd->add_flag("--json", opts->json, "print a JSON summary");
   cmd->callback([opts] { runRender(*opts); });
 }

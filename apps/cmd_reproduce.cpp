@@ -23,6 +23,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -54,6 +55,7 @@ struct ReproduceOptions {
   int table = 1;       ///< 1: every agent; 2: FeudalNav's 11 ablation rows
   std::string models;  ///< FeudalNav model directory ("" = the shipped models/feudalnav-cpu)
   int limit = 0;       ///< episodes per split (0 = the preset's all)
+  std::vector<std::string> agents;  ///< Table 1's agents ("" = every registered one); py:module:Class too
 };
 
 /// One run of reproduce: an agent, its options file, its run directory name.
@@ -77,8 +79,12 @@ std::vector<ReproduceRun> reproduceRuns(const ReproduceOptions& o, const fs::pat
   std::vector<ReproduceRun> runs;
   if (o.table == 1) {
     // FeudalNav and its wrappers (feudalnav+sling) read --models.
-    for (const std::string& agent : agentCatalog().names())
-      runs.push_back({agent, agent.rfind("feudalnav", 0) == 0 ? feudalnavConfig(agent, "") : "", agent});
+    for (const std::string& agent : o.agents.empty() ? agentCatalog().names() : o.agents) {
+      if (!agentCatalog().find(agent)) agentCatalog().resolve(agent);  // the unknown-agent error, before any run
+      std::string dir = agent;
+      std::replace(dir.begin(), dir.end(), ':', '-');  // py:module:Class
+      runs.push_back({agent, agent.rfind("feudalnav", 0) == 0 ? feudalnavConfig(agent, "") : "", dir});
+    }
     return runs;
   }
   if (o.table != 2) fail("--table must be 1 or 2, got {}", o.table);
@@ -281,6 +287,8 @@ void registerReproduceCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--models", o->models, "FeudalNav model directory (default: the shipped models/feudalnav-cpu)");
   cmd->add_option("--limit", o->limit, "at most this many episodes per split (0 = all)")->capture_default_str();
+  cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
+      ->delimiter(',');
   cmd->callback([o] { reproduce(*o); });
 }
 

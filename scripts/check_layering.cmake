@@ -30,10 +30,11 @@ set(layering_table
   "agents/*: core sim agents demos learn"
   "eval: core sim scenes nav episodes metrics agents"
   "apps: *"
+  "python: *"
   "tests: *"
 )
 # The library dirs scanned, and every dir whose headers count as ours.
-set(library_dirs core sim scenes nav episodes metrics agents demos learn eval apps)
+set(library_dirs core sim scenes nav episodes metrics agents demos learn eval apps python)
 set(our_dirs ${library_dirs} tests)
 
 if(NOT DEFINED ROOT OR ROOT STREQUAL "")

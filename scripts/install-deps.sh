@@ -17,6 +17,7 @@ packages=(
   libtorch-dev
   zlib1g-dev libpng-dev
   libopenblas0-openmp
+  pybind11-dev python3-dev python3-numpy python3-pytest
 )
 
 sudo_cmd=()

@@ -6,6 +6,8 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <fstream>
+#include <string>
 #include <vector>
 
 namespace navbench::sim {
@@ -61,6 +63,28 @@ cv::Mat readRgb(const std::string& path) {
   cv::Mat rgb;
   cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
   return rgb;
+}
+
+void writeNpy(const std::string& path, const cv::Mat& image) {
+  if (!image.isContinuous() || (image.depth() != CV_8U && image.depth() != CV_32F) || image.channels() > 4)
+    fail("writeNpy '{}': want a continuous 8-bit or float image, got type {}", path, image.type());
+  static_assert(sizeof(float) == 4, "float32");
+  std::string shape = std::to_string(image.rows) + ", " + std::to_string(image.cols);
+  if (image.channels() > 1) shape += ", " + std::to_string(image.channels());
+  std::string header = "{'descr': '" + std::string(image.depth() == CV_8U ? "|u1" : "<f4") +
+                       "', 'fortran_order': False, 'shape': (" + shape + "), }";
+  // Format 1.0: magic, version, a 2-byte header length; header padded with
+  // spaces and a newline so the data starts on a 64-byte boundary.
+  const size_t unpadded = 10 + header.size() + 1;
+  header += std::string((64 - unpadded % 64) % 64, ' ') + "\n";
+  std::ofstream out(path, std::ios::binary);
+  const uint16_t len = static_cast<uint16_t>(header.size());
+  out.write("\x93NUMPY\x01\x00", 8);
+  out.put(static_cast<char>(len & 0xff));
+  out.put(static_cast<char>(len >> 8));
+  out << header;
+  out.write(reinterpret_cast<const char*>(image.data), static_cast<std::streamsize>(image.total() * image.elemSize()));
+  if (!out) fail("cannot write '{}'", path);
 }
 
 }  // namespace navbench::sim

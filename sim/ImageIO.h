@@ -1,5 +1,6 @@
 #pragma once
-// PNG output for people: RGB frames and colour-mapped depth.
+// PNG output for people (RGB frames, colour-mapped depth) and .npy output
+// for programs (exact values).
 #include <opencv2/core.hpp>
 
 #include <string>
@@ -14,5 +15,9 @@ void writePng(const std::string& path, const cv::Mat& rgb);
 cv::Mat colorizeDepth(const cv::Mat& depth, float max_depth = 0.0f);
 /// Reads a PNG/JPEG as RGB; throws navbench::Error when missing or corrupt.
 cv::Mat readRgb(const std::string& path);
+/// Writes a continuous CV_8U or CV_32F image (1 or 3 channels) as a NumPy
+/// .npy file (H x W or H x W x C, little-endian), bit for bit. Throws
+/// navbench::Error naming the path when it cannot be written.
+void writeNpy(const std::string& path, const cv::Mat& image);
 
 }  // namespace navbench::sim

@@ -132,3 +132,11 @@ if(NAVBENCH_TORCH)
   target_compile_definitions(test_bc_agents PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
     NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
+
+# The Python module under pytest (python/tests), on the quick evaluation data.
+if(NAVBENCH_PY)
+  add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
+    ${PROJECT_SOURCE_DIR}/python/tests)
+  set_tests_properties(python_module PROPERTIES FIXTURES_REQUIRED eval_quick TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NAVBENCH_CLI=$<TARGET_FILE:navbench>;NAVBENCH_EVAL_DATA=${NAVBENCH_EVAL_DATA}")
+endif()

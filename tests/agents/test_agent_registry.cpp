@@ -147,6 +147,39 @@ TEST(AgentRegistry, DuplicateNameRejected) {
   EXPECT_THROW(r.add(a), navbench::Error);
 }
 
+TEST(AgentRegistry, FamiliesMakeMembersOnceAndTakeEveryOption) {
+  AgentRegistry r = AgentRegistry::builtin();
+  int made = 0;
+  r.addFamily("fam:", "fam:<name>", [&made](const std::string& name) {
+    if (name.size() <= 4) fail("agent '{}': a family member needs a name after fam:", name);
+    ++made;
+    AgentInfo info;
+    info.name = name;
+    info.configure = [](AgentOptions& o) {
+      const std::string all = o.takeAll();
+      return statelessModel([] { return std::unique_ptr<Agent>(); });
+    };
+    return info;
+  });
+  const AgentInfo* a = r.find("fam:one");
+  ASSERT_NE(a, nullptr);
+  EXPECT_EQ(a->name, "fam:one");
+  EXPECT_EQ(r.find("fam:one"), a);  // kept, not made again
+  EXPECT_EQ(made, 1);
+  EXPECT_EQ(r.find("other"), nullptr);
+  EXPECT_THROW(r.find("fam:"), Error);
+  // Every given option is taken (no unknown-key error) and resolved as given.
+  const AgentSpec spec = r.resolve("fam:one", "speed: 3\nname: x\nlist: [1, 2]\n");
+  EXPECT_NE(spec.optionsYaml().find("speed: 3"), std::string::npos);
+  EXPECT_NE(spec.optionsYaml().find("name: x"), std::string::npos);
+  try {
+    r.resolve("nobody");
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fam:<name>"), std::string::npos) << e.what();
+  }
+}
+
 TEST(RandomAgent, NeverStopsAndIsUniform) {
   auto agent = AgentRegistry::builtin().resolve("random").model()->newAgent();
   std::array<int, 4> counts{};

@@ -1,0 +1,14 @@
+#pragma once
+// Plugins beside the navbench executable (libnavbench_torch.so,
+// libnavbench_python_agents.so): loaded once, on first use, so commands that
+// do not need them start without their libraries.
+#include <string>
+
+namespace navbench::app {
+
+/// The entry-table function `symbol` of the plugin `file` in the directory of
+/// the running executable, or null with `error` saying why (`missing` is the
+/// message when the file is absent: the build left it out).
+void* pluginEntry(const std::string& file, const char* symbol, const std::string& missing, std::string& error);
+
+}  // namespace navbench::app

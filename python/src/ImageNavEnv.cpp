@@ -1,0 +1,109 @@
+#include "ImageNavEnv.h"
+
+#include "core/Error.h"
+#include "episodes/Dataset.h"
+
+namespace navbench::python {
+
+namespace {
+metrics::Point3 point(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
+metrics::Point3 point(const std::array<double, 3>& p) { return {p[0], p[1], p[2]}; }
+}  // namespace
+
+ImageNavEnv::ImageNavEnv(const std::string& episodes_dir, const std::string& scenes_dir, ImageNavEnvConfig config)
+    : config_(config), cache_(config.up, sim::AgentShape{}) {
+  if (config_.width < 1 || config_.height < 1)
+    fail("ImageNavEnv: size {}x{} must be positive", config_.width, config_.height);
+  if (config_.max_steps < 1) fail("ImageNavEnv: max_steps {} must be >= 1", config_.max_steps);
+  episodes_ = episodes::readDataset(episodes_dir);
+  if (episodes_.empty()) fail("ImageNavEnv: '{}' holds no episodes", episodes_dir);
+  for (const episodes::Episode& e : episodes_) scene_paths_.push_back(episodes::resolveScenePath(e, scenes_dir, episodes_dir));
+}
+
+const episodes::Episode& ImageNavEnv::episode() const {
+  if (!started_) fail("ImageNavEnv: no episode yet (call reset)");
+  return episodes_[index_];
+}
+
+const sim::Pose& ImageNavEnv::pose() const {
+  if (!sim_) fail("ImageNavEnv: no episode yet (call reset)");
+  return sim_->pose();
+}
+
+const sim::Observation& ImageNavEnv::reset(std::optional<size_t> index) {
+  const size_t i = index.value_or(next_);
+  if (i >= episodes_.size()) fail("ImageNavEnv: episode index {} is out of range (0..{})", i, episodes_.size() - 1);
+  running_ = false;
+  const episodes::Episode& ep = episodes_[i];
+  const sim::Pose start = ep.start.toPose(), goal = ep.goal.toPose();
+  if (!start.isFinite() || !goal.isFinite())
+    fail("ImageNavEnv: episode {} ({}): start or goal pose is not finite", ep.episode_id, ep.split().name());
+  if (!resources_ || resources_->path != scene_paths_[i]) {
+    sim_.reset();  // one EGL context at a time
+    follower_.reset();
+    resources_ = cache_.get(scene_paths_[i]);
+    sim::SimulatorConfig sc;
+    sc.camera.width = config_.width;
+    sc.camera.height = config_.height;
+    sim_ = std::make_unique<sim::Simulator>(resources_->scene, resources_->collision, sc);
+    follower_ = std::make_unique<nav::ShortestPathFollower>(*resources_->geodesic, sc.forward_step, sc.turn_deg);
+  }
+  if (!resources_->space->snap(start.position, 0.1f))
+    fail("ImageNavEnv: episode {} ({}): start [{:.3f}, {:.3f}, {:.3f}] is not navigable in '{}'", ep.episode_id,
+         ep.split().name(), start.position.x(), start.position.y(), start.position.z(), scene_paths_[i]);
+  goal_ = sim_->renderAt(goal);
+  obs_ = &sim_->reset(start);
+  follower_->reset();
+  index_ = i;
+  next_ = (i + 1) % episodes_.size();
+  started_ = running_ = true;
+  terminated_ = truncated_ = false;
+  steps_ = collisions_ = 0;
+  path_ = 0.0;
+  outcome_.reset();
+  return *obs_;
+}
+
+const sim::Observation& ImageNavEnv::step(sim::Action action) {
+  if (!running_)
+    fail("ImageNavEnv: step() with no episode running ({})", started_ ? "it ended: call reset" : "call reset first");
+  ++steps_;
+  if (action == sim::Action::Stop) {
+    terminated_ = true;
+  } else {
+    obs_ = &sim_->step(action);
+    path_ += obs_->moved;
+    collisions_ += obs_->collided ? 1 : 0;
+    truncated_ = steps_ >= config_.max_steps;
+  }
+  if (terminated_ || truncated_) finish();
+  return *obs_;
+}
+
+void ImageNavEnv::finish() {
+  running_ = false;
+  const episodes::Episode& ep = episodes_[index_];
+  metrics::EpisodeEnd end;
+  end.final_position = point(sim_->pose().position);
+  end.goal_position = point(ep.goal.position);
+  end.stop_called = terminated_;
+  end.length_shortest = ep.length_shortest;
+  end.path_length = path_;
+  const metrics::EpisodeScore s = metrics::scoreEpisode(end);
+  outcome_ = EpisodeOutcome{s.success, s.spl, s.final_distance_to_goal, std::string(metrics::terminationName(s.termination))};
+}
+
+double ImageNavEnv::distanceToGoal() const {
+  return metrics::euclideanDistance(point(pose().position), point(episode().goal.position));
+}
+
+double ImageNavEnv::geodesicToGoal() const {
+  return resources_->geodesic->distance(pose().position, episode().goal.toPose().position);
+}
+
+sim::Action ImageNavEnv::shortestPathAction() {
+  if (!running_) fail("ImageNavEnv: shortest_path_action() with no episode running");
+  return follower_->nextAction(sim_->pose(), episode().goal.toPose().position);
+}
+
+}  // namespace navbench::python

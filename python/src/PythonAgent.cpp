@@ -1,0 +1,256 @@
+// libnavbench_python_agents.so: Python classes as navbench agents. The
+// interpreter is embedded once per process; every call into Python holds the
+// GIL, and nothing else does, so workers simulate and render in parallel
+// while one of them runs Python.
+//
+// The class's contract (README, "Python agents"):
+//   __init__(**options)        the --agent-config mapping as keyword arguments
+//   reset(goal, seed)          goal = {"rgb": H x W x 3 uint8, "depth": H x W float32}
+//   act(obs) -> action         obs = {"rgb", "depth", "collided"}; action = "move_forward",
+//                              "turn_left", "turn_right", "stop" (or a navbench.Action)
+//   act_batch(agents, observations) -> actions   optional, a classmethod or
+//                              staticmethod: one call for a worker's batch (#5's batched step)
+#include "apps/PythonEntry.h"
+
+#include "core/Error.h"
+
+#include <dlfcn.h>
+#include <pybind11/embed.h>
+#include <pybind11/numpy.h>
+#include <yaml-cpp/yaml.h>
+
+#include <cstring>
+#include <filesystem>
+#include <mutex>
+#include <regex>
+
+namespace py = pybind11;
+
+namespace navbench::python {
+
+namespace {
+
+/// Python's message and traceback of the exception being handled.
+std::string pythonError(const py::error_already_set& e) { return e.what(); }
+
+/// Starts the interpreter once: libpython promoted to the global namespace
+/// (the plugin was loaded RTLD_LOCAL, and numpy's extension modules look
+/// Python's symbols up globally), the working directory and navbench's own
+/// module on sys.path, then the GIL released for the workers.
+void startInterpreter() {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    Dl_info where{};
+    if (::dladdr(reinterpret_cast<void*>(&Py_Initialize), &where) && where.dli_fname)
+      ::dlopen(where.dli_fname, RTLD_NOW | RTLD_GLOBAL | RTLD_NOLOAD);
+    py::initialize_interpreter(false);  // Ctrl-C stays navbench's
+    {
+      py::module_ sys = py::module_::import("sys");
+      py::list path = sys.attr("path");
+      path.insert(0, std::filesystem::current_path().string());
+      Dl_info self{};
+      if (::dladdr(reinterpret_cast<void*>(&startInterpreter), &self) && self.dli_fname) {
+        // build/apps/libnavbench_python_agents.so -> build/python (the navbench module).
+        const std::filesystem::path module_dir = std::filesystem::path(self.dli_fname).parent_path().parent_path() / "python";
+        if (std::filesystem::exists(module_dir / "navbench")) path.append(module_dir.string());
+      }
+    }
+    // pybind11's numpy API is a function-local static whose first use
+    // imports numpy, which may hand the GIL to another thread mid-import: a
+    // worker then blocks on the static while holding the GIL. Made here,
+    // before any worker runs.
+    py::array_t<uint8_t> warm(1);
+    PyEval_SaveThread();
+  });
+}
+
+py::object fromYaml(const YAML::Node& n) {
+  switch (n.Type()) {
+    case YAML::NodeType::Sequence: {
+      py::list l;
+      for (const auto& v : n) l.append(fromYaml(v));
+      return std::move(l);
+    }
+    case YAML::NodeType::Map: {
+      py::dict d;
+      for (const auto& kv : n) d[py::str(kv.first.as<std::string>())] = fromYaml(kv.second);
+      return std::move(d);
+    }
+    case YAML::NodeType::Scalar: {
+      const std::string& s = n.Scalar();
+      if (n.Tag() == "!") return py::str(s);  // quoted: a string
+      static const std::regex integer(R"([-+]?[0-9]+)");
+      if (std::regex_match(s, integer)) return py::int_(n.as<long long>());
+      double d;
+      if (YAML::convert<double>::decode(n, d)) return py::float_(d);
+      bool b;
+      if (s == "true" || s == "false" || s == "True" || s == "False") {
+        YAML::convert<bool>::decode(n, b);
+        return py::bool_(b);
+      }
+      return py::str(s);
+    }
+    default:
+      return py::none();
+  }
+}
+
+py::array copyArray(const cv::Mat& m) {
+  if (m.empty()) return py::array(py::dtype::of<uint8_t>(), std::vector<py::ssize_t>{0});
+  std::vector<py::ssize_t> shape{m.rows, m.cols};
+  if (m.channels() > 1) shape.push_back(m.channels());
+  py::array out(m.depth() == CV_8U ? py::dtype::of<uint8_t>() : py::dtype::of<float>(), shape);
+  const cv::Mat c = m.isContinuous() ? m : m.clone();
+  std::memcpy(out.mutable_data(), c.data, c.total() * c.elemSize());
+  return out;
+}
+
+py::dict observationDict(const agents::StepObservation& o) {
+  py::dict d;
+  d["rgb"] = copyArray(o.rgb);
+  d["depth"] = copyArray(o.depth);
+  d["collided"] = o.collided;
+  return d;
+}
+
+sim::Action actionOf(const py::handle& a, const std::string& who) {
+  try {
+    if (py::isinstance<py::str>(a)) return sim::parseAction(a.cast<std::string>());
+    if (py::hasattr(a, "label")) return sim::parseAction(a.attr("label").cast<std::string>());
+  } catch (const Error& e) {
+    fail("{} returned {}: {}", who, py::repr(a).cast<std::string>(), e.what());
+  }
+  fail("{} returned {} (want \"move_forward\", \"turn_left\", \"turn_right\", \"stop\" or a navbench.Action)", who,
+       py::repr(a).cast<std::string>());
+}
+
+class PyAgentModel;
+
+/// One episode slot: an instance of the class.
+class PyAgentState final : public agents::Agent {
+ public:
+  PyAgentState(const PyAgentModel& model, py::object self) : model_(model), self_(std::move(self)) {}
+  ~PyAgentState() override {
+    py::gil_scoped_acquire gil;
+    self_ = py::object();
+  }
+  void reset(const agents::EpisodeStart& start) override;
+  sim::Action act(const agents::StepObservation& obs) override;
+  py::object& self() { return self_; }
+
+ private:
+  const PyAgentModel& model_;
+  py::object self_;
+};
+
+class PyAgentModel final : public agents::AgentModel {
+ public:
+  PyAgentModel(const std::string& module, const std::string& cls, const std::string& yaml, const std::string& source)
+      : name_(module + "." + cls) {
+    py::gil_scoped_acquire gil;
+    try {
+      cls_ = py::module_::import(module.c_str()).attr(cls.c_str());
+    } catch (const py::error_already_set& e) {
+      fail("Python agent {}: cannot load it: {}", name_, pythonError(e));
+    }
+    for (const char* method : {"reset", "act"})
+      if (!py::hasattr(cls_, method)) fail("Python agent {}: the class has no {}() method", name_, method);
+    batched_ = py::hasattr(cls_, "act_batch");
+    kwargs_ = py::dict();  // members are made before the GIL is held: null until here
+    if (!yaml.empty()) {
+      YAML::Node n;
+      try {
+        n = YAML::Load(yaml);
+      } catch (const YAML::Exception& e) {
+        fail("{}: agent options are not valid YAML: {}", source, e.what());
+      }
+      kwargs_ = fromYaml(n);
+    }
+  }
+  ~PyAgentModel() override {
+    py::gil_scoped_acquire gil;
+    cls_ = py::object();
+    kwargs_ = py::object();
+  }
+
+  std::unique_ptr<agents::Agent> newAgent() const override {
+    py::gil_scoped_acquire gil;
+    try {
+      return std::make_unique<PyAgentState>(*this, cls_(**kwargs_.cast<py::dict>()));
+    } catch (const py::error_already_set& e) {
+      fail("Python agent {}: {}(**options) failed: {}", name_, name_, pythonError(e));
+    }
+  }
+
+  void actBatch(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                std::vector<sim::Action>& actions, std::vector<std::string>& errors) const override {
+    if (!batched_) return AgentModel::actBatch(agents, obs, actions, errors);
+    py::gil_scoped_acquire gil;
+    try {
+      py::list selves, observations;
+      for (size_t i = 0; i < agents.size(); ++i) {
+        selves.append(static_cast<PyAgentState&>(*agents[i]).self());
+        observations.append(observationDict(obs[i]));
+      }
+      const py::object out = cls_.attr("act_batch")(selves, observations);
+      const py::list got = py::list(out);
+      if (got.size() != agents.size())
+        fail("Python agent {}: act_batch returned {} actions for {} observations", name_, got.size(), agents.size());
+      for (size_t i = 0; i < agents.size(); ++i) {
+        try {
+          actions[i] = actionOf(got[i], name_ + ".act_batch");
+        } catch (const std::exception& e) {
+          errors[i] = e.what();
+        }
+      }
+    } catch (const py::error_already_set& e) {
+      for (std::string& err : errors) err = "Python agent " + name_ + ".act_batch: " + pythonError(e);
+    } catch (const std::exception& e) {
+      for (std::string& err : errors) err = e.what();
+    }
+  }
+
+  const std::string& name() const { return name_; }
+
+ private:
+  std::string name_;
+  py::object cls_, kwargs_;
+  bool batched_ = false;
+};
+
+void PyAgentState::reset(const agents::EpisodeStart& start) {
+  py::gil_scoped_acquire gil;
+  try {
+    py::dict goal;
+    goal["rgb"] = copyArray(start.goal.rgb);
+    goal["depth"] = copyArray(start.goal.depth);
+    self_.attr("reset")(goal, start.seed);
+  } catch (const py::error_already_set& e) {
+    fail("Python agent {}.reset: {}", model_.name(), pythonError(e));
+  }
+}
+
+sim::Action PyAgentState::act(const agents::StepObservation& obs) {
+  py::gil_scoped_acquire gil;
+  try {
+    return actionOf(self_.attr("act")(observationDict(obs)), model_.name() + ".act");
+  } catch (const py::error_already_set& e) {
+    fail("Python agent {}.act: {}", model_.name(), pythonError(e));
+  }
+}
+
+std::shared_ptr<const agents::AgentModel> loadPythonAgent(const std::string& module, const std::string& cls,
+                                                          const std::string& options_yaml, const std::string& source) {
+  startInterpreter();
+  return std::make_shared<PyAgentModel>(module, cls, options_yaml, source);
+}
+
+}  // namespace
+
+}  // namespace navbench::python
+
+extern "C" __attribute__((visibility("default"))) const navbench::app::PythonEntryPoints* navbench_python_entry_points() {
+  static const navbench::app::PythonEntryPoints table{navbench::app::kPythonEntryPointsVersion,
+                                                      &navbench::python::loadPythonAgent};
+  return &table;
+}
