@@ -5,6 +5,7 @@ add_executable(navbench
   cmd_render.cpp
   cmd_bench_sim.cpp
   cmd_table.cpp
+  cmd_report.cpp
   cmd_eval.cpp
   cmd_reproduce.cpp
   cmd_episodes.cpp
@@ -16,6 +17,7 @@ add_executable(navbench
   DemoSheet.cpp
   Plugin.cpp
   PythonPlugin.cpp
+  Mpi.cpp
 )
 navbench_include_root(navbench apps)
 target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav navbench_feudalnav_maps navbench_sling navbench_bc CLI11::CLI11
@@ -29,6 +31,11 @@ target_compile_definitions(navbench PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURC
 target_link_libraries(navbench PRIVATE navbench_learn_headers ${CMAKE_DL_LIBS})
 if(NAVBENCH_PY)
   add_dependencies(navbench navbench_python_agents)  # python/CMakeLists.txt
+endif()
+# `eval --mpi`, `reproduce --mpi`: MPI when found (Debian's libopenmpi-dev).
+if(MPI_CXX_FOUND)
+  target_link_libraries(navbench PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(navbench PRIVATE NAVBENCH_HAVE_MPI=1)
 endif()
 if(NAVBENCH_TORCH)
   add_dependencies(navbench navbench_torch)

@@ -8,6 +8,7 @@ namespace navbench::app {
 
 /// `navbench table RUN_DIR...`: the paper-layout table of runs (cmd_table.cpp).
 void registerTableCommand(CLI::App& app);
+void registerReportCommand(CLI::App& app);
 /// `navbench eval ...`: one agent through an episode dataset (cmd_eval.cpp).
 void registerEvalCommand(CLI::App& app);
 /// `navbench reproduce --preset quick|paper ...`: the main job (cmd_reproduce.cpp).

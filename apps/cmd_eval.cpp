@@ -1,8 +1,10 @@
 // `navbench eval --agent NAME [--agent-config FILE] --episodes DIR --scenes DIR
-//  --out RUN_DIR [--threads K] [--batch B] [--limit N] [--resume] [--trajectories]`: runs one agent through
-// an episode dataset under the NRNS protocol into a run directory.
+//  --out RUN_DIR [--threads K] [--batch B] [--limit N] [--resume] [--trajectories] [--mpi]`: runs one agent
+// through an episode dataset under the NRNS protocol into a run directory
+// (with --mpi under `mpirun -np N`: shared by N ranks, rank 0 merging).
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
+#include "apps/Mpi.h"
 #include "core/ParallelFor.h"
 #include "eval/EvalRun.h"
 #include "metrics/Summary.h"
@@ -20,6 +22,7 @@ void registerEvalCommand(CLI::App& app) {
   auto opts = std::make_shared<EvalRunOptions>();
   auto progress = std::make_shared<std::string>("auto");
   auto json = std::make_shared<bool>(false);
+  auto mpi = std::make_shared<bool>(false);
   opts->threads = hardwareThreads();
   opts->registry = &agentCatalog();
   CLI::App* cmd = app.add_subcommand("eval", "run an agent through an episode dataset into a run directory");
@@ -45,9 +48,12 @@ void registerEvalCommand(CLI::App& app) {
   cmd->add_option("--progress", *progress, "auto (live on a terminal), live, log or quiet")
       ->capture_default_str();
   cmd->add_flag("--json", *json, "print summary.json instead of the table");
-  cmd->callback([opts, progress, json] {
+  cmd->add_flag("--mpi", *mpi, "under mpirun: the ranks share the episodes; rank 0 merges and prints the table");
+  cmd->callback([opts, progress, json, mpi] {
     opts->progress = parseProgressStyle(*progress);
+    if (*mpi) opts->shard = mpiShard();
     const EvalRunOutcome outcome = runEvalToDirectory(*opts);
+    if (opts->shard.rank != 0) return;  // rank 0 speaks for the run
     if (*json) {
       std::printf("%s", metrics::summaryJson(outcome.records).c_str());
     } else {

@@ -10,6 +10,7 @@
 #include "agents/feudalnav/FeudalNavConfig.h"
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
+#include "apps/Mpi.h"
 #include "core/ParallelFor.h"
 #include "eval/EvalRun.h"
 #include "eval/RunDirectory.h"
@@ -56,6 +57,7 @@ struct ReproduceOptions {
   std::string models;  ///< FeudalNav model directory ("" = the shipped models/feudalnav-cpu)
   int limit = 0;       ///< episodes per split (0 = the preset's all)
   std::vector<std::string> agents;  ///< Table 1's agents ("" = every registered one); py:module:Class too
+  bool mpi = false;                 ///< under mpirun: every run shared by the ranks (eval/EvalRun.h)
 };
 
 /// One run of reproduce: an agent, its options file, its run directory name.
@@ -106,10 +108,12 @@ void reproduce(const ReproduceOptions& o) {
   const Progress::Style style = parseProgressStyle(o.progress);
   const fs::path out(o.out);
   std::error_code ec;
-  if (!o.resume && fs::exists(out, ec) && !fs::is_empty(out, ec)) {
+  const EvalRunOptions::Shard shard = o.mpi ? mpiShard() : EvalRunOptions::Shard{};
+  const bool lead = shard.rank == 0;
+  if (lead && !o.resume && fs::exists(out, ec) && !fs::is_empty(out, ec)) {
     fail("'{}' already holds results; pass --resume to continue it or choose another --out", out.string());
   }
-  fs::create_directories(out, ec);
+  if (lead) fs::create_directories(out, ec);
   if (ec) fail("cannot create '{}': {}", out.string(), ec.message());
 
   auto cache = std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
@@ -120,7 +124,10 @@ void reproduce(const ReproduceOptions& o) {
   dreq.seed = o.seed;
   dreq.threads = o.threads;
   dreq.quiet = style == Progress::Style::Quiet;
+  // Rank 0 generates missing data; the others then find it ready.
+  if (!lead) shard.barrier();
   const BenchmarkData data = prepareBenchmarkData(dreq, cache);
+  if (lead && shard.barrier) shard.barrier();
 
   std::vector<metrics::EpisodeResult> all;
   std::vector<metrics::AblationRow> ablation;
@@ -142,6 +149,7 @@ void reproduce(const ReproduceOptions& o) {
     e.height = o.height;
     e.progress = style;
     e.cache = cache;
+    e.shard = shard;
     EvalRunOutcome r;
     try {
       r = runEvalToDirectory(e);
@@ -152,12 +160,14 @@ void reproduce(const ReproduceOptions& o) {
       continue;
     }
     all.insert(all.end(), r.records.begin(), r.records.end());
+    if (!lead) continue;  // rank 0 speaks for the runs
     if (o.table == 2) {
       const eval::RunConfig config = eval::readRunConfig(e.out);
       for (auto& row : r.table)
         ablation.push_back({metrics::ablationOfOptions(config.agent_options, e.out), row});
     }
   }
+  if (!lead) return;
   if (o.table == 2) {
     for (const auto& row : metrics::paperAblationRows()) ablation.push_back(row);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -287,6 +297,7 @@ void registerReproduceCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--models", o->models, "FeudalNav model directory (default: the shipped models/feudalnav-cpu)");
   cmd->add_option("--limit", o->limit, "at most this many episodes per split (0 = all)")->capture_default_str();
+  cmd->add_flag("--mpi", o->mpi, "under mpirun: each run's episodes shared by the ranks; rank 0 writes the tables");
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
       ->delimiter(',');
   cmd->callback([o] { reproduce(*o); });

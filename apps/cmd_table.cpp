@@ -1,4 +1,4 @@
-// `navbench table RUN_DIR... [--table 1|2] [--format md|csv|latex] [--with-paper] [--with-ablation] [--json]`:
+// `navbench table RUN_DIR... [--table 1|2] [--format md|csv|latex|html] [--with-paper] [--with-ablation] [--json]`:
 // the paper's Table 1 layout (or Table 2's, the FeudalNav ablation, with its
 // MPM / WayNet / LLW columns) from the episode records of one or more runs.
 #include "apps/Commands.h"
@@ -137,8 +137,8 @@ void registerTableCommand(CLI::App& app) {
                   "read from each run's config.yaml")
       ->check(CLI::IsMember({1, 2}))
       ->capture_default_str();
-  cmd->add_option("--format", options->format, "md, csv (tidy) or latex")
-      ->check(CLI::IsMember({"md", "csv", "latex"}));
+  cmd->add_option("--format", options->format, "md, csv (tidy), latex or html (a <table>)")
+      ->check(CLI::IsMember({"md", "csv", "latex", "html"}));
   cmd->add_flag("--with-paper", options->with_paper,
                 "add the paper's published rows of the chosen table, marked (paper)");
   cmd->add_flag("--with-ablation", options->with_ablation,

@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   CLI::App* bench = app.add_subcommand("bench", "speed benchmarks printing machine-readable figures");
   bench->require_subcommand(1);
   navbench::app::registerTableCommand(app);
+  navbench::app::registerReportCommand(app);
   navbench::app::registerEvalCommand(app);
   navbench::app::registerReproduceCommand(app);
   navbench::app::registerBenchEvalCommand(*bench);

@@ -2,6 +2,7 @@
 # directories, benchmark data, pictures), linked by the CLI and by tests.
 add_library(navbench_eval STATIC
   BenchmarkData.cpp
+  HtmlReport.cpp
   Evaluator.cpp
   EvalRun.cpp
   MapOverlay.cpp

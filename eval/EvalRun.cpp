@@ -12,10 +12,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
+#include <optional>
 
 namespace fs = std::filesystem;
 
@@ -122,6 +125,28 @@ Progress::Style parseProgressStyle(const std::string& s) {
 }
 
 
+size_t mergeRankLogs(const fs::path& run_dir, bool fsync_each) {
+  const fs::path ranks = run_dir / "ranks";
+  if (!fs::is_directory(ranks)) return 0;
+  std::vector<std::pair<int, fs::path>> files;
+  for (const auto& e : fs::directory_iterator(ranks)) {
+    const std::string name = e.path().filename().string();
+    int r = -1;
+    if (std::sscanf(name.c_str(), "rank-%d.jsonl", &r) == 1 && r >= 0) files.push_back({r, e.path()});
+  }
+  std::sort(files.begin(), files.end());
+  metrics::RunLog::Options options;
+  options.fsync_each = fsync_each;
+  metrics::RunLog log(run_dir, metrics::RunLog::Mode::Resume, options);
+  size_t moved = 0;
+  for (const auto& [r, file] : files)
+    for (const metrics::EpisodeResult& rec : metrics::readRunLog(file, true).records) moved += log.append(rec) ? 1 : 0;
+  for (const auto& [r, file] : files) fs::remove(file);  // every record is in episodes.jsonl now
+  std::error_code ec;
+  fs::remove(ranks, ec);  // when empty
+  return moved;
+}
+
 EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   if (o.threads < 1) fail("--threads must be >= 1, got {}", o.threads);
   if (o.batch < 1) fail("--batch must be >= 1, got {}", o.batch);
@@ -143,14 +168,34 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   req.sim.camera.height = o.height;
   const YAML::Node config = resolvedConfig(o, spec, req, req.episodes);
 
-  RunDirectory dir(o.out, yamlText(config), o.resume);
+  const EvalRunOptions::Shard& shard = o.shard;
+  const bool sharded = static_cast<bool>(shard.barrier);
+  if (shard.ranks < 1 || shard.rank < 0 || shard.rank >= shard.ranks)
+    fail("rank {} of {} ranks is out of range", shard.rank, shard.ranks);
+  const bool lead = shard.rank == 0;
+  // Rank 0 creates (or checks) the directory and folds in the rank logs an
+  // interrupted run left; the others then join the directory it made.
+  std::optional<RunDirectory> made;
+  if (lead) {
+    made.emplace(o.out, yamlText(config), o.resume);
+    if (const size_t moved = mergeRankLogs(made->path(), o.fsync_each); moved > 0)
+      std::fprintf(stderr, "navbench: %s: %zu records of an earlier run's ranks merged into %s\n", o.out.c_str(), moved,
+                   metrics::kRunLogFileName);
+  }
+  if (sharded) shard.barrier();
+  if (!lead) made.emplace(o.out, yamlText(config), /*resume=*/true);
+  const RunDirectory& dir = *made;
   metrics::RunLog::Options logOptions;
   logOptions.fsync_each = o.fsync_each;
-  metrics::RunLog log(dir.path(), o.resume ? metrics::RunLog::Mode::Resume : metrics::RunLog::Mode::Create,
-                      logOptions);
-  const metrics::RunLogContents& existing = log.existing();
+  if (sharded) logOptions.file_name = fmt::format("rank-{}.jsonl", shard.rank);
+  metrics::RunLog log(sharded ? dir.path() / "ranks" : dir.path(),
+                      o.resume || sharded ? metrics::RunLog::Mode::Resume : metrics::RunLog::Mode::Create, logOptions);
+  // What is finished is what episodes.jsonl holds (the rank logs were merged into it).
+  const metrics::RunLogContents main_log =
+      sharded ? metrics::readRunLog(dir.path() / metrics::kRunLogFileName, true) : metrics::RunLogContents{};
+  const metrics::RunLogContents& existing = sharded ? main_log : log.existing();
   if (existing.truncated_tail) {
-    std::fprintf(stderr, "navbench: %s: %s; redoing that episode\n", log.file().c_str(),
+    std::fprintf(stderr, "navbench: %s: %s; redoing that episode\n", (dir.path() / metrics::kRunLogFileName).c_str(),
                  existing.truncated_tail->c_str());
   }
 
@@ -167,10 +212,17 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
     }
   }
   const size_t total = todo.size() + outcome.skipped;
+  if (sharded) {  // this rank's deal of what is left
+    std::vector<EvalEpisode> mine;
+    for (size_t i = static_cast<size_t>(shard.rank); i < todo.size(); i += static_cast<size_t>(shard.ranks))
+      mine.push_back(std::move(todo[i]));
+    todo = std::move(mine);
+  }
   req.episodes = std::move(todo);
   if (o.trajectories) req.trajectories_dir = (dir.path() / "trajectories").string();
 
-  Progress progress(spec.name(), total, outcome.skipped, o.progress);
+  const std::string label = sharded ? fmt::format("{} [rank {}/{}]", spec.name(), shard.rank, shard.ranks) : spec.name();
+  Progress progress(label, sharded ? req.episodes.size() : total, sharded ? 0 : outcome.skipped, o.progress);
   req.on_result = [&](const metrics::EpisodeResult& r) {
     log.append(r);
     progress.episodeDone(r.success, r.steps);
@@ -198,10 +250,19 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
     std::getline(stamp, line);
     session.dataset_generation = line;
   }
-  dir.writeProvenance(session);
+  session.ranks = shard.ranks;
+  if (lead) dir.writeProvenance(session);
 
   outcome.stats = runEvaluation(spec, req);
   progress.finish();
+  if (sharded) {
+    shard.barrier();  // every rank's records are in its log
+    if (!lead) {
+      outcome.records = metrics::readRunLog(log.file(), true).records;
+      return outcome;
+    }
+    mergeRankLogs(dir.path(), o.fsync_each);
+  }
   dir.updateProvenance(outcome.stats);
 
   outcome.records = metrics::readRunDir(dir.path()).records;

@@ -7,6 +7,8 @@
 #include "core/Progress.h"
 #include "metrics/Aggregate.h"
 
+#include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,6 +38,17 @@ struct EvalRunOptions {
   bool trajectories = false;
   /// Scenes shared with other runs of this process (null = load afresh).
   std::shared_ptr<SceneCache> cache;
+  /// Several processes on one run (`eval --mpi`): this one is `rank` of
+  /// `ranks`, and `barrier` returns once every rank has called it. The
+  /// episodes left to run are dealt round-robin in dataset order; each rank
+  /// appends to RUN_DIR/ranks/rank-<r>.jsonl, and rank 0 merges those into
+  /// episodes.jsonl at the end (and at the start, from an interrupted run:
+  /// so does a run without MPI). No barrier: one process, as before.
+  struct Shard {
+    int rank = 0;
+    int ranks = 1;
+    std::function<void()> barrier;
+  } shard;
 };
 
 struct EvalRunOutcome {
@@ -55,8 +68,14 @@ std::vector<EvalEpisode> loadEvalEpisodes(const std::string& episodes_dir, const
 /// Parses auto|live|log|quiet; throws navbench::Error otherwise.
 Progress::Style parseProgressStyle(const std::string& text);
 
+/// Moves the records of RUN_DIR/ranks/*.jsonl (ranks in order, each file in
+/// its order) into RUN_DIR/episodes.jsonl, skipping keys it already holds,
+/// then removes those files. Returns the records moved.
+size_t mergeRankLogs(const std::filesystem::path& run_dir, bool fsync_each);
+
 /// Runs the evaluation into options.out and writes config.yaml,
-/// provenance.json, episodes.jsonl, summary.json, table.{md,csv,tex}.
+/// provenance.json, episodes.jsonl, summary.json, table.{md,csv,tex}
+/// (with a shard: rank 0 writes all but its own rank log).
 EvalRunOutcome runEvalToDirectory(const EvalRunOptions& options);
 
 }  // namespace navbench::eval

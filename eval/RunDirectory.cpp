@@ -271,6 +271,7 @@ void RunDirectory::writeProvenance(const SessionProvenance& s) const {
   session["agent"] = s.agent;
   session["threads"] = s.threads;
   session["batch"] = s.batch;
+  if (s.ranks > 1) session["ranks"] = s.ranks;
   session["model_files"] = nlohmann::ordered_json::array();
   for (const ModelFileRecord& m : s.model_files)
     session["model_files"].push_back({{"path", m.path}, {"bytes", m.bytes}, {"fnv1a64", m.fnv1a64}});

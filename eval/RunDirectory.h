@@ -34,6 +34,7 @@ struct SessionProvenance {
   std::string agent;                      ///< registered agent name
   int threads = 1;                        ///< worker threads of this session
   int batch = 1;                          ///< episodes per worker in lockstep
+  int ranks = 1;                          ///< MPI processes sharing the run (eval --mpi)
   std::vector<ModelFileRecord> model_files;  ///< every model file the agent loaded
   std::size_t episodes_total = 0;         ///< episodes of the run, finished or not
   std::size_t episodes_already_done = 0;  ///< found finished in the run log (resume)

@@ -73,7 +73,7 @@ RunLogContents readRunDir(const fs::path& run_dir) {
 }
 
 RunLog::RunLog(const fs::path& run_dir, Mode mode, Options options)
-    : file_(run_dir / kRunLogFileName), options_(options) {
+    : file_(run_dir / options.file_name), options_(options) {
   std::error_code ec;
   fs::create_directories(run_dir, ec);
   if (ec) fail("cannot create run directory '{}': {}", run_dir.string(), ec.message());

@@ -63,6 +63,8 @@ class RunLog {
     /// fsync(2) after every record: survives power loss, not only a kill.
     /// Costs about a millisecond per episode; turn off for tests and benchmarks.
     bool fsync_each = true;
+    /// The log's name inside the directory (an MPI rank writes its own).
+    std::string file_name = kRunLogFileName;
   };
 
   /// Opens RUN_DIR/episodes.jsonl, creating RUN_DIR if needed. In Resume mode

@@ -11,7 +11,7 @@ namespace navbench::metrics {
 
 namespace {
 
-constexpr std::string_view kFormatNames[] = {"md", "csv", "latex"};
+constexpr std::string_view kFormatNames[] = {"md", "csv", "latex", "html"};
 constexpr const char* kBlockTitles[] = {"Straight", "Curved"};
 constexpr const char* kColumnTitles[] = {"Easy", "Medium", "Hard", "Average"};
 
@@ -151,11 +151,50 @@ std::string latex(const std::vector<AblationRow>& rows, bool modules) {
   return out;
 }
 
+std::string html(const std::vector<AblationRow>& rows, bool modules) {
+  std::string out = "<table class=\"results\">\n<thead><tr>";
+  if (modules) {
+    for (const char* title : kModuleTitles) out += fmt::format("<th rowspan=\"2\">{}</th>", title);
+  }
+  out += "<th rowspan=\"2\">Agent</th>";
+  for (const char* title : kColumnTitles) out += fmt::format("<th colspan=\"2\">{}</th>", title);
+  out += "</tr>\n<tr>";
+  for (int i = 0; i < 4; ++i) out += "<th>Succ&uarr;</th><th>SPL&uarr;</th>";
+  out += "</tr></thead>\n<tbody>\n";
+  const int width = modules ? 12 : 9;
+  for (PathType p : kPathTypes) {
+    out += fmt::format("<tr class=\"block\"><th colspan=\"{}\">{}</th></tr>\n", width, kBlockTitles[static_cast<int>(p)]);
+    for (const AblationRow& r : rows) {
+      if (blockEmpty(r.row, p)) continue;
+      const bool paper = r.row.at(p, Column::Average).episodes == kUnknownEpisodes ||
+                         r.row.at(p, Column::Easy).episodes == kUnknownEpisodes;
+      out += paper ? "<tr class=\"paper\">" : "<tr>";
+      if (modules) {
+        for (const std::string* label : moduleLabels(r.ablation)) out += "<td>" + htmlEscape(*label) + "</td>";
+      }
+      const std::string agent = htmlEscape(r.row.agent);
+      out += "<td class=\"agent\">" + agent + "</td>";
+      for (Column c : kColumns) {
+        const Cell& cell = r.row.at(p, c);
+        for (const char* metric : {"succ", "spl"}) {
+          out += fmt::format("<td data-agent=\"{}\" data-path=\"{}\" data-column=\"{}\" data-metric=\"{}\">{}</td>", agent,
+                             pathTypeName(p), columnName(c), metric,
+                             formatPercent(metric[1] == 'u' ? cell.success : cell.spl));
+        }
+      }
+      out += "</tr>\n";
+    }
+  }
+  out += "</tbody>\n</table>\n";
+  return out;
+}
+
 std::string render(const std::vector<AblationRow>& rows, TableFormat format, bool modules) {
   switch (format) {
     case TableFormat::Markdown: return markdown(rows, modules);
     case TableFormat::Csv: return csv(rows, modules);
     case TableFormat::Latex: return latex(rows, modules);
+    case TableFormat::Html: return html(rows, modules);
   }
   NAVBENCH_ASSERT(false);
   return {};
@@ -194,10 +233,25 @@ std::string moduleLabel(const std::map<std::string, std::string>& options, const
 std::string_view tableFormatName(TableFormat f) { return kFormatNames[static_cast<int>(f)]; }
 
 TableFormat parseTableFormat(std::string_view name) {
-  for (int i = 0; i < 3; ++i) {
+  for (int i = 0; i < 4; ++i) {
     if (kFormatNames[i] == name) return static_cast<TableFormat>(i);
   }
-  fail("unknown table format '{}' (expected md, csv or latex)", name);
+  fail("unknown table format '{}' (expected md, csv, latex or html)", name);
+}
+
+std::string htmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      case '\'': out += "&#39;"; break;
+      default: out += c;
+    }
+  }
+  return out;
 }
 
 std::string formatPercent(double percent) {

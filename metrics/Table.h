@@ -10,6 +10,10 @@
 //         easy, medium, hard or average; episodes is blank for published rows
 //  latex  a tabular in the paper's column layout, one \multicolumn row per
 //         block; needs no LaTeX package
+//  html   a <table class="results">, a header row per block; each number's
+//         <td> carries data-agent, data-path (straight, curved), data-column
+//         (easy, medium, hard, average) and data-metric (succ, spl), and the
+//         rows of published results class="paper"
 //
 // The paper's Table 2 layout (the FeudalNav ablation) is the same with three
 // leading columns MPM, WayNet, LLW: in md after Path, in csv first
@@ -23,16 +27,18 @@
 
 namespace navbench::metrics {
 
-enum class TableFormat { Markdown, Csv, Latex };
+enum class TableFormat { Markdown, Csv, Latex, Html };
 
 /// Appended to the row label of an agent that read the true pose (as
 /// NRNS's metric-map baseline did): fair, but not pose-free.
 inline constexpr const char* kUsesPoseMark = " \u2020";
 
-/// "md", "csv", "latex".
+/// "md", "csv", "latex", "html".
 std::string_view tableFormatName(TableFormat format);
 /// Inverse of tableFormatName; throws navbench::Error naming the value.
 TableFormat parseTableFormat(std::string_view name);
+/// Text with &, <, >, " and ' escaped for HTML.
+std::string htmlEscape(const std::string& text);
 
 /// A percentage with one decimal, "-" for NaN.
 std::string formatPercent(double percent);

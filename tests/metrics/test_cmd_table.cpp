@@ -173,7 +173,7 @@ TEST(CmdTable, BadInputExitsNonZeroNamingTheProblem) {
 
   // Unknown format and no run dir at all: CLI usage errors.
   writeRun(dir.path() / "fine", "oracle");
-  EXPECT_NE(runCli("table '" + (dir.path() / "fine").string() + "' --format html", dir).exit_code, 0);
+  EXPECT_NE(runCli("table '" + (dir.path() / "fine").string() + "' --format docx", dir).exit_code, 0);
   EXPECT_NE(runCli("table", dir).exit_code, 0);
 }
 

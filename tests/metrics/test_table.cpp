@@ -169,10 +169,28 @@ TEST(Table, NamesAreEscapedPerFormat) {
   EXPECT_NE(formatTable(rows, TableFormat::Markdown).find("my_agent, v2 \\| 50%"), std::string::npos);
 }
 
+TEST(Table, HtmlMarksEveryNumberAndThePublishedRows) {
+  TableRow row;
+  row.agent = "a<b>";
+  row.at(PathType::Straight, Column::Easy) = {2, 0, 50.0, 25.0};
+  TableRow paper;
+  paper.agent = "X (paper)";
+  paper.at(PathType::Curved, Column::Hard) = {kUnknownEpisodes, 0, 12.34, 5.0};
+  paper.at(PathType::Curved, Column::Average) = {kUnknownEpisodes, 0, 10.0, 4.0};
+  const std::string html = formatTable({row, paper}, TableFormat::Html);
+  EXPECT_NE(html.find("<td data-agent=\"a&lt;b&gt;\" data-path=\"straight\" data-column=\"easy\" data-metric=\"succ\">50.0</td>"),
+            std::string::npos) << html;
+  EXPECT_NE(html.find("data-metric=\"spl\">25.0</td>"), std::string::npos);
+  EXPECT_NE(html.find("<tr class=\"paper\"><td class=\"agent\">X (paper)</td>"), std::string::npos) << html;
+  EXPECT_NE(html.find("data-column=\"hard\" data-metric=\"succ\">12.3</td>"), std::string::npos);
+  EXPECT_EQ(html.find("<b>"), std::string::npos);  // escaped
+}
+
 TEST(Table, FormatNames) {
   EXPECT_EQ(parseTableFormat("latex"), TableFormat::Latex);
   EXPECT_EQ(tableFormatName(TableFormat::Markdown), "md");
-  EXPECT_THROW(parseTableFormat("html"), navbench::Error);
+  EXPECT_EQ(parseTableFormat("html"), TableFormat::Html);
+  EXPECT_THROW(parseTableFormat("docx"), navbench::Error);
   EXPECT_EQ(parseColumn("average"), Column::Average);
   EXPECT_THROW(parseColumn("extreme"), navbench::Error);
 }
