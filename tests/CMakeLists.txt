@@ -129,6 +129,14 @@ target_compile_definitions(test_report PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbe
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_report navbench)
 gtest_discover_tests(test_report DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
+# Evaluation across MPI ranks (skipped where mpirun is missing).
+add_executable(test_mpi eval/test_mpi.cpp)
+target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(test_mpi PRIVATE navbench_warnings nlohmann_json::nlohmann_json fmt::fmt GTest::gtest_main)
+target_compile_definitions(test_mpi PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
+  NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+add_dependencies(test_mpi navbench)
+gtest_discover_tests(test_mpi DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
 if(NAVBENCH_TORCH)
   # The shipped FeudalNav weights on the quick test episodes.
   navbench_add_test(test_feudalnav_agent CLI FIXTURE eval_quick agents/test_feudalnav_agent.cpp
