@@ -103,7 +103,8 @@ std::string chartSvg(const std::vector<Agent>& agents, PathType p, bool spl, int
     out += fmt::format("<line x1=\"{}\" y1=\"{}\" x2=\"{}\" y2=\"{}\" stroke=\"#dddddd\"/>", kAxisWidth, y, width - 4, y);
     out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"end\">{}</text>", kAxisWidth - 4, y + 4, tick);
   }
-  const int group = n * kBarStep + kGroupGap;
+  // Groups spread over the chart's width, at least kGroupGap apart.
+  const int group = n * kBarStep + std::max(kGroupGap, (width - kAxisWidth - 16 - 4 * n * kBarStep) / 4);
   for (int g = 0; g < 4; ++g) {
     const int x0 = kAxisWidth + 8 + g * group;
     out += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>", x0 + n * kBarStep / 2, bottom + 18,
