@@ -6,6 +6,7 @@
 #include <mpi.h>
 
 #include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <thread>
 #endif
@@ -53,7 +54,23 @@ eval::EvalRunOptions::Shard mpiShard() {
   return s;
 }
 
+void runOnRanks(bool mpi, const std::function<void()>& work) {
+  if (!mpi) return work();
+  try {
+    work();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "navbench: error: %s\n", e.what());
+    std::fflush(stderr);
+    MPI_Abort(MPI_COMM_WORLD, 1);
+  }
+}
+
 #else
+
+void runOnRanks(bool mpi, const std::function<void()>& work) {
+  if (mpi) mpiShard();  // the error saying MPI is not built in
+  work();
+}
 
 eval::EvalRunOptions::Shard mpiShard() {
   fail("--mpi: this navbench was built without MPI: install libopenmpi-dev and openmpi-bin "

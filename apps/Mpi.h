@@ -4,10 +4,17 @@
 // build, asking for it is an error saying how to get it.
 #include "eval/EvalRun.h"
 
+#include <functional>
+
 namespace navbench::app {
 
 /// This rank and its barrier (a non-blocking MPI barrier polled with short
 /// sleeps, so a rank that finished early leaves the cores to the others).
 eval::EvalRunOptions::Shard mpiShard();
+
+/// Runs `work`; under MPI (`mpi`) an error ends every rank (MPI_Abort)
+/// after printing it, since the others may be waiting at a barrier for this
+/// one. Without MPI the error propagates as usual.
+void runOnRanks(bool mpi, const std::function<void()>& work);
 
 }  // namespace navbench::app

@@ -16,16 +16,10 @@ const PythonEntryPoints& pythonPlugin() {
   static std::string error;
   static std::once_flag once;
   std::call_once(once, [] {
-    using Entry = const PythonEntryPoints* (*)();
-    const auto entry = reinterpret_cast<Entry>(pluginEntry(
+    table = pluginTable<PythonEntryPoints>(
         "libnavbench_python_agents.so", "navbench_python_entry_points",
-        "Python agents: install pybind11-dev and python3-dev (scripts/install-deps.sh) and rebuild", error));
-    if (!entry) return;
-    table = entry();
-    if (!table || table->version != kPythonEntryPointsVersion) {
-      error = "libnavbench_python_agents.so is from another navbench build (entry table version mismatch): rebuild";
-      table = nullptr;
-    }
+        "Python agents: install pybind11-dev and python3-dev (scripts/install-deps.sh) and rebuild",
+        kPythonEntryPointsVersion, error);
   });
   if (!table) fail("{}", error);
   return *table;

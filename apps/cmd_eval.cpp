@@ -49,7 +49,7 @@ void registerEvalCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_flag("--json", *json, "print summary.json instead of the table");
   cmd->add_flag("--mpi", *mpi, "under mpirun: the ranks share the episodes; rank 0 merges and prints the table");
-  cmd->callback([opts, progress, json, mpi] {
+  cmd->callback([opts, progress, json, mpi] { runOnRanks(*mpi, [&] {
     opts->progress = parseProgressStyle(*progress);
     if (*mpi) opts->shard = mpiShard();
     const EvalRunOutcome outcome = runEvalToDirectory(*opts);
@@ -60,7 +60,7 @@ void registerEvalCommand(CLI::App& app) {
       std::printf("%s", metrics::formatTable(outcome.table, metrics::TableFormat::Markdown).c_str());
     }
     std::fflush(stdout);
-  });
+  }); });
 }
 
 }  // namespace navbench::app

@@ -300,7 +300,7 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_flag("--mpi", o->mpi, "under mpirun: each run's episodes shared by the ranks; rank 0 writes the tables");
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
       ->delimiter(',');
-  cmd->callback([o] { reproduce(*o); });
+  cmd->callback([o] { runOnRanks(o->mpi, [&] { reproduce(*o); }); });
 }
 
 void registerBenchEvalCommand(CLI::App& bench) {

@@ -120,23 +120,12 @@ target_compile_definitions(test_trajectories PRIVATE NAVBENCH_CLI="$<TARGET_FILE
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_trajectories navbench)
 gtest_discover_tests(test_trajectories DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
-# The HTML report, rendered by headless Chromium where it is installed.
-add_executable(test_report eval/test_report.cpp)
-target_include_directories(test_report PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_report PRIVATE navbench_warnings navbench_eval nlohmann_json::nlohmann_json GTest::gtest_main
-  Threads::Threads)
-target_compile_definitions(test_report PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
-  NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
-add_dependencies(test_report navbench)
-gtest_discover_tests(test_report DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
-# Evaluation across MPI ranks (skipped where mpirun is missing).
-add_executable(test_mpi eval/test_mpi.cpp)
-target_include_directories(test_mpi PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_mpi PRIVATE navbench_warnings nlohmann_json::nlohmann_json fmt::fmt GTest::gtest_main)
-target_compile_definitions(test_mpi PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
-  NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
-add_dependencies(test_mpi navbench)
-gtest_discover_tests(test_mpi DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
+# The HTML report, rendered by headless Chromium where it is installed, and
+# evaluation across MPI ranks (skipped where mpirun is missing).
+navbench_add_test(test_report CLI FIXTURE eval_quick eval/test_report.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)
+navbench_add_test(test_mpi CLI FIXTURE eval_quick eval/test_mpi.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
+target_compile_definitions(test_report PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+target_compile_definitions(test_mpi PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 if(NAVBENCH_TORCH)
   # The shipped FeudalNav weights on the quick test episodes.
   navbench_add_test(test_feudalnav_agent CLI FIXTURE eval_quick agents/test_feudalnav_agent.cpp

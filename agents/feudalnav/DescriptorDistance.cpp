@@ -58,6 +58,19 @@ void squaredL2Eigen(const cv::Mat& a, const cv::Mat& b, std::vector<float>& out)
   dist.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(staging.norm_b.data(), b.rows);
 }
 
+/// One value offered to a (best, second, arg) triple: a smaller one moves
+/// the best to second; ties keep the first index.
+template <typename T>
+inline void offer(T v, int index, T& best, T& second, int& arg) {
+  if (v < best) {
+    second = best;
+    best = v;
+    arg = index;
+  } else if (v < second) {
+    second = v;
+  }
+}
+
 template <typename T>
 void nearestTwoScalar(const T* dist, size_t na, size_t nb, NearestTwo<T>& o) {
   const T kNone = std::numeric_limits<T>::max();
@@ -68,21 +81,8 @@ void nearestTwoScalar(const T* dist, size_t na, size_t nb, NearestTwo<T>& o) {
     T best = kNone, second = kNone;
     int arg = -1;
     for (size_t j = 0; j < nb; ++j) {
-      const T v = d[j];
-      if (v < best) {
-        second = best;
-        best = v;
-        arg = static_cast<int>(j);
-      } else if (v < second) {
-        second = v;
-      }
-      if (v < o.col_best[j]) {
-        o.col_second[j] = o.col_best[j];
-        o.col_best[j] = v;
-        o.col_arg[j] = static_cast<int>(i);
-      } else if (v < o.col_second[j]) {
-        o.col_second[j] = v;
-      }
+      offer(d[j], static_cast<int>(j), best, second, arg);
+      offer(d[j], static_cast<int>(i), o.col_best[j], o.col_second[j], o.col_arg[j]);
     }
     o.row_best[i] = best;
     o.row_second[i] = second;
@@ -137,21 +137,8 @@ __attribute__((target("avx2"))) void nearestTwoAvx2(const int32_t* dist, size_t 
       best = std::min(best, lb[l]);
     }
     for (size_t j = nb8; j < nb; ++j) {  // the tail, scalar, as nearestTwoScalar
-      const int32_t v = d[j];
-      if (v < best) {
-        second = best;
-        best = v;
-        arg = static_cast<int>(j);
-      } else if (v < second) {
-        second = v;
-      }
-      if (v < cb[j]) {
-        cs[j] = cb[j];
-        cb[j] = v;
-        ca[j] = static_cast<int>(i);
-      } else if (v < cs[j]) {
-        cs[j] = v;
-      }
+      offer(d[j], static_cast<int>(j), best, second, arg);
+      offer(d[j], static_cast<int>(i), cb[j], cs[j], ca[j]);
     }
     o.row_best[i] = best;
     o.row_second[i] = second;

@@ -32,7 +32,7 @@ std::string evalArgs(const fs::path& out) {
 
 /// `navbench ARGS --mpi` on `ranks` processes; stdout and stderr.
 navbench::testing::CliResult mpirun(int ranks, const std::string& args) {
-  const std::string cmd = fmt::format("mpirun --oversubscribe --allow-run-as-root --bind-to none -np {} {} {} --mpi 2>&1",
+  const std::string cmd = fmt::format("timeout 300 mpirun --oversubscribe --allow-run-as-root --bind-to none -np {} {} {} --mpi 2>&1",
                                       ranks, NAVBENCH_CLI, args);
   navbench::testing::CliResult r;
   FILE* p = popen(cmd.c_str(), "r");
@@ -120,6 +120,18 @@ TEST(Mpi, AResumeWithOtherRanksFinishesAnInterruptedRunAndKeepsADeadRanksRecords
   ASSERT_EQ(plain_resume.code, 0) << plain_resume.output;
   EXPECT_EQ(records(again), want);
   EXPECT_FALSE(fs::exists(again / "ranks"));
+}
+
+TEST(Mpi, AnErrorOnOneRankEndsEveryRank) {
+  if (!haveMpi()) GTEST_SKIP() << "mpirun or MPI support missing (scripts/install-deps.sh installs openmpi)";
+  const fs::path run = freshDir("taken");
+  ASSERT_EQ(navbench::testing::runCli(evalArgs(run)).code, 0);
+  // Rank 0 refuses a directory that holds results; the other rank, waiting at
+  // the barrier for it, must not be left hanging.
+  const auto m = mpirun(2, evalArgs(run));
+  EXPECT_NE(m.code, 0);
+  EXPECT_NE(m.code, 124) << "timed out: a rank hung";
+  EXPECT_NE(m.output.find("already holds results"), std::string::npos) << m.output;
 }
 
 }  // namespace
