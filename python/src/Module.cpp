@@ -2,6 +2,7 @@
 // and the image-goal environment's core, with observations as numpy arrays.
 // Simulation runs with the GIL released.
 #include "ImageNavEnv.h"
+#include "MatArray.h"
 
 #include "core/Error.h"
 #include "episodes/Dataset.h"
@@ -16,7 +17,6 @@
 #include <pybind11/stl/filesystem.h>
 
 #include <cmath>
-#include <cstring>
 #include <filesystem>
 #include <map>
 #include <memory>
@@ -27,23 +27,6 @@ namespace py = pybind11;
 namespace navbench::python {
 
 namespace {
-
-/// A numpy view of `m` kept alive by `owner` (read-only: the buffer is
-/// reused by the next step), or a copy of it.
-py::array matArray(const cv::Mat& m, py::handle owner, bool copy) {
-  NAVBENCH_ASSERT(m.isContinuous());
-  std::vector<py::ssize_t> shape{m.rows, m.cols};
-  if (m.channels() > 1) shape.push_back(m.channels());
-  const py::dtype dtype = m.depth() == CV_8U ? py::dtype::of<uint8_t>() : py::dtype::of<float>();
-  if (copy) {
-    py::array out(dtype, shape);
-    std::memcpy(out.mutable_data(), m.data, m.total() * m.elemSize());
-    return out;
-  }
-  py::array view(dtype, shape, {}, m.data, owner);
-  py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
-  return view;
-}
 
 py::dict observationDict(const sim::Observation& o, py::handle owner, bool copy) {
   py::dict d;

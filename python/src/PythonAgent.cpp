@@ -12,6 +12,8 @@
 //                              staticmethod: one call for a worker's batch (#5's batched step)
 #include "apps/PythonEntry.h"
 
+#include "MatArray.h"
+
 #include "core/Error.h"
 
 #include <dlfcn.h>
@@ -19,7 +21,6 @@
 #include <pybind11/numpy.h>
 #include <yaml-cpp/yaml.h>
 
-#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <regex>
@@ -95,20 +96,10 @@ py::object fromYaml(const YAML::Node& n) {
   }
 }
 
-py::array copyArray(const cv::Mat& m) {
-  if (m.empty()) return py::array(py::dtype::of<uint8_t>(), std::vector<py::ssize_t>{0});
-  std::vector<py::ssize_t> shape{m.rows, m.cols};
-  if (m.channels() > 1) shape.push_back(m.channels());
-  py::array out(m.depth() == CV_8U ? py::dtype::of<uint8_t>() : py::dtype::of<float>(), shape);
-  const cv::Mat c = m.isContinuous() ? m : m.clone();
-  std::memcpy(out.mutable_data(), c.data, c.total() * c.elemSize());
-  return out;
-}
-
 py::dict observationDict(const agents::StepObservation& o) {
   py::dict d;
-  d["rgb"] = copyArray(o.rgb);
-  d["depth"] = copyArray(o.depth);
+  d["rgb"] = matArray(o.rgb);
+  d["depth"] = matArray(o.depth);
   d["collided"] = o.collided;
   return d;
 }
@@ -222,8 +213,8 @@ void PyAgentState::reset(const agents::EpisodeStart& start) {
   py::gil_scoped_acquire gil;
   try {
     py::dict goal;
-    goal["rgb"] = copyArray(start.goal.rgb);
-    goal["depth"] = copyArray(start.goal.depth);
+    goal["rgb"] = matArray(start.goal.rgb);
+    goal["depth"] = matArray(start.goal.depth);
     self_.attr("reset")(goal, start.seed);
   } catch (const py::error_already_set& e) {
     fail("Python agent {}.reset: {}", model_.name(), pythonError(e));
