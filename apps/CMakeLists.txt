@@ -8,6 +8,7 @@ add_executable(navbench
   cmd_report.cpp
   cmd_eval.cpp
   cmd_reproduce.cpp
+  cmd_bench_eval.cpp
   cmd_episodes.cpp
   cmd_scenes.cpp
   cmd_geodesic.cpp

@@ -13,8 +13,10 @@ void registerReportCommand(CLI::App& app);
 void registerEvalCommand(CLI::App& app);
 /// `navbench reproduce --preset quick|paper ...`: the main job (cmd_reproduce.cpp).
 void registerReproduceCommand(CLI::App& app);
-/// `navbench bench eval ...`: evaluator speed (cmd_reproduce.cpp); `bench` is the group.
+/// `navbench bench eval ...`: evaluator speed (cmd_bench_eval.cpp); `bench` is the group.
 void registerBenchEvalCommand(CLI::App& bench);
+/// `navbench bench soak ...`: memory over many episodes (cmd_bench_eval.cpp, like bench eval).
+void registerBenchSoakCommand(CLI::App& bench);
 /// `navbench render ...`: one RGB(-D) frame from a pose (cmd_render.cpp).
 void registerRenderCommand(CLI::App& app);
 /// `navbench bench sim ...`: simulator steps per second (cmd_bench_sim.cpp).

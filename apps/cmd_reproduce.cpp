@@ -3,9 +3,6 @@
 // the main job. Generates what is missing (test homes, the preset's episodes),
 // evaluates every registered agent into RUN_DIR/<agent>/ (each a complete
 // eval run directory), writes RUN_DIR/table.{md,csv,tex} and prints the table.
-//
-// `navbench bench eval --agent NAME --preset quick --threads K [--json]`:
-// evaluator speed on the preset, scenes preloaded, nothing written.
 #include "eval/BenchmarkData.h"
 #include "agents/feudalnav/FeudalNavConfig.h"
 #include "apps/AgentCatalog.h"
@@ -191,86 +188,6 @@ void reproduce(const ReproduceOptions& o) {
   std::fflush(stdout);
 }
 
-struct BenchEvalOptions {
-  std::string agent = "oracle";
-  std::string agent_options;  ///< YAML file ("" = defaults)
-  std::string preset = "quick";
-  std::string data = "data";
-  int threads = 1;
-  int batch = 1;
-  int compute_threads = 0;
-  int scene_count = -1;
-  uint64_t seed = 0;
-  int width = 640;
-  int height = 480;
-  int limit = 0;
-  bool json = false;
-  bool render = false;  ///< render RGB-D every step even for blind agents
-};
-
-void benchEval(const BenchEvalOptions& o) {
-  const agents::AgentSpec spec = agentCatalog().resolveFile(o.agent, o.agent_options);
-  auto cache = std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
-  BenchmarkDataRequest dreq;
-  dreq.data_dir = o.data;
-  dreq.preset = o.preset;
-  dreq.scene_count = o.scene_count;
-  dreq.seed = o.seed;
-  dreq.threads = o.threads;
-  dreq.quiet = o.json;
-  const BenchmarkData data = prepareBenchmarkData(dreq, cache);
-  EvalRequest req;
-  req.episodes = loadEvalEpisodes(data.episodes_dir, data.scenes_dir, o.limit);
-  req.threads = o.threads;
-  req.batch = o.batch;
-  req.compute_threads = o.compute_threads;
-  req.sim.camera.width = o.width;
-  req.sim.camera.height = o.height;
-  req.cache = cache;
-  req.preload_scenes = true;
-  req.render_all_sensors = o.render;
-  std::mutex m;
-  size_t successes = 0;
-  req.on_result = [&](const metrics::EpisodeResult& r) {
-    std::lock_guard<std::mutex> lock(m);
-    successes += r.success ? 1 : 0;
-  };
-  const auto t0 = std::chrono::steady_clock::now();
-  const EvalStats s = runEvaluation(spec, req);
-  const double total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  nlohmann::ordered_json j;
-  j["agent"] = spec.name();
-  j["preset"] = o.preset;
-  j["threads"] = o.threads;
-  j["batch"] = o.batch;
-  j["workers"] = s.workers;
-  j["compute_threads_per_worker"] = s.compute_threads_per_worker;
-  j["width"] = o.width;
-  j["height"] = o.height;
-  j["episodes"] = s.episodes;
-  j["steps"] = s.steps;
-  j["wall_seconds"] = s.wall_seconds;
-  j["episodes_per_second"] = s.wall_seconds > 0 ? s.episodes / s.wall_seconds : 0.0;
-  j["steps_per_second"] = s.wall_seconds > 0 ? s.steps / s.wall_seconds : 0.0;
-  j["success_rate"] = s.episodes ? static_cast<double>(successes) / s.episodes : 0.0;
-  j["agent_seconds"] = s.agent_seconds;
-  j["agent_ms_per_step"] = s.steps ? 1000.0 * s.agent_seconds / static_cast<double>(s.steps) : 0.0;
-  j["scene_load_seconds"] = s.scene_load_seconds;
-  j["total_seconds"] = total;
-  j["rendering"] = o.render || spec.sensors().any();
-  j["renderer"] = s.renderer;
-  if (o.json) {
-    std::printf("%s\n", j.dump(2).c_str());
-  } else {
-    std::printf("bench eval %s: %zu episodes, %lld steps in %.2f s: %.2f episodes/s, %.0f steps/s, %.2f ms a step "
-                "in the agent (%d threads, %dx%d, %s)\n",
-                spec.name().c_str(), s.episodes, s.steps, s.wall_seconds, j["episodes_per_second"].get<double>(),
-                j["steps_per_second"].get<double>(), j["agent_ms_per_step"].get<double>(), o.threads, o.width, o.height,
-                s.renderer.c_str());
-  }
-  std::fflush(stdout);
-}
-
 }  // namespace
 
 void registerReproduceCommand(CLI::App& app) {
@@ -301,29 +218,6 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
       ->delimiter(',');
   cmd->callback([o] { runOnRanks(o->mpi, [&] { reproduce(*o); }); });
-}
-
-void registerBenchEvalCommand(CLI::App& bench) {
-  auto o = std::make_shared<BenchEvalOptions>();
-  o->threads = 1;
-  CLI::App* cmd = bench.add_subcommand("eval", "evaluator speed: episodes/s and steps/s on a preset");
-  cmd->add_option("--agent", o->agent, "registered agent")->capture_default_str();
-  cmd->add_option("--agent-config", o->agent_options, "YAML file of agent options (e.g. configs/feudalnav/*.yaml)");
-  cmd->add_option("--preset", o->preset, "quick, medium or paper")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "worker threads")->capture_default_str();
-  cmd->add_option("--batch", o->batch, "episodes per worker in lockstep")->capture_default_str();
-  cmd->add_option("--compute-threads", o->compute_threads, "compute threads per worker; 0 = cores / --threads")
-      ->capture_default_str();
-  cmd->add_option("--data", o->data, "where preset data is generated/reused")->capture_default_str();
-  cmd->add_option("--scene-count", o->scene_count, "homes of the test set (-1 = all 14)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "episode generation seed")->capture_default_str();
-  cmd->add_option("--width", o->width, "render width")->capture_default_str();
-  cmd->add_option("--height", o->height, "render height")->capture_default_str();
-  cmd->add_option("--limit", o->limit, "at most N episodes per split (0 = all)")->capture_default_str();
-  cmd->add_flag("--json", o->json, "print one JSON object");
-  cmd->add_flag("--render", o->render,
-                "render RGB-D every step even when the agent reads no sensor (visual-agent cost)");
-  cmd->callback([o] { benchEval(*o); });
 }
 
 }  // namespace navbench::app

@@ -17,6 +17,7 @@ int main(int argc, char** argv) {
   navbench::app::registerEvalCommand(app);
   navbench::app::registerReproduceCommand(app);
   navbench::app::registerBenchEvalCommand(*bench);
+  navbench::app::registerBenchSoakCommand(*bench);
   navbench::app::registerRenderCommand(app);
   navbench::app::registerBenchSimCommand(*bench);
   navbench::app::registerEpisodesCommand(app);

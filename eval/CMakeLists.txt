@@ -8,6 +8,7 @@ add_library(navbench_eval STATIC
   MapOverlay.cpp
   RunDirectory.cpp
   SceneCache.cpp
+  Soak.cpp
   TrajectoryPicture.cpp
 )
 navbench_include_root(navbench_eval eval)

@@ -126,19 +126,32 @@ std::string utcNow() {
 /// Provenance of this process: navbench version, git revision (asked of git at
 /// run time, falling back to the configure-time revision), library versions,
 /// host, CPU model, core count, command line (/proc/self/cmdline), UTC time.
+/// The source tree's git revision and count of changed tracked files, asked
+/// of git once per process (provenance is written more than once a run).
+struct GitState {
+  std::string revision, dirty;
+};
+const GitState& gitState() {
+  static const GitState state = [] {
+    GitState g;
+    const std::string src = NAVBENCH_SOURCE_DIR;
+    if (!src.empty() && fs::exists(fs::path(src) / ".git")) {
+      g.revision = commandOutput("git -C '" + src + "' rev-parse HEAD 2>/dev/null");
+      if (!g.revision.empty()) {
+        // Changed tracked files: a count, as porcelain lines start with a space.
+        g.dirty = commandOutput("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null | wc -l");
+      }
+    }
+    return g;
+  }();
+  return state;
+}
+
 nlohmann::ordered_json processProvenance() {
   nlohmann::ordered_json p;
   p["navbench_version"] = "0.1.0";
-  std::string revision;
-  std::string dirty;
-  const std::string src = NAVBENCH_SOURCE_DIR;
-  if (!src.empty() && fs::exists(fs::path(src) / ".git")) {
-    revision = commandOutput("git -C '" + src + "' rev-parse HEAD 2>/dev/null");
-    if (!revision.empty()) {
-      // Changed tracked files: a count, as porcelain lines start with a space.
-      dirty = commandOutput("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null | wc -l");
-    }
-  }
+  const std::string& revision = gitState().revision;
+  const std::string& dirty = gitState().dirty;
   if (revision.empty()) {
     p["git_revision"] = NAVBENCH_GIT_REVISION;
     p["git_revision_source"] = "configure time";

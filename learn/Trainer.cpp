@@ -118,9 +118,11 @@ int Trainer::restore() {
   if (last.empty()) return 0;  // nothing to resume: start fresh
   const fs::path state_path = fs::path(last) / "state.json";
   nlohmann::json state;
+  int done = 0;
   try {
     std::ifstream in(state_path);
     in >> state;
+    done = state.value("epoch", 0);
     for (const auto& [key, value] : config_.settings.items()) {
       if (!state.at("settings").contains(key) || state["settings"][key] != value)
         fail("cannot resume '{}': its '{}' is {}, this run asks for {}", config_.out, key,
@@ -153,7 +155,7 @@ int Trainer::restore() {
   } catch (const c10::Error& e) {
     fail("'{}': cannot load the checkpoint: {}", pt, e.what_without_backtrace());
   }
-  const int done = state.value("epoch", 0);
+  resumed_from_ = done;
   std::fprintf(stderr, "%s: resumed from %s (epoch %d of %d done)\n", config_.label.c_str(), last.c_str(), done,
                config_.epochs);
   return done;

@@ -80,6 +80,8 @@ class Trainer {
                                       const std::function<void(const EpochRecord&)>& after_epoch = {});
 
   const std::vector<EpochRecord>& history() const { return history_; }
+  /// The epoch restore() resumed after (0: a fresh run), for manifests.
+  int resumedFromEpoch() const { return resumed_from_; }
   /// Seconds of training over every session of the run (resumed ones included).
   double wallSeconds() const { return wall_seconds_; }
 
@@ -94,6 +96,7 @@ class Trainer {
   std::vector<EpochRecord> history_;
   double wall_seconds_ = 0.0;
   bool restored_ = false;
+  int resumed_from_ = 0;
 };
 
 /// The newest complete checkpoint directory of a model directory ("" if none).

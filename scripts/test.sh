@@ -1,11 +1,60 @@
 #!/usr/bin/env bash
 # Runs every test on a fresh machine: installs dependencies, configures,
-# builds, runs ctest. Usage: scripts/test.sh [build-dir]
+# builds, runs ctest.
+#
+# Usage: scripts/test.sh [build-dir]                 the Release build, every test
+#        scripts/test.sh --sanitize [--ci] [build-dir]
+#   --sanitize: an ASan + UBSan build (default build-asan/) of everything but
+#   the torch, Python and MPI targets (their libraries are not instrumented,
+#   and the torch tests would take hours), every test of it run with leak
+#   detection on. Any sanitizer report fails its test. Leaks of the GL driver
+#   are suppressed by scripts/sanitizers/lsan.supp, nothing of navbench's.
+#   --ci: only the test programs listed in scripts/sanitizers/ci-tests.txt
+#   (the libraries' own tests and the fuzz replays), to keep CI short.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
-build=${1:-$root/build}
+sanitize=0 ci=0 build=
+while [ $# -gt 0 ]; do
+  case $1 in
+    --sanitize) sanitize=1; shift ;;
+    --ci) ci=1; shift ;;  # with --sanitize only
+    -*) echo "test.sh: unknown option '$1'" >&2; exit 2 ;;
+    *) build=$1; shift ;;
+  esac
+done
+[ "$ci" = 0 ] || [ "$sanitize" = 1 ] || { echo "test.sh: --ci goes with --sanitize" >&2; exit 2; }
 bash "$root/scripts/install-deps.sh"
 jobs=$(nproc)
-cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
-cmake --build "$build" -j "$jobs"
-ctest --test-dir "$build" --output-on-failure -j "$jobs"
+
+if [ "$sanitize" = 0 ]; then
+  build=${build:-$root/build}
+  cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release
+  cmake --build "$build" -j "$jobs"
+  ctest --test-dir "$build" --output-on-failure -j "$jobs"
+  exit
+fi
+
+# --ci builds apart (build-asan-ci/): a full build's test lists would otherwise run in it.
+if [ "$ci" = 1 ]; then build=${build:-$root/build-asan-ci}; else build=${build:-$root/build-asan}; fi
+cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DNAVBENCH_SANITIZE=address,undefined \
+  -DNAVBENCH_WITH_TORCH=OFF -DNAVBENCH_PYTHON=OFF -DNAVBENCH_WITH_MPI=OFF
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1
+export LSAN_OPTIONS=suppressions=$root/scripts/sanitizers/lsan.supp:print_suppressions=0
+export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+if [ "$ci" = 0 ]; then
+  cmake --build "$build" -j "$jobs"
+  ctest --test-dir "$build" --output-on-failure -j "$jobs"
+  exit
+fi
+mapfile -t targets < <(sed 's/#.*//; s/[[:space:]]//g' "$root/scripts/sanitizers/ci-tests.txt" | grep -v '^$')
+[ ${#targets[@]} -gt 0 ] || { echo "test.sh: scripts/sanitizers/ci-tests.txt lists no programs" >&2; exit 2; }
+cmake --build "$build" -j "$jobs" --target "${targets[@]}"
+# Not part of this run: the tests of programs left unbuilt (ctest names them
+# <target>_NOT_BUILT), fuzz replays not listed, and the data fixtures when
+# the CLI that makes them is not listed.
+skip='_NOT_BUILT$'
+for t in $(sed -n 's/^navbench_fuzz_target(\([a-z_]*\).*/\1/p' "$root/tests/fuzz/CMakeLists.txt"); do
+  grep -qx "fuzz_replay_$t" < <(printf '%s\n' "${targets[@]}") || skip="$skip|^fuzz_replay_$t\$"
+done
+grep -qx navbench < <(printf '%s\n' "${targets[@]}") || skip="$skip|^(demos|eval)_quick_data\$"
+ctest --test-dir "$build" --output-on-failure -j "$jobs" -E "$skip"

@@ -225,7 +225,7 @@ struct SharedDisplay {
 
   void acquire() {
     std::lock_guard<std::mutex> lock(mutex);
-    if (refs == 0) {
+    if (display == EGL_NO_DISPLAY) {
       open();
       try {
         chooseConfig();
@@ -238,14 +238,13 @@ struct SharedDisplay {
     ++refs;
   }
 
+  // The display stays initialized once opened, for the life of the process:
+  // initializing it again for the next renderer would load the driver again,
+  // and a driver unloaded by eglTerminate takes with it the globals that
+  // referenced its allocations (LeakSanitizer then reports them as leaked).
   void release() {
     std::lock_guard<std::mutex> lock(mutex);
-    if (--refs == 0) {
-      eglTerminate(display);
-      display = EGL_NO_DISPLAY;
-      config = nullptr;
-      no_config = false;
-    }
+    --refs;
   }
 };
 

@@ -123,9 +123,13 @@ gtest_discover_tests(test_trajectories DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 
 # The HTML report, rendered by headless Chromium where it is installed, and
 # evaluation across MPI ranks (skipped where mpirun is missing).
 navbench_add_test(test_report CLI FIXTURE eval_quick eval/test_report.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)
-navbench_add_test(test_mpi CLI FIXTURE eval_quick eval/test_mpi.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
+if(MPI_CXX_FOUND)  # the CLI has `eval --mpi`
+  navbench_add_test(test_mpi CLI FIXTURE eval_quick eval/test_mpi.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
+  target_compile_definitions(test_mpi PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+endif()
 target_compile_definitions(test_report PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
-target_compile_definitions(test_mpi PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+navbench_add_test(test_soak CLI FIXTURE eval_quick eval/test_soak.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)
+target_compile_definitions(test_soak PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 if(NAVBENCH_TORCH)
   # The shipped FeudalNav weights on the quick test episodes.
   navbench_add_test(test_feudalnav_agent CLI FIXTURE eval_quick agents/test_feudalnav_agent.cpp
@@ -146,3 +150,4 @@ if(NAVBENCH_PY)
   set_tests_properties(python_module PROPERTIES FIXTURES_REQUIRED eval_quick TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NAVBENCH_CLI=$<TARGET_FILE:navbench>;NAVBENCH_EVAL_DATA=${NAVBENCH_EVAL_DATA}")
 endif()
+add_subdirectory(fuzz)

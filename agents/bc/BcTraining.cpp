@@ -353,6 +353,7 @@ BcTrainResult trainBc(const demos::DemoFrames& data, const BcTrainRequest& r) {
   m["held_out_accuracy"] = std::isnan(result.held_out_accuracy) ? nlohmann::json() : nlohmann::json(result.held_out_accuracy);
   m["train_seconds"] = trainer.wallSeconds();
   m["resumed"] = r.resume;
+  m["resumed_from_epoch"] = trainer.resumedFromEpoch();  // 0: no checkpoint was resumed
   m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
   m["provenance"] = r.provenance;
   result.seconds = feudalnav::secondsSince(t0);

@@ -43,11 +43,15 @@ TEST(BcTraining, GruOverfitsAHandfulOfEpisodesAndResumesWithoutRetraining) {
   EXPECT_GE(m.at("train_accuracy").get<double>(), 0.9) << r.output;
   EXPECT_GT(m.at("config").at("inflection_coefficient").get<double>(), 1.0);
   EXPECT_TRUE(m.at("encoder").at("frozen").get<bool>());
+  EXPECT_EQ(m.at("resumed_from_epoch").get<int>(), 0);
   const std::string weights = fileBytes(out / "net.pt");
   const auto again = runCli(trainArgs("bc_gru", out) + " --resume");
   ASSERT_EQ(again.code, 0) << again.output;
   EXPECT_EQ(fileBytes(out / "net.pt"), weights);
-  EXPECT_TRUE(readJson(out / "model.json").at("resumed").get<bool>());
+  const nlohmann::json resumed = readJson(out / "model.json");
+  EXPECT_TRUE(resumed.at("resumed").get<bool>());
+  // Every epoch was done: the resume started after the last one.
+  EXPECT_EQ(resumed.at("resumed_from_epoch").get<size_t>(), m.at("history").size());
   // Without --resume a finished model is not overwritten.
   const auto clash = runCli(trainArgs("bc_gru", out));
   EXPECT_NE(clash.code, 0);

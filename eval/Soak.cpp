@@ -1,0 +1,91 @@
+#include "eval/Soak.h"
+
+#include "core/Error.h"
+#include "core/ProcessMemory.h"
+#include "eval/SceneCache.h"
+
+#include <algorithm>
+#include <memory>
+#include <mutex>
+
+namespace navbench::eval {
+
+namespace {
+
+double residentMb() { return static_cast<double>(residentBytes()) / (1024.0 * 1024.0); }
+
+}  // namespace
+
+double rssSlopePer1000(const std::vector<RssSample>& samples, size_t from) {
+  double n = 0, sx = 0, sy = 0;
+  for (const RssSample& s : samples) {
+    if (s.episodes < from) continue;
+    n += 1;
+    sx += static_cast<double>(s.episodes);
+    sy += s.rss_mb;
+  }
+  if (n < 2) fail("a memory slope needs 2 samples from episode {} on, got {}", from, n);
+  const double mx = sx / n, my = sy / n;
+  double sxx = 0, sxy = 0;
+  for (const RssSample& s : samples) {
+    if (s.episodes < from) continue;
+    const double dx = static_cast<double>(s.episodes) - mx;
+    sxx += dx * dx;
+    sxy += dx * (s.rss_mb - my);
+  }
+  if (sxx == 0) fail("a memory slope needs samples at more than one episode count");
+  return 1000.0 * sxy / sxx;
+}
+
+SoakResult runSoak(const agents::AgentSpec& agent, SoakRequest request) {
+  if (request.eval.episodes.empty()) fail("soak: the episode set is empty");
+  if (request.episodes < 2) fail("soak: --episodes must be >= 2, got {}", request.episodes);
+  if (request.sample_every == 0) fail("soak: --sample-every must be >= 1");
+  SoakResult result;
+  result.warmup = request.warmup ? request.warmup : request.episodes / 10;
+  if (result.warmup + request.sample_every >= request.episodes)
+    fail("soak: {} episodes leave no room for 2 samples after a warm-up of {} (every {})", request.episodes,
+         result.warmup, request.sample_every);
+
+  // The set, cycled: one evaluation per pass over it (the evaluator orders a
+  // run's episodes by scene, so one long run would visit each scene once),
+  // each pass with fresh workers and simulators on the same scene cache.
+  const std::vector<EvalEpisode> set = std::move(request.eval.episodes);
+  std::mutex m;
+  size_t done = 0;
+  result.samples.push_back({0, residentMb()});
+  Progress progress(agent.name() + " soak", request.episodes, 0, request.progress);
+  EvalRequest pass = request.eval;
+  pass.on_result = [&](const metrics::EpisodeResult& r) {
+    std::lock_guard<std::mutex> lock(m);
+    ++done;
+    result.successes += r.success ? 1 : 0;
+    if (done % request.sample_every == 0 || done == request.episodes) result.samples.push_back({done, residentMb()});
+    progress.episodeDone(r.success, r.steps);
+  };
+  if (!pass.cache) pass.cache = std::make_shared<SceneCache>(pass.up, pass.sim.agent);
+  for (size_t first = 0; first < request.episodes; first += set.size()) {
+    const size_t n = std::min(set.size(), request.episodes - first);
+    pass.episodes.assign(set.begin(), set.begin() + static_cast<std::ptrdiff_t>(n));
+    const EvalStats s = runEvaluation(agent, pass);
+    result.stats.episodes += s.episodes;
+    result.stats.steps += s.steps;
+    result.stats.wall_seconds += s.wall_seconds;
+    result.stats.scene_load_seconds += s.scene_load_seconds;
+    result.stats.agent_seconds += s.agent_seconds;
+    result.stats.renderer = s.renderer;
+    result.stats.workers = s.workers;
+    result.stats.compute_threads_per_worker = s.compute_threads_per_worker;
+  }
+  progress.finish();
+
+  result.slope_mb_per_1000 = rssSlopePer1000(result.samples, result.warmup);
+  for (const RssSample& s : result.samples) {
+    result.rss_peak_mb = std::max(result.rss_peak_mb, s.rss_mb);
+    if (s.episodes >= result.warmup && result.rss_start_mb == 0.0) result.rss_start_mb = s.rss_mb;
+  }
+  result.rss_end_mb = result.samples.back().rss_mb;
+  return result;
+}
+
+}  // namespace navbench::eval

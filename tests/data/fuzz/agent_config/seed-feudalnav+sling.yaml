@@ -1,0 +1,2 @@
+agent_options:
+  goal_every: 2
