@@ -251,6 +251,8 @@ std::vector<Episode> episodesFromJson(const std::string& text, const std::string
   } catch (const json::parse_error& e) {
     const size_t at = e.byte > 0 ? e.byte - 1 : 0;
     fail("{}: malformed JSON at byte {}{}: {}", file, e.byte, syntaxErrorContext(quoted, at), e.what());
+  } catch (const json::exception& e) {  // e.g. a number too large for a double
+    fail("{}: malformed JSON: {}", file, e.what());
   }
   if (!doc.is_object()) fail("{}: malformed dataset: top level must be an object with \"episodes\"", file);
   auto list = doc.find("episodes");

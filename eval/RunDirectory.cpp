@@ -230,7 +230,13 @@ RunDirectory::RunDirectory(fs::path dir, const std::string& config_yaml, bool re
     } catch (const YAML::Exception& e) {
       fail("the configuration of this run is not valid YAML: {}", e.what());
     }
-    const std::string diff = firstDifference(old, config);
+    if (!old.IsMap()) fail("cannot resume '{}': {} is not a YAML mapping", dir_.string(), configPath.string());
+    std::string diff;
+    try {
+      diff = firstDifference(old, config);
+    } catch (const YAML::Exception& e) {  // e.g. a key that is not a scalar
+      fail("cannot resume '{}': {}: {}", dir_.string(), configPath.string(), e.what());
+    }
     if (!diff.empty()) {
       fail("cannot resume '{}': '{}' in {} differs from this run's (was: {}, now: {}); use a new --out",
            dir_.string(), diff, configPath.string(), flowText(old[diff]), flowText(config[diff]));

@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 namespace navbench::scenes {
@@ -149,12 +150,45 @@ class SceneBuilder {
   std::map<std::string, int> texture_index_;
 };
 
+/// assimp's PLY reader can loop forever on a header whose lines are not
+/// text (fuzzing found one: a control byte where a newline was), so a PLY
+/// header is checked here first: "ply", then lines of printable ASCII that
+/// PLY knows, up to end_header.
+void checkPlyHeader(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string line;
+  for (size_t n = 1; std::getline(in, line) && n <= 100000; ++n) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    for (const unsigned char c : line)
+      if ((c < 0x20 && c != '\t') || c > 0x7e) fail("scene file '{}': line {} of its PLY header is not text", path, n);
+    if (n == 1) {
+      if (line != "ply") fail("scene file '{}' is not a PLY file (its first line is not 'ply')", path);
+      continue;
+    }
+    const std::string word = line.substr(0, line.find_first_of(" \t"));
+    if (word == "end_header") return;
+    if (word != "format" && word != "element" && word != "property" && word != "comment" && word != "obj_info")
+      fail("scene file '{}': line {} of its PLY header starts with '{}'", path, n, word);
+  }
+  fail("scene file '{}': its PLY header has no end_header line", path);
+}
+
+bool looksLikePly(const std::string& path) {
+  std::string ext = fs::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == ".ply") return true;
+  char magic[3] = {};
+  std::ifstream(path, std::ios::binary).read(magic, 3);
+  return std::string(magic, 3) == "ply";
+}
+
 }  // namespace
 
 sim::Scene loadScene(const std::string& path, UpAxis up) {
   std::error_code ec;
   if (!fs::is_regular_file(path, ec)) fail("scene file '{}' does not exist or is not a file", path);
   if (fs::file_size(path, ec) == 0) fail("scene file '{}' is empty", path);
+  if (looksLikePly(path)) checkPlyHeader(path);
 
   Assimp::Importer importer;
   // No aiProcess_ValidateDataStructure-free shortcuts: corrupt files must fail here.

@@ -52,9 +52,9 @@ total=$(lines "$ref/episodes.jsonl")
 log "uninterrupted: $total episodes in ${ref_seconds}s"
 per_episode_ms=$(awk -v s="$ref_seconds" -v n="$total" 'BEGIN { printf "%d", 1000 * s / n }')
 
-# Each kill waits for a random number of new records (at most twice an even
-# share of what is left, so work remains for the last kill), then a random
-# part of an episode more.
+# Each kill waits for a random number of new records (at most an even share
+# of what is left, so work remains for the last kill), then a random part of
+# an episode more.
 done_kills=0 startup_kills=0 sessions=0
 t0=$(date +%s.%N)
 while [ "$done_kills" -lt "$kills" ]; do
@@ -69,7 +69,7 @@ while [ "$done_kills" -lt "$kills" ]; do
     sleep "0.$(printf '%03d' "$r")"  # during start-up
     startup=1
   else
-    span=$(( 2 * (total - have) / (kills - done_kills + 1) ))
+    span=$(( (total - have) / (kills - done_kills + 1) ))
     target=$((have + 1 + RANDOM % (span > 1 ? span : 1)))
     while kill -0 "$pid" 2> /dev/null && [ "$(lines "$killed/episodes.jsonl")" -lt "$target" ]; do sleep 0.01; done
     sleep "$(awk -v ms="$per_episode_ms" -v r="$r" 'BEGIN { printf "%.3f", ms * r / 1e6 }')"
