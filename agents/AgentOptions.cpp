@@ -33,6 +33,10 @@ AgentOptions::AgentOptions(const std::string& yaml, std::string source, std::str
   if (impl_->given && !impl_->given.IsNull() && !impl_->given.IsMap()) {
     fail("{}: agent options must be a YAML mapping of key: value", source_);
   }
+  if (impl_->given.IsMap())
+    for (const auto& kv : impl_->given)
+      if (!kv.first.IsScalar()) fail("{}: an option's name must be a plain word, got a {}", source_,
+                                     kv.first.IsMap() ? "mapping" : kv.first.IsSequence() ? "sequence" : "null");
 }
 
 AgentOptions::~AgentOptions() = default;

@@ -117,6 +117,8 @@ Trajectory readTrajectory(const std::string& path) {
     field = "scene_hash";
     t.scene_hash = j.at("scene_hash").get<std::string>();
     field = "seed";
+    // A float converted to an integer is undefined beyond its range: integers only.
+    if (!j.at("seed").is_number_unsigned()) fail("demonstration '{}': seed must be a non-negative integer", path);
     t.seed = j.at("seed").get<uint64_t>();
     field = "coverage";
     t.coverage = j.at("coverage").get<double>();

@@ -191,10 +191,28 @@ sim::Scene loadScene(const std::string& path, UpAxis up) {
   if (looksLikePly(path)) checkPlyHeader(path);
 
   Assimp::Importer importer;
+  // Read and validated first, post-processed after: an importer can leave a
+  // mesh's primitive types at odds with its faces (fuzzing found PLY files
+  // that do), and assimp's triangulation then aborts the process on an
+  // assertion. The types are recomputed from the faces in between.
   // No aiProcess_ValidateDataStructure-free shortcuts: corrupt files must fail here.
-  const unsigned flags = aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                         aiProcess_ValidateDataStructure | aiProcess_SortByPType;
-  const aiScene* ai = importer.ReadFile(path, flags);
+  const aiScene* ai = importer.ReadFile(path, aiProcess_ValidateDataStructure);
+  if (!ai || (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !ai->mRootNode) {
+    fail("cannot load scene '{}': {}", path, importer.GetErrorString());
+  }
+  for (unsigned m = 0; m < ai->mNumMeshes; ++m) {
+    aiMesh* mesh = ai->mMeshes[m];  // the importer's own scene, still to be post-processed
+    unsigned types = 0;
+    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+      const unsigned n = mesh->mFaces[f].mNumIndices;
+      if (n == 0) fail("cannot load scene '{}': mesh {} has a face without vertices", path, m);
+      types |= n == 1 ? aiPrimitiveType_POINT : n == 2 ? aiPrimitiveType_LINE : n == 3 ? aiPrimitiveType_TRIANGLE
+                                                                                       : aiPrimitiveType_POLYGON;
+    }
+    mesh->mPrimitiveTypes = types;
+  }
+  ai = importer.ApplyPostProcessing(aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                    aiProcess_ValidateDataStructure | aiProcess_SortByPType);
   if (!ai || (ai->mFlags & AI_SCENE_FLAGS_INCOMPLETE) || !ai->mRootNode) {
     fail("cannot load scene '{}': {}", path, importer.GetErrorString());
   }

@@ -52,7 +52,7 @@ run_target() {
     -artifact_prefix="$artifacts" "$corpus" "$root/tests/data/fuzz/$t" > "$build/fuzz_$t.log" 2>&1 || rc=$?
   local log=$build/fuzz_$t.log ran=$((SECONDS - t0))
   local execs cov crashes timeouts ooms leaks
-  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  execs=$(grep -o 'stat::number_of_executed_units: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   cov=$(grep -o 'cov: [0-9]*' "$log" | tail -1 | grep -o '[0-9]*$' || echo 0)
   crashes=$(find "$artifacts" -name 'crash-*' | wc -l)
   timeouts=$(find "$artifacts" -name 'timeout-*' | wc -l)
@@ -70,13 +70,16 @@ run_target() {
 }
 
 # Targets run --jobs at a time.
-pids=()
+running=0
 for t in "${targets[@]}"; do
   run_target "$t" > "$build/fuzz_$t.json" &
-  pids+=($!)
-  while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do sleep 1; done
+  running=$((running + 1))
+  if [ "$running" -ge "$jobs" ]; then
+    wait -n || true
+    running=$((running - 1))
+  fi
 done
-wait "${pids[@]}"
+wait
 status=0
 for t in "${targets[@]}"; do
   cat "$build/fuzz_$t.json"
