@@ -125,7 +125,12 @@ std::array<int, 2> demoClickSize(const std::string& dir) {
   const nlohmann::json m = readManifest(dir);
   if (!m.contains("click_size")) return {640, 480};
   try {
-    const auto size = m.at("click_size").get<std::array<int, 2>>();
+    const nlohmann::json& c = m.at("click_size");
+    // Integers only: a float beyond int's range converts undefined.
+    if (!c.is_array() || c.size() != 2 || !c[0].is_number_integer() || !c[1].is_number_integer() ||
+        c[0].get<long long>() > 1 << 16 || c[1].get<long long>() > 1 << 16)
+      fail("expected [width, height], two integers up to 65536, got {}", c.dump());
+    const std::array<int, 2> size = {c[0].get<int>(), c[1].get<int>()};
     if (size[0] <= 0 || size[1] <= 0) fail("size {}x{} is not positive", size[0], size[1]);
     return size;
   } catch (const std::exception& e) {
