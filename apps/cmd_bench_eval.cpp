@@ -173,6 +173,10 @@ void benchSoak(const SoakOptions& o) {
   nlohmann::ordered_json samples = nlohmann::ordered_json::array();
   for (const RssSample& s : r.samples) samples.push_back({s.episodes, s.rss_mb});
   j["rss_samples"] = samples;  // [episodes, MiB]
+  nlohmann::ordered_json passes = nlohmann::ordered_json::array();
+  for (const RssSample& s : r.between_passes) passes.push_back({s.episodes, s.rss_mb});
+  j["rss_between_passes"] = passes;  // [episodes, MiB] after each pass over the set
+  j["slope_fitted_to"] = r.slope_from_passes ? "rss_between_passes" : "rss_samples";
   if (o.json) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {

@@ -76,15 +76,20 @@ SoakResult runSoak(const agents::AgentSpec& agent, SoakRequest request) {
     result.stats.renderer = s.renderer;
     result.stats.workers = s.workers;
     result.stats.compute_threads_per_worker = s.compute_threads_per_worker;
+    result.between_passes.push_back({first + n, residentMb()});
   }
   progress.finish();
 
-  result.slope_mb_per_1000 = rssSlopePer1000(result.samples, result.warmup);
-  for (const RssSample& s : result.samples) {
-    result.rss_peak_mb = std::max(result.rss_peak_mb, s.rss_mb);
+  const auto after_warmup = std::count_if(result.between_passes.begin(), result.between_passes.end(),
+                                          [&](const RssSample& s) { return s.episodes >= result.warmup; });
+  result.slope_from_passes = after_warmup >= 2;
+  const std::vector<RssSample>& fitted = result.slope_from_passes ? result.between_passes : result.samples;
+  result.slope_mb_per_1000 = rssSlopePer1000(fitted, result.warmup);
+  for (const RssSample& s : fitted)
     if (s.episodes >= result.warmup && result.rss_start_mb == 0.0) result.rss_start_mb = s.rss_mb;
-  }
-  result.rss_end_mb = result.samples.back().rss_mb;
+  for (const auto* series : {&result.samples, &result.between_passes})
+    for (const RssSample& s : *series) result.rss_peak_mb = std::max(result.rss_peak_mb, s.rss_mb);
+  result.rss_end_mb = result.between_passes.back().rss_mb;
   return result;
 }
 

@@ -34,9 +34,15 @@ struct SoakRequest {
 struct SoakResult {
   EvalStats stats;
   std::vector<RssSample> samples;  ///< the first at 0 episodes, before any ran
+  /// After each pass over the set, when no episode is in flight: what stays
+  /// resident from one pass to the next. The slope is fitted to these when
+  /// 2 or more follow the warm-up (in-run samples swing with what the
+  /// episodes in flight hold), else to `samples`.
+  std::vector<RssSample> between_passes;
+  bool slope_from_passes = false;
   size_t warmup = 0;
   double slope_mb_per_1000 = 0.0;
-  double rss_start_mb = 0.0;  ///< the first sample at or after the warm-up
+  double rss_start_mb = 0.0;  ///< the fitted series' first sample at or after the warm-up
   double rss_end_mb = 0.0;    ///< after the last episode
   double rss_peak_mb = 0.0;
   size_t successes = 0;

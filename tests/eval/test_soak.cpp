@@ -61,6 +61,11 @@ TEST(SoakCli, CyclesTheQuickEpisodesAndReportsTheSlope) {
   EXPECT_GT(j.at("rss_start_mb").get<double>(), 0.0);
   EXPECT_GE(j.at("rss_peak_mb").get<double>(), j.at("rss_end_mb").get<double>());
   EXPECT_TRUE(std::isfinite(j.at("rss_slope_mb_per_1000_episodes").get<double>()));
+  // Passes of 18, 18 and 4 episodes; the slope is fitted to what stays between them.
+  ASSERT_EQ(j.at("rss_between_passes").size(), 3u);
+  EXPECT_EQ(j.at("rss_between_passes")[1][0].get<int>(), 36);
+  EXPECT_EQ(j.at("slope_fitted_to"), "rss_between_passes");
+  EXPECT_DOUBLE_EQ(j.at("rss_end_mb").get<double>(), j.at("rss_between_passes")[2][1].get<double>());
   EXPECT_TRUE(j.at("rendering").get<bool>());
 }
 
