@@ -28,8 +28,9 @@ if ! command -v clang++ > /dev/null; then
   [ "$(id -u)" -ne 0 ] && sudo_cmd=(sudo)
   "${sudo_cmd[@]}" apt-get update -q && "${sudo_cmd[@]}" apt-get install -y -q --no-install-recommends clang
 fi
+mkdir -p "$build"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DNAVBENCH_FUZZ=ON \
-  -DNAVBENCH_BUILD_TESTS=OFF -DNAVBENCH_PYTHON=OFF -DNAVBENCH_WITH_MPI=OFF > "$build.configure.log"
+  -DNAVBENCH_BUILD_TESTS=OFF -DNAVBENCH_PYTHON=OFF -DNAVBENCH_WITH_MPI=OFF > "$build/configure.log"
 cmake --build "$build" -j "$(nproc)" --target "${targets[@]/#/fuzz_}"
 
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:symbolize=1
