@@ -46,10 +46,6 @@ inline void writeBytes(const std::filesystem::path& path, const uint8_t* data, s
   }
 }
 
-inline void writeText(const std::filesystem::path& path, const std::string& text) {
-  writeBytes(path, reinterpret_cast<const uint8_t*>(text.data()), text.size());
-}
-
 /// Runs `f`; navbench::Error is the expected way to refuse bad input, any
 /// other exception aborts (so the fuzzer keeps the input as a crash).
 template <class F>
