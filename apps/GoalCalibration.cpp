@@ -1,6 +1,6 @@
 #include "apps/GoalCalibration.h"
 
-#include "agents/feudalnav/GoalMatch.h"
+#include "agents/feudalnav/GoalThresholds.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "apps/TorchPlugin.h"
 #include "core/Error.h"
@@ -30,101 +30,10 @@ namespace {
 namespace fs = std::filesystem;
 using feudalnav::GoalEvidence;
 
-/// One frame of a calibration walk.
-struct Sample {
-  double distance = 0.0;  ///< meters, feet to goal (the success criterion's)
-  double latent = 0.0;    ///< cosine distance of the HLM features, frame to goal
-  GoalEvidence own;       ///< against this episode's goal
-  GoalEvidence foreign;   ///< against another episode's goal (never this place)
-};
-
 double cosineDistance(const float* a, const float* b, int n) {
   double dot = 0.0;
   for (int i = 0; i < n; ++i) dot += static_cast<double>(a[i]) * b[i];
   return 1.0 - dot;  // features are unit vectors
-}
-
-/// The evidence as stop and override inputs: confidence with its depth and area.
-struct Point {
-  double confidence, depth, area;
-};
-
-GoalCalibration choose(const std::vector<Sample>& samples) {
-  feudalnav::GoalConfig g;
-  std::vector<Point> near_stop, far_stop, unrelated;
-  std::vector<double> near_latent;
-  for (const Sample& s : samples) {
-    (s.distance <= 1.0 ? near_stop : far_stop).push_back({s.own.confidence, s.own.median_depth, s.own.area_ratio});
-    if (s.distance > 3.0) unrelated.push_back({s.own.confidence, s.own.median_depth, s.own.area_ratio});
-    unrelated.push_back({s.foreign.confidence, s.foreign.median_depth, s.foreign.area_ratio});
-    far_stop.push_back({s.foreign.confidence, s.foreign.median_depth, s.foreign.area_ratio});
-    if (s.distance <= 2.0) near_latent.push_back(s.latent);
-  }
-  auto rate = [](const std::vector<Point>& v, auto&& fires) {
-    if (v.empty()) return 0.0;
-    double n = 0.0;
-    for (const Point& p : v) n += fires(p) ? 1.0 : 0.0;
-    return n / static_cast<double>(v.size());
-  };
-  // alpha_k: the lowest threshold (0.01 steps) with <= 2% unrelated overrides.
-  g.alpha_k = 1.0;
-  for (int a = 1; a <= 100; ++a) {
-    const double alpha = a / 100.0;
-    if (rate(unrelated, [&](const Point& p) { return p.confidence > 0 && p.confidence >= alpha; }) <= 0.02) {
-      g.alpha_k = alpha;
-      break;
-    }
-  }
-  // alpha_m, psi: the most stops within 1 m with <= 0.5% false stops.
-  double best_recall = -1.0;
-  for (int a = 1; a <= 100; ++a)
-    for (int q = 2; q <= 19; ++q) {
-      feudalnav::GoalConfig c = g;
-      c.alpha_m = a / 100.0;
-      c.psi = q / 20.0;
-      auto fires = [&](const Point& p) {
-        return p.confidence > 0 && p.confidence >= c.alpha_m && (p.depth <= c.stop_depth_m || p.area >= c.psi);
-      };
-      if (rate(far_stop, fires) > 0.005) continue;
-      const double recall = rate(near_stop, fires);
-      if (recall > best_recall + 1e-12) {
-        best_recall = recall;
-        g.alpha_m = c.alpha_m;
-        g.psi = c.psi;
-      }
-    }
-  // The gate: 98% of frames within 2 m pass.
-  if (!near_latent.empty()) {
-    std::sort(near_latent.begin(), near_latent.end());
-    g.gate = near_latent[std::min(near_latent.size() - 1, static_cast<size_t>(0.98 * near_latent.size()))];
-  }
-  GoalCalibration out;
-  out.config = g;
-  nlohmann::ordered_json j;
-  j["thresholds"] = feudalnav::goalConfigJson(g);
-  j["frames"] = samples.size();
-  j["frames_within_1m"] = near_stop.size();
-  j["stop_recall_within_1m"] = best_recall;
-  const auto stops = [&](const Point& p) {
-    return p.confidence > 0 && p.confidence >= g.alpha_m && (p.depth <= g.stop_depth_m || p.area >= g.psi);
-  };
-  j["false_stop_rate_beyond_1m"] = rate(far_stop, stops);
-  j["unrelated_override_rate"] =
-      rate(unrelated, [&](const Point& p) { return p.confidence > 0 && p.confidence >= g.alpha_k; });
-  double passing = 0.0;
-  for (const Sample& s : samples) passing += s.latent <= g.gate ? 1.0 : 0.0;
-  j["gate_pass_rate_all_frames"] = samples.empty() ? 0.0 : passing / static_cast<double>(samples.size());
-  // Stops by distance band, for the record.
-  for (double lo : {0.0, 1.0, 1.5, 2.0, 3.0}) {
-    const double hi = lo < 0.0 ? 1.0 : lo == 1.0 ? 1.5 : lo == 1.5 ? 2.0 : lo == 2.0 ? 3.0 : 1e9;
-    std::vector<Point> band;
-    for (const Sample& s : samples)
-      if (s.distance > lo && s.distance <= hi) band.push_back({s.own.confidence, s.own.median_depth, s.own.area_ratio});
-    j["stop_rate_by_distance"][fmt::format("{}-{}m", std::max(lo, 0.0), hi >= 1e9 ? std::string("inf") : fmt::format("{}", hi))] = {
-        {"frames", band.size()}, {"stop_rate", rate(band, stops)}};
-  }
-  out.json = j.dump(2) + "\n";
-  return out;
 }
 
 }  // namespace
@@ -185,7 +94,7 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
     return matcher.describe(resized);
   };
 
-  std::vector<Sample> samples;
+  std::vector<feudalnav::GoalSample> samples;
   std::vector<feudalnav::Features> goals(eps.size());
   std::vector<std::vector<float>> goal_features(eps.size());
   std::map<std::string, std::unique_ptr<sim::Simulator>> sims;
@@ -213,14 +122,17 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
     const metrics::Point3 goal_point = ep.goal.position;
     const sim::Observation* o = &s.reset(ep.start.toPose());
     for (int step = 0; step < 300; ++step) {
-      Sample smp;
+      feudalnav::GoalSample smp;
       const auto& p = s.pose().position;
       smp.distance = metrics::euclideanDistance({static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())}, goal_point);
       const std::vector<float> f = encode(*o);
       smp.latent = cosineDistance(f.data(), goal_features[e].data(), encoder->dimension());
       const feudalnav::Features cur = describe(o->rgb);
       smp.own = feudalnav::goalEvidence(matcher, cur, o->depth, goals[e], defaults);
-      smp.foreign = feudalnav::goalEvidence(matcher, cur, o->depth, goals[other], defaults);
+      const metrics::Point3 other_goal = eps[other].goal.position;
+      if (eps[other].scene_id != ep.scene_id ||
+          metrics::euclideanDistance({static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())}, other_goal) > 3.0)
+        smp.foreign = feudalnav::goalEvidence(matcher, cur, o->depth, goals[other], defaults);
       samples.push_back(smp);
       const sim::Action a = follower.nextAction(s.pose(), goal_pose.position);
       if (a == sim::Action::Stop) break;
@@ -229,8 +141,10 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
     std::fprintf(stderr, "\rgoal calibration: episode %zu/%zu, %zu frames", e + 1, eps.size(), samples.size());
   }
   std::fprintf(stderr, "\n");
-  GoalCalibration out = choose(samples);
-  nlohmann::ordered_json j = nlohmann::ordered_json::parse(out.json);
+  const feudalnav::GoalThresholds chosen = feudalnav::chooseGoalThresholds(samples);
+  GoalCalibration out;
+  out.config = chosen.config;
+  nlohmann::ordered_json j = chosen.report;
   j["episodes"] = eps.size();
   j["homes"] = files.size();
   j["scenes"] = fs::absolute(r.scenes).string();

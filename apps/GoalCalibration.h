@@ -3,11 +3,7 @@
 // generator makes in train homes, never on the test homes: a shortest-path
 // follower walks each episode while the current frame is matched against
 // its goal image (and, as negatives, against another episode's goal), and
-//  - alpha_k: the lowest confidence at which at most 2% of frames more than
-//    3 m from the goal (and of unrelated goals) override the waypoint;
-//  - alpha_m and psi: the stop rule with the most stops within 1 m of the
-//    goal among those that fire on at most 0.5% of frames farther away;
-//  - gate: the latent cosine distance passed by 98% of frames within 2 m.
+// agents/feudalnav/GoalThresholds.h chooses the thresholds from those frames.
 #include "agents/feudalnav/FeudalNavConfig.h"
 
 #include <cstdint>

@@ -61,6 +61,7 @@ navbench_add_test(test_isomap agents/test_landmark_isomap.cpp LIBS navbench_feud
 navbench_add_test(test_memory_proxy_map agents/test_memory_proxy_map.cpp LIBS navbench_feudalnav_maps)
 navbench_add_test(test_keypoint_matcher agents/test_keypoint_matcher.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_feudalnav_tiers agents/test_feudalnav_tiers.cpp LIBS navbench_feudalnav)
+navbench_add_test(test_goal_thresholds agents/test_goal_thresholds.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_sling_goal_pose agents/test_sling_goal_pose.cpp LIBS navbench_sling navbench_scenes)
 navbench_add_test(test_sling_last_mile agents/test_sling_last_mile.cpp LIBS navbench_sling navbench_scenes)
 navbench_add_test(test_bc agents/test_bc.cpp LIBS navbench_bc navbench_scenes)

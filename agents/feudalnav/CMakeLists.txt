@@ -6,6 +6,7 @@ add_library(navbench_feudalnav
   KeypointClusters.cpp
   HlmModel.cpp
   GoalMatch.cpp
+  GoalThresholds.cpp
   FeudalNavAgentInfo.cpp
 )
 target_link_libraries(navbench_feudalnav

@@ -1,0 +1,101 @@
+// Goal thresholds from calibration samples (GoalThresholds.h).
+#include "agents/feudalnav/GoalThresholds.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <iterator>
+
+namespace navbench::feudalnav {
+
+namespace {
+
+/// The evidence as stop and override inputs: confidence with its depth and area.
+struct Point {
+  double confidence, depth, area;
+};
+Point point(const GoalEvidence& e) { return {e.confidence, e.median_depth, e.area_ratio}; }
+
+}  // namespace
+
+GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
+  GoalConfig g;
+  std::vector<Point> near_stop, far_stop, unrelated;
+  std::vector<double> near_latent;
+  for (const GoalSample& s : samples) {
+    (s.distance <= 1.0 ? near_stop : far_stop).push_back(point(s.own));
+    if (s.distance > 3.0) unrelated.push_back(point(s.own));
+    if (s.distance <= 2.0) near_latent.push_back(s.latent);
+    if (!s.foreign) continue;
+    unrelated.push_back(point(*s.foreign));
+    far_stop.push_back(point(*s.foreign));
+  }
+  auto rate = [](const std::vector<Point>& v, auto&& fires) {
+    if (v.empty()) return 0.0;
+    double n = 0.0;
+    for (const Point& p : v) n += fires(p) ? 1.0 : 0.0;
+    return n / static_cast<double>(v.size());
+  };
+  // alpha_k: the lowest threshold (0.01 steps) with <= 2% unrelated overrides.
+  g.alpha_k = 1.0;
+  for (int a = 1; a <= 100; ++a) {
+    const double alpha = a / 100.0;
+    if (rate(unrelated, [&](const Point& p) { return p.confidence > 0 && p.confidence >= alpha; }) <= 0.02) {
+      g.alpha_k = alpha;
+      break;
+    }
+  }
+  // alpha_m, psi: the most stops within 1 m with <= 0.5% false stops.
+  double best_recall = -1.0;
+  for (int a = 1; a <= 100; ++a)
+    for (int q = 2; q <= 19; ++q) {
+      GoalConfig c = g;
+      c.alpha_m = a / 100.0;
+      c.psi = q / 20.0;
+      auto fires = [&](const Point& p) {
+        return p.confidence > 0 && p.confidence >= c.alpha_m && (p.depth <= c.stop_depth_m || p.area >= c.psi);
+      };
+      if (rate(far_stop, fires) > 0.005) continue;
+      const double recall = rate(near_stop, fires);
+      if (recall > best_recall + 1e-12) {
+        best_recall = recall;
+        g.alpha_m = c.alpha_m;
+        g.psi = c.psi;
+      }
+    }
+  // The gate: 98% of frames within 2 m pass.
+  if (!near_latent.empty()) {
+    std::sort(near_latent.begin(), near_latent.end());
+    g.gate = near_latent[std::min(near_latent.size() - 1, static_cast<size_t>(0.98 * near_latent.size()))];
+  }
+  GoalThresholds out;
+  out.config = g;
+  nlohmann::ordered_json& j = out.report;
+  j["thresholds"] = goalConfigJson(g);
+  j["frames"] = samples.size();
+  j["frames_within_1m"] = near_stop.size();
+  j["stop_recall_within_1m"] = best_recall;
+  const auto stops = [&](const Point& p) {
+    return p.confidence > 0 && p.confidence >= g.alpha_m && (p.depth <= g.stop_depth_m || p.area >= g.psi);
+  };
+  j["false_stop_rate_beyond_1m"] = rate(far_stop, stops);
+  j["unrelated_override_rate"] =
+      rate(unrelated, [&](const Point& p) { return p.confidence > 0 && p.confidence >= g.alpha_k; });
+  double passing = 0.0;
+  for (const GoalSample& s : samples) passing += s.latent <= g.gate ? 1.0 : 0.0;
+  j["gate_pass_rate_all_frames"] = samples.empty() ? 0.0 : passing / static_cast<double>(samples.size());
+  // Stops by distance band, for the record.
+  const double edges[] = {0.0, 1.0, 1.5, 2.0, 3.0, 1e9};
+  for (size_t k = 0; k + 1 < std::size(edges); ++k) {
+    const double lo = edges[k], hi = edges[k + 1];
+    std::vector<Point> band;
+    for (const GoalSample& s : samples)  // the first band holds distance 0
+      if ((k == 0 || s.distance > lo) && s.distance <= hi) band.push_back(point(s.own));
+    j["stop_rate_by_distance"][fmt::format("{}-{}m", lo, hi >= 1e9 ? std::string("inf") : fmt::format("{}", hi))] = {
+        {"frames", band.size()}, {"stop_rate", rate(band, stops)}};
+  }
+  out.report = j;
+  return out;
+}
+
+}  // namespace navbench::feudalnav

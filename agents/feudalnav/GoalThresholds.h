@@ -1,0 +1,39 @@
+#pragma once
+// FeudalNav's goal thresholds chosen from calibration samples: frames of
+// shortest-path walks in train homes, each matched against its episode's
+// goal and, as a negative, against another episode's goal more than 3 m
+// away (a goal of the same home nearby is no negative: the frame may truly
+// show it). apps/GoalCalibration.h makes the samples.
+//  - alpha_k: the lowest confidence (0.01 steps) at which at most 2% of the
+//    negatives (own frames more than 3 m from the goal, and foreign goals)
+//    override the waypoint;
+//  - alpha_m and psi: the stop rule with the most stops within 1 m of the
+//    goal among those that fire on at most 0.5% of frames farther away
+//    (own frames beyond 1 m, and foreign goals);
+//  - gate: the latent cosine distance passed by 98% of frames within 2 m.
+#include "agents/feudalnav/FeudalNavConfig.h"
+#include "agents/feudalnav/GoalMatch.h"
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <vector>
+
+namespace navbench::feudalnav {
+
+/// One frame of a calibration walk.
+struct GoalSample {
+  double distance = 0.0;  ///< meters, feet to goal (the success criterion's)
+  double latent = 0.0;    ///< cosine distance of the HLM features, frame to goal
+  GoalEvidence own;       ///< against this episode's goal
+  std::optional<GoalEvidence> foreign;  ///< against another goal more than 3 m away; empty: none
+};
+
+struct GoalThresholds {
+  GoalConfig config;              ///< GoalConfig's defaults with the chosen thresholds
+  nlohmann::ordered_json report;  ///< the thresholds, recall and firing rates by distance band
+};
+
+GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples);
+
+}  // namespace navbench::feudalnav
