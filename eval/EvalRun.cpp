@@ -132,7 +132,9 @@ size_t mergeRankLogs(const fs::path& run_dir, bool fsync_each) {
   for (const auto& e : fs::directory_iterator(ranks)) {
     const std::string name = e.path().filename().string();
     int r = -1;
-    if (std::sscanf(name.c_str(), "rank-%d.jsonl", &r) == 1 && r >= 0) files.push_back({r, e.path()});
+    // The whole name must match: sscanf stops at the first literal that differs (rank-0.stats.json).
+    if (std::sscanf(name.c_str(), "rank-%d", &r) == 1 && r >= 0 && name == fmt::format("rank-{}.jsonl", r))
+      files.push_back({r, e.path()});
   }
   std::sort(files.begin(), files.end());
   metrics::RunLog::Options options;
@@ -146,6 +148,24 @@ size_t mergeRankLogs(const fs::path& run_dir, bool fsync_each) {
   fs::remove(ranks, ec);  // when empty
   return moved;
 }
+
+namespace {
+
+/// Every rank's figures summed; the wall time is the slowest rank's.
+EvalStats sumRankStats(const std::vector<EvalStats>& ranks) {
+  EvalStats sum = ranks.front();  // renderer and per-worker threads: rank 0's
+  for (size_t r = 1; r < ranks.size(); ++r) {
+    sum.episodes += ranks[r].episodes;
+    sum.steps += ranks[r].steps;
+    sum.wall_seconds = std::max(sum.wall_seconds, ranks[r].wall_seconds);
+    sum.scene_load_seconds += ranks[r].scene_load_seconds;
+    sum.agent_seconds += ranks[r].agent_seconds;
+    sum.workers += ranks[r].workers;
+  }
+  return sum;
+}
+
+}  // namespace
 
 EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   if (o.threads < 1) fail("--threads must be >= 1, got {}", o.threads);
@@ -255,15 +275,19 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
 
   outcome.stats = runEvaluation(spec, req);
   progress.finish();
+  std::vector<EvalStats> per_rank;
   if (sharded) {
-    shard.barrier();  // every rank's records are in its log
+    dir.putRankStats(shard.rank, outcome.stats);
+    shard.barrier();  // every rank's records are in its log, and its figures beside it
     if (!lead) {
       outcome.records = metrics::readRunLog(log.file(), true).records;
       return outcome;
     }
+    for (int r = 0; r < shard.ranks; ++r) per_rank.push_back(dir.takeRankStats(r));
+    outcome.stats = sumRankStats(per_rank);
     mergeRankLogs(dir.path(), o.fsync_each);
   }
-  dir.updateProvenance(outcome.stats);
+  dir.updateProvenance(outcome.stats, per_rank);
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);

@@ -316,7 +316,49 @@ void RunDirectory::writeProvenance(const SessionProvenance& s) const {
   writeFileAtomic(path, doc.dump(2) + "\n");
 }
 
-void RunDirectory::updateProvenance(const EvalStats& stats) const {
+namespace {
+
+nlohmann::ordered_json statsJson(const EvalStats& s) {
+  return {{"renderer", s.renderer},
+          {"episodes_run", s.episodes},
+          {"steps_run", s.steps},
+          {"wall_seconds", s.wall_seconds},
+          {"scene_load_seconds", s.scene_load_seconds},
+          {"agent_seconds", s.agent_seconds},
+          {"workers", s.workers},
+          {"compute_threads_per_worker", s.compute_threads_per_worker}};
+}
+
+fs::path rankStatsFile(const fs::path& dir, int rank) { return dir / "ranks" / fmt::format("rank-{}.stats.json", rank); }
+
+}  // namespace
+
+void RunDirectory::putRankStats(int rank, const EvalStats& stats) const {
+  writeFileAtomic(rankStatsFile(dir_, rank), statsJson(stats).dump(2) + "\n");
+}
+
+EvalStats RunDirectory::takeRankStats(int rank) const {
+  const fs::path file = rankStatsFile(dir_, rank);
+  EvalStats s;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(readText(file));
+    s.renderer = j.at("renderer").get<std::string>();
+    s.episodes = j.at("episodes_run").get<size_t>();
+    s.steps = j.at("steps_run").get<long long>();
+    s.wall_seconds = j.at("wall_seconds").get<double>();
+    s.scene_load_seconds = j.at("scene_load_seconds").get<double>();
+    s.agent_seconds = j.at("agent_seconds").get<double>();
+    s.workers = j.at("workers").get<int>();
+    s.compute_threads_per_worker = j.at("compute_threads_per_worker").get<int>();
+  } catch (const std::exception& e) {
+    fail("'{}': rank {}'s session figures cannot be read: {}", file.string(), rank, e.what());
+  }
+  std::error_code ec;
+  fs::remove(file, ec);
+  return s;
+}
+
+void RunDirectory::updateProvenance(const EvalStats& stats, const std::vector<EvalStats>& per_rank) const {
   const fs::path path = dir_ / kProvenanceFile;
   nlohmann::ordered_json doc;
   try {
@@ -328,13 +370,12 @@ void RunDirectory::updateProvenance(const EvalStats& stats) const {
   if (doc.contains("resumed_sessions") && doc["resumed_sessions"].is_array() && !doc["resumed_sessions"].empty()) {
     session = &doc["resumed_sessions"].back();
   }
-  (*session)["renderer"] = stats.renderer;
-  (*session)["episodes_run"] = stats.episodes;
-  (*session)["steps_run"] = stats.steps;
-  (*session)["wall_seconds"] = stats.wall_seconds;
-  (*session)["scene_load_seconds"] = stats.scene_load_seconds;
-  (*session)["workers"] = stats.workers;
-  (*session)["compute_threads_per_worker"] = stats.compute_threads_per_worker;
+  const nlohmann::ordered_json figures = statsJson(stats);
+  for (const auto& [key, value] : figures.items()) (*session)[key] = value;
+  if (!per_rank.empty()) {
+    (*session)["per_rank"] = nlohmann::ordered_json::array();
+    for (const EvalStats& r : per_rank) (*session)["per_rank"].push_back(statsJson(r));
+  }
   writeFileAtomic(path, doc.dump(2) + "\n");
 }
 

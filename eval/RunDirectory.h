@@ -73,8 +73,15 @@ class RunDirectory {
   /// session is appended under "resumed_sessions".
   void writeProvenance(const SessionProvenance& session) const;
   /// Adds the figures of the finished session (renderer backend, episodes and
-  /// steps run, wall and scene-load seconds) to its provenance entry.
-  void updateProvenance(const EvalStats& stats) const;
+  /// steps run, wall and scene-load seconds) to its provenance entry; a
+  /// sharded run's `stats` are every rank's together, and `per_rank` each
+  /// rank's alone (listed when not empty).
+  void updateProvenance(const EvalStats& stats, const std::vector<EvalStats>& per_rank = {}) const;
+  /// A rank's session figures, RUN_DIR/ranks/rank-<r>.stats.json: the ranks
+  /// of a sharded run share files, not MPI calls. take() reads and removes
+  /// it (navbench::Error naming the file when missing or malformed).
+  void putRankStats(int rank, const EvalStats& stats) const;
+  EvalStats takeRankStats(int rank) const;
 
   /// Writes `name` inside the directory atomically (temp file + rename), so a
   /// kill never leaves a half-written summary or table.

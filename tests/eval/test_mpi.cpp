@@ -81,6 +81,24 @@ TEST(Mpi, OneRankTwoRanksAndNoMpiGiveTheSameRecords) {
     EXPECT_EQ(records(dir), want) << ranks << " ranks";
     EXPECT_FALSE(fs::exists(dir / "ranks")) << "rank logs are merged and removed";
     EXPECT_EQ(lines(dir / "episodes.jsonl").size(), 18u);
+    // The session's figures are every rank's, with each rank's listed.
+    std::ifstream in(dir / "provenance.json");
+    const nlohmann::json prov = nlohmann::json::parse(in);
+    EXPECT_EQ(prov.at("episodes_run").get<int>(), 18) << ranks << " ranks";
+    ASSERT_EQ(prov.at("per_rank").size(), static_cast<size_t>(ranks));
+    long long steps = 0;
+    int episodes = 0;
+    for (const auto& r : prov.at("per_rank")) {
+      episodes += r.at("episodes_run").get<int>();
+      steps += r.at("steps_run").get<long long>();
+      EXPECT_LE(r.at("wall_seconds").get<double>(), prov.at("wall_seconds").get<double>());
+    }
+    EXPECT_EQ(episodes, 18);
+    EXPECT_EQ(steps, prov.at("steps_run").get<long long>());
+    if (ranks == 2) {  // round-robin over 18: 9 each
+      EXPECT_EQ(prov["per_rank"][0].at("episodes_run").get<int>(), 9);
+      EXPECT_EQ(prov["per_rank"][1].at("episodes_run").get<int>(), 9);
+    }
   }
   EXPECT_EQ(navbench::testing::fileBytes(two / "table.md"), navbench::testing::fileBytes(plain / "table.md"));
 }
