@@ -124,14 +124,13 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
     for (int step = 0; step < 300; ++step) {
       feudalnav::GoalSample smp;
       const auto& p = s.pose().position;
-      smp.distance = metrics::euclideanDistance({static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())}, goal_point);
+      const metrics::Point3 here{static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
+      smp.distance = metrics::euclideanDistance(here, goal_point);
       const std::vector<float> f = encode(*o);
       smp.latent = cosineDistance(f.data(), goal_features[e].data(), encoder->dimension());
       const feudalnav::Features cur = describe(o->rgb);
       smp.own = feudalnav::goalEvidence(matcher, cur, o->depth, goals[e], defaults);
-      const metrics::Point3 other_goal = eps[other].goal.position;
-      if (eps[other].scene_id != ep.scene_id ||
-          metrics::euclideanDistance({static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())}, other_goal) > 3.0)
+      if (eps[other].scene_id != ep.scene_id || metrics::euclideanDistance(here, eps[other].goal.position) > 3.0)
         smp.foreign = feudalnav::goalEvidence(matcher, cur, o->depth, goals[other], defaults);
       samples.push_back(smp);
       const sim::Action a = follower.nextAction(s.pose(), goal_pose.position);

@@ -94,7 +94,6 @@ GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
     j["stop_rate_by_distance"][fmt::format("{}-{}m", lo, hi >= 1e9 ? std::string("inf") : fmt::format("{}", hi))] = {
         {"frames", band.size()}, {"stop_rate", rate(band, stops)}};
   }
-  out.report = j;
   return out;
 }
 
