@@ -73,7 +73,7 @@ class RunDirectory {
   /// session is appended under "resumed_sessions".
   void writeProvenance(const SessionProvenance& session) const;
   /// Adds the figures of the finished session (renderer backend, episodes and
-  /// steps run, wall and scene-load seconds) to its provenance entry; a
+  /// steps run, wall, scene-load and agent seconds) to its provenance entry; a
   /// sharded run's `stats` are every rank's together, and `per_rank` each
   /// rank's alone (listed when not empty).
   void updateProvenance(const EvalStats& stats, const std::vector<EvalStats>& per_rank = {}) const;
