@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <thread>
+#include <vector>
 #endif
 
 namespace navbench::app {
@@ -54,6 +55,33 @@ eval::EvalRunOptions::Shard mpiShard() {
   return s;
 }
 
+episodes::GeneratorShard mpiGeneratorShard() {
+  const eval::EvalRunOptions::Shard e = mpiShard();
+  episodes::GeneratorShard s;
+  s.rank = e.rank;
+  s.ranks = e.ranks;
+  s.barrier = e.barrier;
+  s.all_gather = [barrier = e.barrier, ranks = e.ranks](const std::string& mine) {
+    barrier();  // a rank still generating keeps its cores; the others sleep here, not in MPI's busy wait
+    const int size = static_cast<int>(mine.size());
+    std::vector<int> sizes(static_cast<size_t>(ranks)), offsets(static_cast<size_t>(ranks));
+    MPI_Allgather(&size, 1, MPI_INT, sizes.data(), 1, MPI_INT, MPI_COMM_WORLD);
+    long total = 0;
+    for (int r = 0; r < ranks; ++r) {
+      offsets[static_cast<size_t>(r)] = static_cast<int>(total);
+      total += sizes[static_cast<size_t>(r)];
+    }
+    if (total > 0x7fffffffL) fail("--mpi: the ranks' episode results ({} bytes) exceed MPI's 2 GiB count", total);
+    std::string all(static_cast<size_t>(total), '\0');
+    MPI_Allgatherv(mine.data(), size, MPI_CHAR, all.data(), sizes.data(), offsets.data(), MPI_CHAR, MPI_COMM_WORLD);
+    std::vector<std::string> out;
+    for (int r = 0; r < ranks; ++r)
+      out.push_back(all.substr(static_cast<size_t>(offsets[static_cast<size_t>(r)]), static_cast<size_t>(sizes[static_cast<size_t>(r)])));
+    return out;
+  };
+  return s;
+}
+
 void runOnRanks(bool mpi, const std::function<void()>& work) {
   if (!mpi) return work();
   try {
@@ -70,6 +98,11 @@ void runOnRanks(bool mpi, const std::function<void()>& work) {
 void runOnRanks(bool mpi, const std::function<void()>& work) {
   if (mpi) mpiShard();  // the error saying MPI is not built in
   work();
+}
+
+episodes::GeneratorShard mpiGeneratorShard() {
+  mpiShard();  // the error saying MPI is not built in
+  return {};
 }
 
 eval::EvalRunOptions::Shard mpiShard() {

@@ -1,5 +1,6 @@
 // `navbench episodes generate|stats|validate`: NRNS-protocol episode datasets.
 #include "apps/Commands.h"
+#include "apps/Mpi.h"
 #include "eval/SceneCache.h"
 #include "episodes/Dataset.h"
 #include "episodes/DatasetStats.h"
@@ -61,6 +62,7 @@ struct GenerateOptions {
   std::string up = "y";
   int threads = 0;
   bool json = false;
+  bool mpi = false;
 };
 
 void runGenerate(const GenerateOptions& o) {
@@ -71,14 +73,20 @@ void runGenerate(const GenerateOptions& o) {
   config.threads = o.threads;
   const scenes::UpAxis up = scenes::parseUpAxis(o.up);
   const auto files = sceneFiles(o.scenes_dir);
+  const episodes::GeneratorShard shard = o.mpi ? mpiGeneratorShard() : episodes::GeneratorShard{};
+  const std::string who = shard.ranks > 1 ? fmt::format("rank {}/{}: ", shard.rank, shard.ranks) : "";
 
   SceneCache cache(up, config.sim.agent);
   std::vector<episodes::GeneratorScene> scenes;
   for (size_t i = 0; i < files.size(); ++i) {
+    if (!shard.owns(i)) {  // another rank's: only its name is needed here
+      scenes.push_back({files[i].filename().string(), nullptr, nullptr, nullptr});
+      continue;
+    }
     const auto res = cache.get(files[i].string());
     scenes.push_back({files[i].filename().string(), res->scene, res->collision, res->geodesic});
-    std::fprintf(stderr, "navbench: scene %zu/%zu %s ready (%.1f s: navigable %.1f m^2, %zu islands)\n", i + 1,
-                 files.size(), files[i].filename().c_str(), res->load_seconds,
+    std::fprintf(stderr, "navbench: %sscene %zu/%zu %s ready (%.1f s: navigable %.1f m^2, %zu islands)\n",
+                 who.c_str(), i + 1, files.size(), files[i].filename().c_str(), res->load_seconds,
                  res->space->navigableArea(), res->space->islands().size());
   }
   const double prepare_seconds = secondsSince(t0);
@@ -86,18 +94,27 @@ void runGenerate(const GenerateOptions& o) {
   const auto t1 = Clock::now();
   auto last = Clock::now() - std::chrono::seconds(10);
   episodes::EpisodeGenerator generator(config);
-  const auto eps = generator.generate(scenes, [&](int done, int total) {
+  const auto eps = generator.generate(
+      scenes,
+      [&](int done, int total) {
     const auto now = Clock::now();
     if (done < total && now - last < std::chrono::seconds(2)) return;
     last = now;
     const double elapsed = secondsSince(t1);
     const double rate = elapsed > 0 ? done / elapsed : 0.0;
     const double eta = rate > 0 ? (total - done) / rate : -1.0;
-    std::fprintf(stderr, "navbench: episodes %d/%d (%.1f%%), %.2f episodes/s, elapsed %s, ETA %s\n", done,
-                 total, total > 0 ? 100.0 * done / total : 100.0, rate, formatDuration(elapsed).c_str(),
-                 formatDuration(eta).c_str());
-  });
+        if (shard.ranks > 1) {  // this rank's own scenes' share of the total
+          std::fprintf(stderr, "navbench: %sepisodes %d of ~%d, %.2f episodes/s, elapsed %s\n", who.c_str(), done,
+                       total / shard.ranks, rate, formatDuration(elapsed).c_str());
+          return;
+        }
+        std::fprintf(stderr, "navbench: episodes %d/%d (%.1f%%), %.2f episodes/s, elapsed %s, ETA %s\n", done,
+                     total, total > 0 ? 100.0 * done / total : 100.0, rate, formatDuration(elapsed).c_str(),
+                     formatDuration(eta).c_str());
+      },
+      shard);
   const double generate_seconds = secondsSince(t1);
+  if (shard.rank != 0) return;  // every rank holds the same episodes; rank 0 writes them
   episodes::writeDataset(o.out_dir, eps);
 
   // Provenance beside the split files; no clock values, so the same seed and
@@ -136,6 +153,7 @@ void runGenerate(const GenerateOptions& o) {
   if (o.json) {
     nlohmann::ordered_json j = manifest;
     j["out"] = o.out_dir;
+    j["ranks"] = shard.ranks;
     j["prepare_seconds"] = prepare_seconds;
     j["generate_seconds"] = generate_seconds;
     j["episodes_per_second"] = generate_seconds > 0 ? eps.size() / generate_seconds : 0.0;
@@ -193,7 +211,8 @@ void registerEpisodesCommand(CLI::App& app) {
   g->add_option("--up", gen->up, "up axis of the scene files: y or z");
   g->add_option("--threads", gen->threads, "scenes generated in parallel (0 = all cores; result is identical)");
   g->add_flag("--json", gen->json, "print a machine-readable summary");
-  g->callback([gen]() { runGenerate(*gen); });
+  g->add_flag("--mpi", gen->mpi, "under mpirun: the scenes shared by the ranks; rank 0 writes the same files");
+  g->callback([gen]() { runOnRanks(gen->mpi, [&] { runGenerate(*gen); }); });
 
   auto stats_dir = std::make_shared<std::string>();
   auto stats_json = std::make_shared<bool>(false);

@@ -1,5 +1,6 @@
 #include "episodes/EpisodeGenerator.h"
 
+#include "episodes/Dataset.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"
 
@@ -11,6 +12,8 @@
 #include <cmath>
 #include <filesystem>
 #include <mutex>
+
+#include <nlohmann/json.hpp>
 
 namespace navbench::episodes {
 
@@ -153,13 +156,45 @@ struct SceneState {
   int fruitless = 0;
 };
 
+/// What other ranks need of a scene's state after a pass: its episodes (in
+/// the dataset's JSON, whose doubles read back exactly) and the splits it gave
+/// up on. Its random stream stays with its own rank, the only one to run it.
+nlohmann::json sceneResults(size_t s, const SceneState& st) {
+  const auto list = [](std::vector<Episode> eps) {  // ids are given at assembly; the reader wants some
+    for (size_t i = 0; i < eps.size(); ++i) eps[i].episode_id = std::to_string(i);
+    return nlohmann::json::parse(episodesToJson(eps));
+  };
+  nlohmann::json j;
+  j["scene"] = s;
+  for (int k = 0; k < 6; ++k) {
+    j["accepted"].push_back(list(st.accepted[k]));
+    j["reserve"].push_back(list(st.reserve[k]));
+    j["incapable"].push_back(st.incapable[k]);
+  }
+  return j;
+}
+
+void takeSceneResults(const nlohmann::json& j, SceneState& st) {
+  const auto list = [](const nlohmann::json& l, int k) {
+    std::vector<Episode> eps = episodesFromJson(l.dump(), "a rank's scene results", kAllSplits[k]);
+    for (Episode& e : eps) e.episode_id.clear();
+    return eps;
+  };
+  for (int k = 0; k < 6; ++k) {
+    st.accepted[k] = list(j.at("accepted").at(k), k);
+    st.reserve[k] = list(j.at("reserve").at(k), k);
+    st.incapable[k] = j.at("incapable").at(k).get<bool>();
+  }
+}
+
 }  // namespace
 
 std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene>& scenes,
-                                                const GeneratorProgress& progress) {
+                                                const GeneratorProgress& progress, const GeneratorShard& shard) {
   if (scenes.empty()) fail("episode generation needs at least one scene");
-  for (const GeneratorScene& s : scenes) {
-    NAVBENCH_ASSERT(s.scene && s.collision && s.geodesic);
+  NAVBENCH_ASSERT(shard.ranks >= 1 && shard.rank >= 0 && shard.rank < shard.ranks && (shard.ranks == 1 || shard.all_gather));
+  for (size_t s = 0; s < scenes.size(); ++s) {
+    NAVBENCH_ASSERT(!shard.owns(s) || (scenes[s].scene && scenes[s].collision && scenes[s].geodesic));
   }
   const int n = static_cast<int>(scenes.size());
   const SplitQuotas& quotas = config_.quotas;
@@ -227,8 +262,25 @@ std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene
     }
   };
 
+  // A pass over `which`: this rank runs the scenes it owns, then every
+  // rank takes the others' results.
   auto runAll = [&](const std::vector<int>& which) {
-    parallelFor(which.size(), config_.threads, [&](size_t i) { runScene(which[i]); });
+    std::vector<int> mine;
+    for (int s : which)
+      if (shard.owns(static_cast<size_t>(s))) mine.push_back(s);
+    parallelFor(mine.size(), config_.threads, [&](size_t i) { runScene(mine[i]); });
+    if (shard.ranks == 1) return;
+    nlohmann::json results = nlohmann::json::array();
+    for (int s : mine) results.push_back(sceneResults(static_cast<size_t>(s), states[s]));
+    const std::vector<std::string> all = shard.all_gather(results.dump());
+    for (int r = 0; r < static_cast<int>(all.size()); ++r) {
+      if (r == shard.rank) continue;
+      for (const nlohmann::json& j : nlohmann::json::parse(all[r])) {
+        const size_t s = j.at("scene").get<size_t>();
+        NAVBENCH_ASSERT(s < states.size() && !shard.owns(s));
+        takeSceneResults(j, states[s]);
+      }
+    }
   };
 
   std::vector<int> all(static_cast<size_t>(n));

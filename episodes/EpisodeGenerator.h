@@ -84,6 +84,20 @@ struct PathSample {
 /// Progress report: episodes accepted so far / wanted in total.
 using GeneratorProgress = std::function<void(int done, int total)>;
 
+/// Generation shared by processes (`episodes generate --mpi`): scene s runs
+/// on rank s % ranks only, and after every pass over the scenes each rank's
+/// results reach every other, so all ranks take the same redistribution
+/// decisions and end with the same episodes as one process would.
+struct GeneratorShard {
+  int rank = 0;
+  int ranks = 1;
+  /// Every rank's `mine`, in rank order; called by all ranks together.
+  std::function<std::vector<std::string>(const std::string& mine)> all_gather;
+  /// Waits for every rank (for callers that hand work between ranks).
+  std::function<void()> barrier;
+  bool owns(size_t scene) const { return static_cast<int>(scene % static_cast<size_t>(ranks)) == rank; }
+};
+
 class EpisodeGenerator {
  public:
   explicit EpisodeGenerator(GeneratorConfig config);
@@ -91,9 +105,11 @@ class EpisodeGenerator {
   /// Generates the datasets over `scenes` (in this order; episode ids are
   /// "<scene stem>_<n>", numbered per split file as NRNS does). Throws
   /// navbench::Error when `scenes` is empty. When a split cannot be filled
-  /// the result simply holds fewer episodes (see shortfall()).
+  /// the result simply holds fewer episodes (see shortfall()). With a
+  /// `shard`, only the scenes it owns need their members set (the others
+  /// only scene_id); progress counts this rank's episodes.
   std::vector<Episode> generate(const std::vector<GeneratorScene>& scenes,
-                                const GeneratorProgress& progress = {});
+                                const GeneratorProgress& progress = {}, const GeneratorShard& shard = {});
 
   /// One NRNS build_single_path attempt on `scene`: draws a start, a goal,
   /// a yaw, runs the follower and classifies the starts. nullopt when the

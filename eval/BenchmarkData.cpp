@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -29,7 +30,13 @@ BenchmarkData prepareBenchmarkData(const BenchmarkDataRequest& req, const std::s
   const fs::path root(req.data_dir);
   data.scenes_dir = (root / "scenes").string();
   const auto t0 = std::chrono::steady_clock::now();
+  const episodes::GeneratorShard& shard = req.shard;
+  const bool lead = shard.rank == 0;
+  const auto barrier = [&] {
+    if (shard.ranks > 1) shard.barrier();
+  };
 
+  if (!lead) barrier();  // rank 0 makes the homes; the others then find them there
   const auto generated = scenes::generateSceneSet(
       "test", req.scene_count, data.scenes_dir,
       [&](size_t done, size_t total, const scenes::GeneratedEntry& e) {
@@ -39,13 +46,14 @@ BenchmarkData prepareBenchmarkData(const BenchmarkDataRequest& req, const std::s
         }
       });
   for (const auto& e : generated) data.generated_scenes |= !e.skipped;
+  if (lead) barrier();
 
   const fs::path episodesDir =
       root / "episodes" / fmt::format("{}-s{}-n{}", req.preset, req.seed, generated.size());
   data.episodes_dir = episodesDir.string();
   if (fs::exists(episodesDir / kCompleteStamp)) return data;
 
-  if (!req.quiet) {
+  if (!req.quiet && lead) {
     std::fprintf(stderr, "navbench: generating the %s episode set over %zu homes ...\n", req.preset.c_str(),
                  generated.size());
   }
@@ -53,6 +61,10 @@ BenchmarkData prepareBenchmarkData(const BenchmarkDataRequest& req, const std::s
       cache ? cache : std::make_shared<SceneCache>(scenes::UpAxis::Y, sim::AgentShape{});
   std::vector<episodes::GeneratorScene> genScenes;
   for (const auto& e : generated) {
+    if (!shard.owns(genScenes.size())) {  // another rank's home
+      genScenes.push_back({fs::path(e.glb_path).filename().string(), nullptr, nullptr, nullptr});
+      continue;
+    }
     const auto res = scenes->get(e.glb_path);
     genScenes.push_back({fs::path(e.glb_path).filename().string(), res->scene, res->collision, res->geodesic});
   }
@@ -63,12 +75,19 @@ BenchmarkData prepareBenchmarkData(const BenchmarkDataRequest& req, const std::s
   episodes::EpisodeGenerator generator(config);
   int lastPercent = -1;
   const auto eps = generator.generate(genScenes, [&](int done, int total) {
-    const int percent = total > 0 ? 100 * done / total : 100;
-    if (!req.quiet && percent / 10 != lastPercent / 10) {
+    const int share = std::max(total / shard.ranks, 1), percent = std::min(100 * done / share, 100);
+    if (!req.quiet && lead && percent / 10 != lastPercent / 10) {
       lastPercent = percent;
-      std::fprintf(stderr, "navbench: episodes %d/%d\n", done, total);
+      if (shard.ranks > 1)
+        std::fprintf(stderr, "navbench: episodes %d of ~%d in rank 0's homes\n", done, total / shard.ranks);
+      else
+        std::fprintf(stderr, "navbench: episodes %d/%d\n", done, total);
     }
-  });
+  }, shard);
+  if (!lead) {  // rank 0 writes the dataset every rank holds
+    barrier();
+    return data;
+  }
   int missing = 0;
   for (int m : generator.shortfall()) missing += m;
   if (missing > 0 && !req.quiet) {
@@ -85,6 +104,7 @@ BenchmarkData prepareBenchmarkData(const BenchmarkDataRequest& req, const std::s
   fs::create_directories(episodesDir.parent_path());
   fs::rename(tmp, episodesDir);
   data.generated_episodes = true;
+  barrier();
   if (!req.quiet) {
     std::fprintf(stderr, "navbench: data ready in %.1f s\n",
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());

@@ -4,6 +4,7 @@
 // already there, so reproduce and bench runs only generate once.
 //   DATA/scenes/test_00.glb ...          (scenes::generateSceneSet)
 //   DATA/episodes/<preset>-s<seed>-n<scenes>/{straight,curved}/test_*.json.gz
+#include "episodes/EpisodeGenerator.h"
 #include "eval/SceneCache.h"
 
 #include <cstdint>
@@ -19,6 +20,10 @@ struct BenchmarkDataRequest {
   uint64_t seed = 0;        ///< episode generation seed
   int threads = 1;
   bool quiet = false;       ///< no progress lines on stderr
+  /// Under MPI: rank 0 makes the homes while the others wait, then every rank
+  /// generates episodes in its own homes and rank 0 writes the dataset.
+  /// Every rank returns once the data is there.
+  episodes::GeneratorShard shard;
 };
 
 struct BenchmarkData {

@@ -1,6 +1,7 @@
 // Episode generation by the NRNS protocol: classification thresholds on
 // hand-made cases, presets, determinism from the seed, and every generated
-// episode meeting the protocol's constraints.
+// episode meeting the protocol's constraints; generation shared by ranks
+// giving one process's episodes.
 #include "episodes/Dataset.h"
 #include "episodes/EpisodeGenerator.h"
 #include "core/Error.h"
@@ -9,9 +10,12 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <condition_variable>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <set>
+#include <thread>
 
 using namespace navbench;
 using namespace navbench::episodes;
@@ -205,4 +209,86 @@ TEST(EpisodeGenerator, GoalIsWhereTheFollowerStops) {
 TEST(EpisodeGenerator, NoScenesIsAnError) {
   EpisodeGenerator generator(quickConfig(1));
   EXPECT_THROW(generator.generate({}), navbench::Error);
+}
+
+namespace {
+
+/// Ranks as threads of one process: all_gather and barrier meet every
+/// thread, as MPI's collectives meet every rank.
+class ThreadRanks {
+ public:
+  explicit ThreadRanks(int ranks) : ranks_(ranks), slots_(static_cast<size_t>(ranks)) {}
+  std::vector<std::string> gather(int rank, const std::string& mine) {
+    std::unique_lock<std::mutex> lock(mutex_);
+    slots_[static_cast<size_t>(rank)] = mine;
+    const uint64_t round = round_;
+    if (++arrived_ == ranks_) {
+      result_ = slots_;
+      arrived_ = 0;
+      ++round_;
+      woken_.notify_all();
+    } else {
+      woken_.wait(lock, [&] { return round_ != round; });
+    }
+    return result_;
+  }
+  GeneratorShard shard(int rank) {
+    GeneratorShard s;
+    s.rank = rank;
+    s.ranks = ranks_;
+    s.all_gather = [this, rank](const std::string& mine) { return gather(rank, mine); };
+    s.barrier = [this, rank] { gather(rank, ""); };
+    return s;
+  }
+
+ private:
+  int ranks_, arrived_ = 0;
+  uint64_t round_ = 0;
+  std::vector<std::string> slots_, result_;
+  std::mutex mutex_;
+  std::condition_variable woken_;
+};
+
+}  // namespace
+
+TEST(EpisodeGenerator, ShardedOverRanksGivesTheSameEpisodes) {
+  // A 3 x 3 m room has no hard split (5-10 m). With three of them the two
+  // other homes' spares do not cover their hard quota: those homes draw more
+  // in later passes, so the ranks must also agree on which homes gave up.
+  std::vector<GeneratorScene> scenes = navbench::testing::generatorScenes();
+  for (const char* id : {"closet_a.glb", "closet_b.glb", "closet_c.glb"})
+    scenes.push_back(navbench::testing::prepareScene(id, navbench::testing::boxRoom(0.0f, 0.0f, 3.0f, 3.0f)));
+  GeneratorConfig config = quickConfig(11, 1);
+  config.max_fruitless_starts = 300;
+  EpisodeGenerator single(config);
+  const std::vector<Episode> eps = single.generate(scenes);
+  const std::string want = episodesToJson(eps);
+  std::map<std::string, int> hard;  // hard episodes per home
+  for (const Episode& e : eps) hard[e.scene_id] += e.difficulty == Difficulty::Hard ? 1 : 0;
+  EXPECT_EQ(hard["closet.glb"], 0);
+
+  EXPECT_EQ(hard["rooms.glb"] + hard["hall.glb"], 20);  // the closet's share made up by the others
+  EXPECT_EQ(single.shortfall(), SplitQuotas{});
+  for (int ranks : {2, 3}) {
+    ThreadRanks world(ranks);
+    std::vector<std::string> got(static_cast<size_t>(ranks));
+    std::vector<SplitQuotas> shortfall(static_cast<size_t>(ranks));
+    std::vector<std::thread> threads;
+    for (int r = 0; r < ranks; ++r) {
+      threads.emplace_back([&, r] {
+        const GeneratorShard shard = world.shard(r);
+        std::vector<GeneratorScene> mine = scenes;
+        for (size_t s = 0; s < mine.size(); ++s)
+          if (!shard.owns(s)) mine[s] = {mine[s].scene_id, nullptr, nullptr, nullptr};  // never touched
+        EpisodeGenerator g(config);
+        got[static_cast<size_t>(r)] = episodesToJson(g.generate(mine, {}, shard));
+        shortfall[static_cast<size_t>(r)] = g.shortfall();
+      });
+    }
+    for (std::thread& t : threads) t.join();
+    for (int r = 0; r < ranks; ++r) {
+      EXPECT_EQ(got[static_cast<size_t>(r)], want) << "rank " << r << " of " << ranks;
+      EXPECT_EQ(shortfall[static_cast<size_t>(r)], single.shortfall()) << "rank " << r << " of " << ranks;
+    }
+  }
 }

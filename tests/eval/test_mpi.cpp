@@ -2,7 +2,8 @@
 // the episodes and rank 0 merges their logs, so -np 1, -np 2 and a run
 // without MPI give the same records; a resumed run with another -np finishes
 // an interrupted one, folding in what a dead rank had written, without
-// redoing or duplicating an episode.
+// redoing or duplicating an episode. Episode generation shared by ranks
+// writes the files one process writes.
 #include "eval/EvalTestData.h"
 #include "support/RunCli.h"
 #include "support/TestFiles.h"
@@ -14,6 +15,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <string>
 #include <vector>
@@ -138,6 +140,53 @@ TEST(Mpi, AResumeWithOtherRanksFinishesAnInterruptedRunAndKeepsADeadRanksRecords
   ASSERT_EQ(plain_resume.code, 0) << plain_resume.output;
   EXPECT_EQ(records(again), want);
   EXPECT_FALSE(fs::exists(again / "ranks"));
+}
+
+/// Every file of a dataset directory, by relative path, with its bytes.
+std::map<std::string, std::string> datasetFiles(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = navbench::testing::fileBytes(e.path());
+  return out;
+}
+
+TEST(Mpi, EpisodeGenerationSharedByRanksWritesTheSameDataset) {
+  if (!haveMpi()) GTEST_SKIP() << "mpirun or MPI support missing (scripts/install-deps.sh installs openmpi)";
+  const auto args = [](const fs::path& out) {
+    return fmt::format("episodes generate --scenes '{}' --preset quick --seed 5 --threads 1 --out '{}'",
+                       navbench::testing::kEvalScenes.string(), out.string());
+  };
+  const fs::path plain = freshDir("gen_plain");
+  const auto r = navbench::testing::runCli(args(plain));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto want = datasetFiles(plain);
+  ASSERT_GE(want.size(), 7u);  // six split files and generation.json
+  for (int ranks : {2, 3}) {
+    const fs::path dir = freshDir(fmt::format("gen_np{}", ranks));
+    const auto m = mpirun(ranks, args(dir));
+    ASSERT_EQ(m.code, 0) << m.output;
+    EXPECT_NE(m.output.find(fmt::format("rank 1/{}: scene", ranks)), std::string::npos) << "rank 1 loads its own homes";
+    const auto got = datasetFiles(dir);
+    EXPECT_EQ(got.size(), want.size()) << ranks << " ranks";
+    for (const auto& [name, bytes] : want) EXPECT_TRUE(got.count(name) && got.at(name) == bytes) << name << ", " << ranks << " ranks";
+  }
+}
+
+TEST(Mpi, ReproduceSharedByRanksGeneratesTheSameDataAndTable) {
+  if (!haveMpi()) GTEST_SKIP() << "mpirun or MPI support missing (scripts/install-deps.sh installs openmpi)";
+  const auto args = [](const fs::path& out) {
+    return fmt::format("reproduce --out '{}' --scene-count 2 --agents random --limit 2 --width 32 --height 24 "
+                       "--threads 1 --progress quiet", out.string());
+  };
+  const fs::path plain = freshDir("rep_plain"), two = freshDir("rep_np2");
+  const auto r = navbench::testing::runCli(args(plain));
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = mpirun(2, args(two));
+  ASSERT_EQ(m.code, 0) << m.output;
+  const auto want = datasetFiles(plain / "data" / "episodes"), got = datasetFiles(two / "data" / "episodes");
+  EXPECT_EQ(got.size(), want.size());
+  for (const auto& [name, bytes] : want) EXPECT_TRUE(got.count(name) && got.at(name) == bytes) << name;
+  EXPECT_EQ(navbench::testing::fileBytes(two / "table.md"), navbench::testing::fileBytes(plain / "table.md"));
 }
 
 TEST(Mpi, AnErrorOnOneRankEndsEveryRank) {
