@@ -12,6 +12,7 @@
 // one; the model is never reloaded). The evaluator runs B episodes per worker
 // in lockstep and asks the model for all B actions at once (actBatch), so a
 // learned model can run one batched forward pass.
+#include "agents/FrameMemo.h"
 #include "sim/Observation.h"
 #include "sim/Pose.h"
 
@@ -38,6 +39,9 @@ struct StepObservation {
   cv::Mat rgb;            ///< height x width, CV_8UC3, RGB order
   cv::Mat depth;          ///< height x width, CV_32FC1, meters; 0 = no geometry
   bool collided = false;  ///< the previous MOVE_FORWARD hit something
+  /// Work on this frame to share with the agents a wrapper passes it to
+  /// (FrameMemo.h); null: nothing shared.
+  std::shared_ptr<FrameMemo> memo;
 };
 
 /// The goal of an episode as the agent may see it: what the camera sees when

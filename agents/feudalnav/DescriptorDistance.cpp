@@ -240,8 +240,45 @@ __attribute__((target("popcnt"))) void hammingPopcnt(const cv::Mat& a, const cv:
   }
 }
 
+/// ORB's 32-byte descriptors, eight of b at a time with AVX-512's vector
+/// popcount: b is laid out word-major first (word w of every row together),
+/// so one load holds word w of eight rows and the four words' counts add
+/// lane by lane into those rows' distances.
+__attribute__((target("avx512f,avx512vpopcntdq,popcnt"))) void hamming32Avx512(const cv::Mat& a, const cv::Mat& b,
+                                                                             int32_t* dist) {
+  const auto load = [](const cv::Mat& m, int r, uint64_t (&w)[4]) { std::memcpy(w, m.ptr(r), 32); };  // any alignment
+  const size_t nb = static_cast<size_t>(b.rows), nb8 = nb / 8 * 8;
+  thread_local std::vector<uint64_t> words;  // 4 x nb8, reused
+  words.resize(4 * nb8);
+  uint64_t x[4], y[4];
+  for (size_t j = 0; j < nb8; ++j) {
+    load(b, static_cast<int>(j), y);
+    for (size_t w = 0; w < 4; ++w) words[w * nb8 + j] = y[w];
+  }
+  for (int i = 0; i < a.rows; ++i) {
+    load(a, i, x);
+    const __m512i x0 = _mm512_set1_epi64(static_cast<long long>(x[0])), x1 = _mm512_set1_epi64(static_cast<long long>(x[1])),
+                  x2 = _mm512_set1_epi64(static_cast<long long>(x[2])), x3 = _mm512_set1_epi64(static_cast<long long>(x[3]));
+    int32_t* row = dist + static_cast<size_t>(i) * nb;
+    for (size_t j = 0; j < nb8; j += 8) {
+      const __m512i c0 = _mm512_popcnt_epi64(_mm512_xor_si512(x0, _mm512_loadu_si512(words.data() + j)));
+      const __m512i c1 = _mm512_popcnt_epi64(_mm512_xor_si512(x1, _mm512_loadu_si512(words.data() + nb8 + j)));
+      const __m512i c2 = _mm512_popcnt_epi64(_mm512_xor_si512(x2, _mm512_loadu_si512(words.data() + 2 * nb8 + j)));
+      const __m512i c3 = _mm512_popcnt_epi64(_mm512_xor_si512(x3, _mm512_loadu_si512(words.data() + 3 * nb8 + j)));
+      const __m512i sum = _mm512_add_epi64(_mm512_add_epi64(c0, c1), _mm512_add_epi64(c2, c3));
+      _mm256_storeu_si256(reinterpret_cast<__m256i*>(row + j), _mm512_cvtepi64_epi32(sum));
+    }
+    for (size_t j = nb8; j < nb; ++j) {  // the tail, one row at a time
+      load(b, static_cast<int>(j), y);
+      row[j] = static_cast<int32_t>(__builtin_popcountll(x[0] ^ y[0]) + __builtin_popcountll(x[1] ^ y[1]) +
+                                    __builtin_popcountll(x[2] ^ y[2]) + __builtin_popcountll(x[3] ^ y[3]));
+    }
+  }
+}
+
 const bool kHaveAvx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 const bool kHavePopcnt = __builtin_cpu_supports("popcnt");
+const bool kHaveAvx512Popcnt = __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512vpopcntdq");
 
 #endif  // NAVBENCH_X86_KERNELS
 
@@ -272,6 +309,7 @@ void hammingMatrix(const cv::Mat& a, const cv::Mat& b, std::vector<int32_t>& out
   if (a.empty() || b.empty()) return;
 #ifdef NAVBENCH_X86_KERNELS
   // Row starts must be 8-byte words: any continuous matrix of whole words.
+  if (kernel == DistanceKernel::Best && a.cols == 32 && kHaveAvx512Popcnt) return hamming32Avx512(a, b, out.data());
   if (kernel == DistanceKernel::Best && kHavePopcnt && a.cols % 8 == 0 && a.isContinuous() && b.isContinuous())
     return hammingPopcnt(a, b, out.data());
 #endif

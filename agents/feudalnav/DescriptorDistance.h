@@ -3,7 +3,8 @@
 // one keypoint match, so the matcher's hot spot. Two kernels each:
 //  - squared L2 of 8-bit (SIFT) descriptors: AVX2+FMA where the CPU has it,
 //    else Eigen's matrix product (the build's baseline is SSE2);
-//  - Hamming of bit strings (ORB): POPCNT where the CPU has it, else OpenCV.
+//  - Hamming of bit strings (ORB): AVX-512's vector popcount for 32 bytes,
+//    else POPCNT, where the CPU has them; else OpenCV.
 // Every partial sum is an integer below 2^24, exact in float, so both kernels
 // give the same matrix bit for bit.
 #include <opencv2/core.hpp>

@@ -137,11 +137,12 @@ class FeudalNavModel final : public agents::AgentModel {
     for (size_t k = 0; k < frames.size(); ++k) std::copy_n(frames[k], size, b.rgbd.begin() + static_cast<std::ptrdiff_t>(k * size));
     encoder->encode(b, out);  // stateless forward: safe from many workers
   }
-  Features describeForGoal(const cv::Mat& rgb) const {
-    if (rgb.cols == goal.match_width && rgb.rows == goal.match_height) return matcher->describe(rgb);
+  /// `memo` (may be null): the frame's keypoints when a wrapper described them.
+  Features describeForGoal(const cv::Mat& rgb, agents::FrameMemo* memo = nullptr) const {
+    if (rgb.cols == goal.match_width && rgb.rows == goal.match_height) return describeShared(*matcher, rgb, memo);
     cv::Mat resized;
     cv::resize(rgb, resized, cv::Size(goal.match_width, goal.match_height), 0, 0, cv::INTER_AREA);
-    return matcher->describe(resized);
+    return describeShared(*matcher, resized, memo);
   }
   Features describeForClusters(const cv::Mat& rgb) const {
     cv::Mat resized;
@@ -273,7 +274,7 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       double dot = 0.0;
       for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
       if (s.decisions++ % options.goal_every == 0 && 1.0 - dot <= goal.gate) {
-        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb), obs[i].depth, s.goal, goal,
+        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb, obs[i].memo.get()), obs[i].depth, s.goal, goal,
                                             std::min(goal.alpha_k, goal.alpha_m));
         if (goalStops(e, goal)) {
           actions[i] = sim::Action::Stop;

@@ -3,6 +3,7 @@
 #include "agents/feudalnav/DescriptorDistance.h"
 #include "core/Error.h"
 
+#include <fmt/format.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -166,6 +167,16 @@ MatchResult KeypointMatcher::match(const Features& a, const Features& b, double 
   }
   r.confidence = matchConfidence(r.tentative, r.inliers, config_);
   return r;
+}
+
+Features describeShared(const KeypointMatcher& matcher, const cv::Mat& image, agents::FrameMemo* memo) {
+  if (!memo) return matcher.describe(image);
+  // Only what describe() reads: the detector, the keypoint count, the size.
+  const KeypointMatcherConfig& c = matcher.config();
+  const std::string key =
+      fmt::format("keypoints {} {} {}x{}", detectorName(c.detector), c.max_features, image.cols, image.rows);
+  if (const Features* f = memo->find<Features>(key)) return *f;
+  return memo->put(key, matcher.describe(image));
 }
 
 }  // namespace navbench::feudalnav

@@ -13,6 +13,8 @@
 //    0 below min_tentative tentative matches.
 // Unlike SuperGlue's learned per-match score, c is geometry-verified and
 // per image pair; textureless views give few matches and c = 0.
+#include "agents/FrameMemo.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/features2d.hpp>
 
@@ -88,5 +90,10 @@ class KeypointMatcher {
 /// c = (inliers / tentative) * min(1, inliers / saturation); 0 when tentative
 /// < min_tentative. In [0, 1] for 0 <= inliers <= tentative.
 double matchConfidence(int tentative, int inliers, const KeypointMatcherConfig& config);
+
+/// matcher.describe(image) of one step's frame (or of it resized with INTER_AREA), shared
+/// through `memo` (may be null) with every other caller that describes that
+/// frame at this size with this detector and keypoint count.
+Features describeShared(const KeypointMatcher& matcher, const cv::Mat& image, agents::FrameMemo* memo);
 
 }  // namespace navbench::feudalnav

@@ -50,7 +50,10 @@ GoalPose estimateGoalPose(const feudalnav::KeypointMatcher& matcher, const feuda
     fail("goal pose: keypoints of {}x{} and {}x{} images, camera {}x{}", current.image_size.width,
          current.image_size.height, goal.image_size.width, goal.image_size.height, camera.width, camera.height);
   GoalPose out;
-  const feudalnav::MatchResult m = matcher.match(current, goal);
+  // Fewer than min_matches tentative matches cannot give min_matches inliers:
+  // the matcher skips their geometry (its bound is tentative / saturation).
+  const double bound = std::min(1.0, static_cast<double>(config.min_matches) / matcher.config().inlier_saturation);
+  const feudalnav::MatchResult m = matcher.match(current, goal, bound);
   out.matches = m.inliers;
   if (m.inliers < config.min_matches) return out;
 

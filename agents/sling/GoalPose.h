@@ -36,7 +36,7 @@ struct GoalPoseConfig {
 
 struct GoalPose {
   bool valid = false;
-  int matches = 0;          ///< verified keypoint matches (the matcher's inliers)
+  int matches = 0;          ///< verified keypoint matches (the matcher's inliers; 0 below min_matches tentative ones)
   int inliers = 0;          ///< of them, PnP's (with usable depth)
   double distance_m = 0.0;  ///< rho: floor-plane distance from this camera to the goal camera
   double bearing = 0.0;     ///< phi, radians: direction of the goal camera, counter-clockwise (left) positive

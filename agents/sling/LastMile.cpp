@@ -79,14 +79,18 @@ class LastMileModel final : public agents::AgentModel {
           if (s.has_candidate) s.candidate = deadReckon(s.candidate, s.last, obs[i].collided, config);
           ++s.since_estimate;
         }
-        const PinholeCamera camera = pinholeFromHfov(obs[i].rgb.cols, obs[i].rgb.rows, config.hfov_deg);
-        const GoalPose g = estimateGoalPose(matcher, matcher.describe(obs[i].rgb), obs[i].depth, s.goal, s.goal_depth,
-                                            camera, config.pose);
+        // The frame's keypoints go to the wrapped agent too (FeudalNav's goal
+        // check describes the frame the same way).
+        agents::StepObservation o = obs[i];
+        if (!o.memo) o.memo = std::make_shared<agents::FrameMemo>();
+        const PinholeCamera camera = pinholeFromHfov(o.rgb.cols, o.rgb.rows, config.hfov_deg);
+        const GoalPose g = estimateGoalPose(matcher, feudalnav::describeShared(matcher, o.rgb, o.memo.get()), o.depth,
+                                            s.goal, s.goal_depth, camera, config.pose);
         if (g.valid) s.observe({g.forward_m, g.left_m}, config);
         if (s.has_target && s.since_estimate > config.max_dead_reckoning) s.has_target = false;  // stale
-        if (s.has_target && driveTowards(s.target, obs[i].depth, config, actions[i])) continue;
+        if (s.has_target && driveTowards(s.target, o.depth, config, actions[i])) continue;
         inner_agents.push_back(s.inner.get());
-        inner_obs.push_back(obs[i]);
+        inner_obs.push_back(std::move(o));
         inner_index.push_back(i);
       } catch (const std::exception& e) {
         errors[i] = e.what();

@@ -161,6 +161,32 @@ TEST_P(KeypointMatcherTest, ColourAndGreyInputsGiveTheSameFeatures) {
 }
 
 
+TEST(KeypointMatcher, SharedDescriptionsAreTheSameAndMadeOncePerSetting) {
+  const cv::Mat img = texture(31);
+  const KeypointMatcher orb, orb_few([] {
+    KeypointMatcherConfig c;
+    c.max_features = 200;
+    return c;
+  }());
+  const Features plain = orb.describe(img);
+  ASSERT_GT(plain.size(), 200u);
+  EXPECT_EQ(describeShared(orb, img, nullptr).size(), plain.size());  // no memo: described
+  agents::FrameMemo memo;
+  for (int call = 0; call < 2; ++call) {
+    const Features f = describeShared(orb, img, &memo);
+    EXPECT_EQ(memo.size(), 1u) << "call " << call;
+    ASSERT_EQ(f.size(), plain.size());
+    EXPECT_EQ(cv::norm(f.descriptors, plain.descriptors, cv::NORM_HAMMING), 0.0);
+    EXPECT_EQ(f.keypoints.back().pt, plain.keypoints.back().pt);
+  }
+  // Another keypoint count, or another size, is another entry.
+  EXPECT_LE(describeShared(orb_few, img, &memo).size(), 200u);
+  cv::Mat half;
+  cv::resize(img, half, cv::Size(img.cols / 2, img.rows / 2), 0, 0, cv::INTER_AREA);
+  describeShared(orb, half, &memo);
+  EXPECT_EQ(memo.size(), 3u);
+}
+
 TEST(KeypointMatcher, ConfidenceFormula) {
   const KeypointMatcherConfig c;  // saturation 50, at least 8 tentative
   EXPECT_DOUBLE_EQ(matchConfidence(100, 25, c), 0.25 * 0.5);

@@ -67,8 +67,15 @@ class ScriptedModel final : public agents::AgentModel {
    public:
     explicit State(const ScriptedModel& m) : model(m) {}
     void reset(const agents::EpisodeStart&) override {}
-    sim::Action act(const agents::StepObservation&) override {
+    sim::Action act(const agents::StepObservation& obs) override {
       ++model.frames;
+      // The wrapper's keypoints of this frame come along (FeudalNav's goal
+      // check asks for the same ones): found, not described again.
+      const feudalnav::KeypointMatcher orb;
+      if (obs.memo && obs.memo->size() == 1) {
+        describeShared(orb, obs.rgb, obs.memo.get());
+        if (obs.memo->size() == 1) ++model.shared;
+      }
       if (model.action == sim::Action::MoveForward && model.frames == 3) fail("scripted failure");
       return model.action;
     }
@@ -77,6 +84,7 @@ class ScriptedModel final : public agents::AgentModel {
   std::unique_ptr<agents::Agent> newAgent() const override { return std::make_unique<State>(*this); }
   sim::Action action;
   mutable std::atomic<int> frames{0};
+  mutable std::atomic<int> shared{0};  ///< frames that came with the wrapper's keypoints
 };
 
 TEST(SlingLastMile, WithoutAnEstimateTheWrappedAgentActs) {
@@ -97,6 +105,7 @@ TEST(SlingLastMile, WithoutAnEstimateTheWrappedAgentActs) {
       std::vector<std::string> errors(1);
       model->actBatch(batch, {obs}, actions, errors);
       EXPECT_EQ(inner->frames, step);
+      EXPECT_EQ(inner->shared, step);
       if (inner_action == sim::Action::MoveForward && step == 3) {
         EXPECT_NE(errors[0].find("scripted failure"), std::string::npos);
         break;
