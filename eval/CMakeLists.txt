@@ -4,6 +4,7 @@ add_library(navbench_eval STATIC
   BenchmarkData.cpp
   HtmlReport.cpp
   Evaluator.cpp
+  EpisodeProtocol.cpp
   EvalRun.cpp
   MapOverlay.cpp
   RunDirectory.cpp

@@ -1,5 +1,6 @@
 #include "eval/Evaluator.h"
 
+#include "eval/EpisodeProtocol.h"
 #include "eval/SceneCache.h"
 #include "eval/TrajectoryPicture.h"
 #include "nav/ShortestPathFollower.h"
@@ -66,7 +67,7 @@ struct SimulatorPose final : agents::PoseSensor {
 };
 
 /// One episode slot of a worker: a simulator for the scene it is on, the
-/// agent's per-episode state and the running episode's tallies.
+/// agent's per-episode state and the running episode.
 struct Slot {
   const EvalEpisode* item = nullptr;  ///< null: free
   std::shared_ptr<const SceneResources> resources;
@@ -74,13 +75,9 @@ struct Slot {
   std::unique_ptr<agents::Agent> agent;
   std::unique_ptr<EpisodePrivileged> privileged;
   std::unique_ptr<SimulatorPose> pose;  // for agents that use pose
-  const sim::Observation* obs = nullptr;
+  EpisodeProtocol run;
   metrics::EpisodeResult record;
-  metrics::EpisodeEnd end;
   Clock::time_point t0;
-  int steps = 0;
-  int collisions = 0;
-  double path = 0.0;
   std::vector<Eigen::Vector3f> walked;  ///< reused between episodes (pictures only)
 };
 
@@ -123,9 +120,10 @@ class Worker {
       for (Slot* slot : active) {
         agents.push_back(slot->agent.get());
         agents::StepObservation so;
-        so.rgb = slot->obs->rgb;
-        so.depth = slot->obs->depth;
-        so.collided = slot->obs->collided;
+        const sim::Observation& o = slot->run.observation();
+        so.rgb = o.rgb;
+        so.depth = o.depth;
+        so.collided = o.collided;
         observations.push_back(so);
       }
       actions.assign(active.size(), sim::Action::Stop);
@@ -139,25 +137,18 @@ class Worker {
       agent_seconds_ += std::chrono::duration<double>(Clock::now() - t_agent).count();
       for (size_t i = 0; i < active.size(); ++i) {
         Slot& slot = *active[i];
-        ++slot.steps;
         bool over = false;
         if (!errors[i].empty()) {
-          slot.end.agent_error = true;
-          slot.end.agent_error_message = fmt::format("agent threw at step {}: {}", slot.steps - 1, errors[i]);
+          const std::string why = fmt::format("agent threw at step {}: {}", slot.run.steps(), errors[i]);
+          over = slot.run.step(actions[i], &why);
           // A failed agent may be in any state: a fresh one (the model stays).
           slot.agent = model_->newAgent();
-          over = true;
-        } else if (actions[i] == sim::Action::Stop) {
-          slot.end.stop_called = true;
-          over = true;
         } else {
-          slot.obs = &slot.sim->step(actions[i]);
-          slot.path += slot.obs->moved;
-          slot.collisions += slot.obs->collided ? 1 : 0;
-          if (!request_.trajectories_dir.empty()) slot.walked.push_back(slot.sim->pose().position);
-          over = slot.steps >= request_.max_steps;
+          over = slot.run.step(actions[i]);
+          if (!request_.trajectories_dir.empty() && actions[i] != sim::Action::Stop)
+            slot.walked.push_back(slot.sim->pose().position);
         }
-        if (over) done(finish(slot), slot.steps);
+        if (over) done(finish(slot), slot.run.steps());
       }
     }
   }
@@ -189,27 +180,13 @@ class Worker {
     // The clock starts after scene loading: wall time is the episode's own.
     slot.t0 = Clock::now();
     const SceneResources& res = *slot.resources;
-    const sim::Pose start = ep.start.toPose();
-    const sim::Pose goalPose = ep.goal.toPose();
-    if (!start.isFinite() || !goalPose.isFinite()) return invalid(ep, "start or goal pose is not finite");
-    if (!res.space->snap(start.position, 0.1f)) {
-      return invalid(ep, fmt::format("start_position [{:.3f}, {:.3f}, {:.3f}] is not navigable in '{}'",
-                                     start.position.x(), start.position.y(), start.position.z(),
-                                     item.scene_path));
-    }
-    const sim::Observation goalObs = slot.sim->renderAt(goalPose);
-    slot.obs = &slot.sim->reset(start);
+    if (const std::string why = startProblem(ep, *res.space, item.scene_path); !why.empty()) return invalid(ep, why);
+    const sim::Observation goalObs = slot.run.start(*slot.sim, ep, request_.max_steps);
     slot.privileged.reset();
     if (spec_.privileged()) {
       slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, *res.geodesic, ep, request_.sim.forward_step,
                                                             request_.sim.turn_deg);
     }
-    slot.end = metrics::EpisodeEnd();
-    slot.end.goal_position = point(ep.goal.position);
-    slot.end.length_shortest = ep.length_shortest;
-    slot.steps = 0;
-    slot.collisions = 0;
-    slot.path = 0.0;
     if (!request_.trajectories_dir.empty()) slot.walked.assign(1, slot.sim->pose().position);
     slot.item = &item;
     try {
@@ -225,8 +202,7 @@ class Worker {
       }
       slot.agent->reset(es);
     } catch (const std::exception& e) {
-      slot.end.agent_error = true;
-      slot.end.agent_error_message = fmt::format("agent threw at reset: {}", e.what());
+      slot.run.failAtStart(fmt::format("agent threw at reset: {}", e.what()));
       slot.agent = model_->newAgent();
       return finish(slot);
     }
@@ -238,13 +214,12 @@ class Worker {
     const episodes::Episode& ep = slot.item->episode;
     const SceneResources& res = *slot.resources;
     const Eigen::Vector3f final_pos = slot.sim->pose().position;
-    slot.end.final_position = point(final_pos);
-    slot.end.path_length = slot.path;
     metrics::EpisodeResult r = slot.record;
-    metrics::applyScore(r, slot.end, metrics::scoreEpisode(slot.end));
+    const metrics::EpisodeScore score = slot.run.score();
+    metrics::applyScore(r, slot.run.end(), score);
     r.final_geodesic_to_goal = res.geodesic->distance(final_pos, ep.goal.toPose().position);
-    r.steps = slot.steps;
-    r.collisions = slot.collisions;
+    r.steps = slot.run.steps();
+    r.collisions = slot.run.collisions();
     r.wall_seconds = std::chrono::duration<double>(Clock::now() - slot.t0).count();
     if (!request_.trajectories_dir.empty()) writeTrajectory(ep, res, slot.walked, r);
     slot.item = nullptr;

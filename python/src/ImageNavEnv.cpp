@@ -33,10 +33,9 @@ const sim::Pose& ImageNavEnv::pose() const {
 const sim::Observation& ImageNavEnv::reset(std::optional<size_t> index) {
   const size_t i = index.value_or(next_);
   if (i >= episodes_.size()) fail("ImageNavEnv: episode index {} is out of range (0..{})", i, episodes_.size() - 1);
-  running_ = false;
+  started_ = false;  // until this one starts
   const episodes::Episode& ep = episodes_[i];
-  const sim::Pose start = ep.start.toPose(), goal = ep.goal.toPose();
-  if (!start.isFinite() || !goal.isFinite())
+  if (!ep.start.toPose().isFinite() || !ep.goal.toPose().isFinite())
     fail("ImageNavEnv: episode {} ({}): start or goal pose is not finite", ep.episode_id, ep.split().name());
   if (!resources_ || resources_->path != scene_paths_[i]) {
     sim_.reset();  // one EGL context at a time
@@ -48,49 +47,25 @@ const sim::Observation& ImageNavEnv::reset(std::optional<size_t> index) {
     sim_ = std::make_unique<sim::Simulator>(resources_->scene, resources_->collision, sc);
     follower_ = std::make_unique<nav::ShortestPathFollower>(*resources_->geodesic, sc.forward_step, sc.turn_deg);
   }
-  if (!resources_->space->snap(start.position, 0.1f))
-    fail("ImageNavEnv: episode {} ({}): start [{:.3f}, {:.3f}, {:.3f}] is not navigable in '{}'", ep.episode_id,
-         ep.split().name(), start.position.x(), start.position.y(), start.position.z(), scene_paths_[i]);
-  goal_ = sim_->renderAt(goal);
-  obs_ = &sim_->reset(start);
+  if (const std::string why = eval::startProblem(ep, *resources_->space, scene_paths_[i]); !why.empty())
+    fail("ImageNavEnv: episode {} ({}): {}", ep.episode_id, ep.split().name(), why);
+  goal_ = run_.start(*sim_, ep, config_.max_steps);
   follower_->reset();
   index_ = i;
   next_ = (i + 1) % episodes_.size();
-  started_ = running_ = true;
-  terminated_ = truncated_ = false;
-  steps_ = collisions_ = 0;
-  path_ = 0.0;
+  started_ = true;
   outcome_.reset();
-  return *obs_;
+  return run_.observation();
 }
 
 const sim::Observation& ImageNavEnv::step(sim::Action action) {
-  if (!running_)
+  if (!running())
     fail("ImageNavEnv: step() with no episode running ({})", started_ ? "it ended: call reset" : "call reset first");
-  ++steps_;
-  if (action == sim::Action::Stop) {
-    terminated_ = true;
-  } else {
-    obs_ = &sim_->step(action);
-    path_ += obs_->moved;
-    collisions_ += obs_->collided ? 1 : 0;
-    truncated_ = steps_ >= config_.max_steps;
+  if (run_.step(action)) {
+    const metrics::EpisodeScore s = run_.score();
+    outcome_ = EpisodeOutcome{s.success, s.spl, s.final_distance_to_goal, std::string(metrics::terminationName(s.termination))};
   }
-  if (terminated_ || truncated_) finish();
-  return *obs_;
-}
-
-void ImageNavEnv::finish() {
-  running_ = false;
-  const episodes::Episode& ep = episodes_[index_];
-  metrics::EpisodeEnd end;
-  end.final_position = point(sim_->pose().position);
-  end.goal_position = point(ep.goal.position);
-  end.stop_called = terminated_;
-  end.length_shortest = ep.length_shortest;
-  end.path_length = path_;
-  const metrics::EpisodeScore s = metrics::scoreEpisode(end);
-  outcome_ = EpisodeOutcome{s.success, s.spl, s.final_distance_to_goal, std::string(metrics::terminationName(s.termination))};
+  return run_.observation();
 }
 
 double ImageNavEnv::distanceToGoal() const {
@@ -102,7 +77,7 @@ double ImageNavEnv::geodesicToGoal() const {
 }
 
 sim::Action ImageNavEnv::shortestPathAction() {
-  if (!running_) fail("ImageNavEnv: shortest_path_action() with no episode running");
+  if (!running()) fail("ImageNavEnv: shortest_path_action() with no episode running");
   return follower_->nextAction(sim_->pose(), episode().goal.toPose().position);
 }
 

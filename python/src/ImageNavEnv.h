@@ -1,11 +1,11 @@
 #pragma once
 // An image-goal environment over an episode dataset, for Python users: the
-// evaluator's protocol one step at a time (eval/Evaluator.h). reset() starts
-// the next episode (or a chosen one) with its goal rendered at the goal pose;
-// step() applies one action; STOP ends the episode (terminated), and so does
-// the max_steps-th action (truncated). The end is scored by
-// metrics::scoreEpisode, as the evaluator scores it.
+// evaluator's protocol (eval/EpisodeProtocol.h, the same code) one step at a
+// time. reset() starts the next episode (or a chosen one) with its goal
+// rendered at the goal pose; step() applies one action; STOP ends the episode
+// (terminated), and so does the max_steps-th action (truncated).
 #include "episodes/Episode.h"
+#include "eval/EpisodeProtocol.h"
 #include "eval/SceneCache.h"
 #include "metrics/Spl.h"
 #include "nav/ShortestPathFollower.h"
@@ -47,13 +47,13 @@ class ImageNavEnv {
   /// One action. Throws when no episode runs (before reset, after the end).
   const sim::Observation& step(sim::Action action);
 
-  bool running() const { return running_; }
-  bool terminated() const { return terminated_; }  ///< STOP was called
-  bool truncated() const { return truncated_; }    ///< max_steps actions without STOP
+  bool running() const { return started_ && run_.running(); }
+  bool terminated() const { return started_ && run_.stopped(); }  ///< STOP was called
+  bool truncated() const { return started_ && run_.truncated(); }  ///< max_steps actions without STOP
   const std::optional<EpisodeOutcome>& outcome() const { return outcome_; }
-  int steps() const { return steps_; }
-  double pathLength() const { return path_; }
-  int collisions() const { return collisions_; }
+  int steps() const { return run_.steps(); }
+  double pathLength() const { return run_.pathLength(); }
+  int collisions() const { return run_.collisions(); }
   const sim::Observation& goal() const { return goal_; }
   const episodes::Episode& episode() const;
   size_t episodeIndex() const { return index_; }
@@ -66,8 +66,6 @@ class ImageNavEnv {
   sim::Action shortestPathAction();      ///< the evaluator's oracle follower
 
  private:
-  void finish();
-
   ImageNavEnvConfig config_;
   std::vector<episodes::Episode> episodes_;
   std::vector<std::string> scene_paths_;
@@ -76,12 +74,10 @@ class ImageNavEnv {
   std::unique_ptr<sim::Simulator> sim_;
   std::unique_ptr<nav::ShortestPathFollower> follower_;
   sim::Observation goal_;
-  const sim::Observation* obs_ = nullptr;
+  eval::EpisodeProtocol run_;
   size_t index_ = 0;
   size_t next_ = 0;
-  bool started_ = false, running_ = false, terminated_ = false, truncated_ = false;
-  int steps_ = 0, collisions_ = 0;
-  double path_ = 0.0;
+  bool started_ = false;
   std::optional<EpisodeOutcome> outcome_;
 };
 
