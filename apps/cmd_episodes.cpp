@@ -97,12 +97,12 @@ void runGenerate(const GenerateOptions& o) {
   const auto eps = generator.generate(
       scenes,
       [&](int done, int total) {
-    const auto now = Clock::now();
-    if (done < total && now - last < std::chrono::seconds(2)) return;
-    last = now;
-    const double elapsed = secondsSince(t1);
-    const double rate = elapsed > 0 ? done / elapsed : 0.0;
-    const double eta = rate > 0 ? (total - done) / rate : -1.0;
+        const auto now = Clock::now();
+        if (done < total && now - last < std::chrono::seconds(2)) return;
+        last = now;
+        const double elapsed = secondsSince(t1);
+        const double rate = elapsed > 0 ? done / elapsed : 0.0;
+        const double eta = rate > 0 ? (total - done) / rate : -1.0;
         if (shard.ranks > 1) {  // this rank's own scenes' share of the total
           std::fprintf(stderr, "navbench: %sepisodes %d of ~%d, %.2f episodes/s, elapsed %s\n", who.c_str(), done,
                        total / shard.ranks, rate, formatDuration(elapsed).c_str());

@@ -192,7 +192,8 @@ void takeSceneResults(const nlohmann::json& j, SceneState& st) {
 std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene>& scenes,
                                                 const GeneratorProgress& progress, const GeneratorShard& shard) {
   if (scenes.empty()) fail("episode generation needs at least one scene");
-  NAVBENCH_ASSERT(shard.ranks >= 1 && shard.rank >= 0 && shard.rank < shard.ranks && (shard.ranks == 1 || shard.all_gather));
+  NAVBENCH_ASSERT(shard.ranks >= 1 && shard.rank >= 0 && shard.rank < shard.ranks &&
+                  (shard.ranks == 1 || shard.all_gather));
   for (size_t s = 0; s < scenes.size(); ++s) {
     NAVBENCH_ASSERT(!shard.owns(s) || (scenes[s].scene && scenes[s].collision && scenes[s].geodesic));
   }
