@@ -278,11 +278,10 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   std::vector<EvalStats> per_rank;
   if (sharded) {
     dir.putRankStats(shard.rank, outcome.stats);
+    // Read before the barrier: past it, rank 0 merges this log and removes it.
+    if (!lead) outcome.records = metrics::readRunLog(log.file(), true).records;
     shard.barrier();  // every rank's records are in its log, and its figures beside it
-    if (!lead) {
-      outcome.records = metrics::readRunLog(log.file(), true).records;
-      return outcome;
-    }
+    if (!lead) return outcome;
     for (int r = 0; r < shard.ranks; ++r) per_rank.push_back(dir.takeRankStats(r));
     outcome.stats = sumRankStats(per_rank);
     mergeRankLogs(dir.path(), o.fsync_each);
