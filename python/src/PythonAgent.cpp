@@ -147,6 +147,17 @@ class PyAgentModel final : public agents::AgentModel {
     for (const char* method : {"reset", "act"})
       if (!py::hasattr(cls_, method)) fail("Python agent {}: the class has no {}() method", name_, method);
     batched_ = py::hasattr(cls_, "act_batch");
+    if (batched_) {
+      // One call serves a worker's batch, whose episodes each have their own
+      // agent: a plain method would run on one of them with all of their
+      // observations.
+      const py::object raw = py::module_::import("inspect").attr("getattr_static")(cls_, "act_batch");
+      const py::object builtins = py::module_::import("builtins");
+      if (!py::isinstance(raw, builtins.attr("classmethod")) && !py::isinstance(raw, builtins.attr("staticmethod")))
+        fail("Python agent {}: act_batch must be a classmethod or staticmethod taking (agents, observations), one "
+             "agent and one observation per episode of the batch; it is a plain method",
+             name_);
+    }
     kwargs_ = py::dict();  // members are made before the GIL is held: null until here
     if (!yaml.empty()) {
       YAML::Node n;

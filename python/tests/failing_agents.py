@@ -35,3 +35,16 @@ class GoalShapes:
         assert obs["rgb"].shape == self.shape + (3,) and obs["depth"].shape == self.shape
         assert obs["collided"] in (True, False)
         return "stop"
+
+
+class PlainActBatch:
+    """act_batch as an instance method: refused (it must see every episode's agent)."""
+
+    def reset(self, goal, seed):
+        pass
+
+    def act(self, obs):
+        return "stop"
+
+    def act_batch(self, observations):
+        return ["stop" for _ in observations]

@@ -77,3 +77,5 @@ def test_bad_agents_are_clear_errors(cli, data, tmp_path):
     assert p.returncode != 0 and "NoSuchClass" in p.stderr
     p = run_eval(cli, data, tmp_path / "c", "py:not a name", check=False)
     assert p.returncode != 0 and "py:<module>:<Class>" in p.stderr
+    p = run_eval(cli, data, tmp_path / "d", "py:failing_agents:PlainActBatch", check=False)
+    assert p.returncode != 0 and "act_batch must be a classmethod or staticmethod" in p.stderr, p.stderr
