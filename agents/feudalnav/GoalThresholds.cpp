@@ -8,40 +8,33 @@
 
 namespace navbench::feudalnav {
 
-namespace {
-
-/// The evidence as stop and override inputs: confidence with its depth and area.
-struct Point {
-  double confidence, depth, area;
-};
-Point point(const GoalEvidence& e) { return {e.confidence, e.median_depth, e.area_ratio}; }
-
-}  // namespace
-
 GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
   GoalConfig g;
-  std::vector<Point> near_stop, far_stop, unrelated;
+  std::vector<GoalEvidence> near_stop, far_stop, unrelated;
   std::vector<double> near_latent;
   for (const GoalSample& s : samples) {
-    (s.distance <= 1.0 ? near_stop : far_stop).push_back(point(s.own));
-    if (s.distance > 3.0) unrelated.push_back(point(s.own));
+    (s.distance <= 1.0 ? near_stop : far_stop).push_back(s.own);
+    if (s.distance > 3.0) unrelated.push_back(s.own);
     if (s.distance <= 2.0) near_latent.push_back(s.latent);
     if (!s.foreign) continue;
-    unrelated.push_back(point(*s.foreign));
-    far_stop.push_back(point(*s.foreign));
+    unrelated.push_back(*s.foreign);
+    far_stop.push_back(*s.foreign);
   }
-  auto rate = [](const std::vector<Point>& v, auto&& fires) {
+  // How often the agent's own rules (GoalMatch.h) fire on `v` with `c`.
+  using Rule = bool (*)(const GoalEvidence&, const GoalConfig&);
+  auto rate = [](const std::vector<GoalEvidence>& v, const GoalConfig& c, Rule rule) {
     if (v.empty()) return 0.0;
     double n = 0.0;
-    for (const Point& p : v) n += fires(p) ? 1.0 : 0.0;
+    for (const GoalEvidence& e : v) n += rule(e, c) ? 1.0 : 0.0;
     return n / static_cast<double>(v.size());
   };
   // alpha_k: the lowest threshold (0.01 steps) with <= 2% unrelated overrides.
   g.alpha_k = 1.0;
   for (int a = 1; a <= 100; ++a) {
-    const double alpha = a / 100.0;
-    if (rate(unrelated, [&](const Point& p) { return p.confidence > 0 && p.confidence >= alpha; }) <= 0.02) {
-      g.alpha_k = alpha;
+    GoalConfig c = g;
+    c.alpha_k = a / 100.0;
+    if (rate(unrelated, c, goalOverrides) <= 0.02) {
+      g.alpha_k = c.alpha_k;
       break;
     }
   }
@@ -52,11 +45,8 @@ GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
       GoalConfig c = g;
       c.alpha_m = a / 100.0;
       c.psi = q / 20.0;
-      auto fires = [&](const Point& p) {
-        return p.confidence > 0 && p.confidence >= c.alpha_m && (p.depth <= c.stop_depth_m || p.area >= c.psi);
-      };
-      if (rate(far_stop, fires) > 0.005) continue;
-      const double recall = rate(near_stop, fires);
+      if (rate(far_stop, c, goalStops) > 0.005) continue;
+      const double recall = rate(near_stop, c, goalStops);
       if (recall > best_recall + 1e-12) {
         best_recall = recall;
         g.alpha_m = c.alpha_m;
@@ -75,12 +65,8 @@ GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
   j["frames"] = samples.size();
   j["frames_within_1m"] = near_stop.size();
   j["stop_recall_within_1m"] = best_recall;
-  const auto stops = [&](const Point& p) {
-    return p.confidence > 0 && p.confidence >= g.alpha_m && (p.depth <= g.stop_depth_m || p.area >= g.psi);
-  };
-  j["false_stop_rate_beyond_1m"] = rate(far_stop, stops);
-  j["unrelated_override_rate"] =
-      rate(unrelated, [&](const Point& p) { return p.confidence > 0 && p.confidence >= g.alpha_k; });
+  j["false_stop_rate_beyond_1m"] = rate(far_stop, g, goalStops);
+  j["unrelated_override_rate"] = rate(unrelated, g, goalOverrides);
   double passing = 0.0;
   for (const GoalSample& s : samples) passing += s.latent <= g.gate ? 1.0 : 0.0;
   j["gate_pass_rate_all_frames"] = samples.empty() ? 0.0 : passing / static_cast<double>(samples.size());
@@ -88,11 +74,11 @@ GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
   const double edges[] = {0.0, 1.0, 1.5, 2.0, 3.0, 1e9};
   for (size_t k = 0; k + 1 < std::size(edges); ++k) {
     const double lo = edges[k], hi = edges[k + 1];
-    std::vector<Point> band;
+    std::vector<GoalEvidence> band;
     for (const GoalSample& s : samples)  // the first band holds distance 0
-      if ((k == 0 || s.distance > lo) && s.distance <= hi) band.push_back(point(s.own));
+      if ((k == 0 || s.distance > lo) && s.distance <= hi) band.push_back(s.own);
     j["stop_rate_by_distance"][fmt::format("{}-{}m", lo, hi >= 1e9 ? std::string("inf") : fmt::format("{}", hi))] = {
-        {"frames", band.size()}, {"stop_rate", rate(band, stops)}};
+        {"frames", band.size()}, {"stop_rate", rate(band, g, goalStops)}};
   }
   return out;
 }
