@@ -61,6 +61,11 @@ void EpisodeProtocol::failAtStart(std::string message) {
   over_ = true;
 }
 
+double EpisodeProtocol::distanceToGoal() const {
+  NAVBENCH_ASSERT(sim_);
+  return metrics::euclideanDistance(point(sim_->pose().position), end_.goal_position);
+}
+
 metrics::EpisodeScore EpisodeProtocol::score() {
   NAVBENCH_ASSERT(sim_);
   over_ = true;

@@ -43,6 +43,9 @@ class EpisodeProtocol {
   int collisions() const { return collisions_; }
   double pathLength() const { return path_; }
   const metrics::EpisodeEnd& end() const { return end_; }
+  /// Meters from the agent's feet to the goal as success measures it (the
+  /// same function, the goal in the file's double precision).
+  double distanceToGoal() const;
 
  private:
   sim::Simulator* sim_ = nullptr;

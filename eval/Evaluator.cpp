@@ -28,35 +28,28 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-metrics::Point3 point(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
-metrics::Point3 point(const std::array<double, 3>& p) { return {p[0], p[1], p[2]}; }
-
 /// Ground truth for privileged agents, answered on the episode's geodesic and
 /// the simulator's true pose.
 class EpisodePrivileged final : public agents::PrivilegedInfo {
  public:
-  EpisodePrivileged(const sim::Simulator& sim, const nav::Geodesic& geodesic,
+  EpisodePrivileged(const sim::Simulator& sim, const EpisodeProtocol& run, const nav::Geodesic& geodesic,
                     const episodes::Episode& episode, float forward_step, float turn_deg)
       : sim_(sim),
+        run_(run),
         geodesic_(geodesic),
         goal_(episode.goal.toPose().position),
-        goalStored_(point(episode.goal.position)),
         follower_(geodesic, forward_step, turn_deg) {}
 
   double geodesicToGoal() override { return geodesic_.distance(sim_.pose().position, goal_); }
-  double euclideanToGoal() override {
-    // Exactly what the success criterion computes: the same function, the
-    // goal in the file's double precision.
-    return metrics::euclideanDistance(point(sim_.pose().position), goalStored_);
-  }
+  double euclideanToGoal() override { return run_.distanceToGoal(); }  // exactly what success measures
   sim::Action shortestPathAction() override { return follower_.nextAction(sim_.pose(), goal_); }
   sim::Pose pose() override { return sim_.pose(); }
 
  private:
   const sim::Simulator& sim_;
+  const EpisodeProtocol& run_;
   const nav::Geodesic& geodesic_;
   Eigen::Vector3f goal_;
-  metrics::Point3 goalStored_;
   nav::ShortestPathFollower follower_;
 };
 
@@ -184,7 +177,7 @@ class Worker {
     const sim::Observation goalObs = slot.run.start(*slot.sim, ep, request_.max_steps);
     slot.privileged.reset();
     if (spec_.privileged()) {
-      slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, *res.geodesic, ep, request_.sim.forward_step,
+      slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, slot.run, *res.geodesic, ep, request_.sim.forward_step,
                                                             request_.sim.turn_deg);
     }
     if (!request_.trajectories_dir.empty()) slot.walked.assign(1, slot.sim->pose().position);

@@ -5,11 +5,6 @@
 
 namespace navbench::python {
 
-namespace {
-metrics::Point3 point(const Eigen::Vector3f& p) { return {p.x(), p.y(), p.z()}; }
-metrics::Point3 point(const std::array<double, 3>& p) { return {p[0], p[1], p[2]}; }
-}  // namespace
-
 ImageNavEnv::ImageNavEnv(const std::string& episodes_dir, const std::string& scenes_dir, ImageNavEnvConfig config)
     : config_(config), cache_(config.up, sim::AgentShape{}) {
   if (config_.width < 1 || config_.height < 1)
@@ -35,8 +30,6 @@ const sim::Observation& ImageNavEnv::reset(std::optional<size_t> index) {
   if (i >= episodes_.size()) fail("ImageNavEnv: episode index {} is out of range (0..{})", i, episodes_.size() - 1);
   started_ = false;  // until this one starts
   const episodes::Episode& ep = episodes_[i];
-  if (!ep.start.toPose().isFinite() || !ep.goal.toPose().isFinite())
-    fail("ImageNavEnv: episode {} ({}): start or goal pose is not finite", ep.episode_id, ep.split().name());
   if (!resources_ || resources_->path != scene_paths_[i]) {
     sim_.reset();  // one EGL context at a time
     follower_.reset();
@@ -69,7 +62,8 @@ const sim::Observation& ImageNavEnv::step(sim::Action action) {
 }
 
 double ImageNavEnv::distanceToGoal() const {
-  return metrics::euclideanDistance(point(pose().position), point(episode().goal.position));
+  episode();  // names the problem before any episode
+  return run_.distanceToGoal();
 }
 
 double ImageNavEnv::geodesicToGoal() const {
