@@ -59,6 +59,7 @@ navbench_add_test(test_agent_registry agents/test_agent_registry.cpp LIBS navben
 navbench_add_test(test_det_worker agents/test_det_worker.cpp LIBS navbench_agents)
 navbench_add_test(test_isomap agents/test_landmark_isomap.cpp LIBS navbench_feudalnav_maps)
 navbench_add_test(test_memory_proxy_map agents/test_memory_proxy_map.cpp LIBS navbench_feudalnav_maps)
+navbench_add_test(test_area_resize agents/test_area_resize.cpp LIBS navbench_feudalnav_maps)
 navbench_add_test(test_keypoint_matcher agents/test_keypoint_matcher.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_feudalnav_tiers agents/test_feudalnav_tiers.cpp LIBS navbench_feudalnav)
 navbench_add_test(test_goal_thresholds agents/test_goal_thresholds.cpp LIBS navbench_feudalnav)

@@ -274,8 +274,9 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       double dot = 0.0;
       for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
       if (s.decisions++ % options.goal_every == 0 && 1.0 - dot <= goal.gate) {
-        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb, obs[i].memo.get()), obs[i].depth, s.goal, goal,
-                                            std::min(goal.alpha_k, goal.alpha_m));
+        agents::FrameMemo* memo = obs[i].memo.get();
+        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb, memo), obs[i].depth, s.goal, goal,
+                                            std::min(goal.alpha_k, goal.alpha_m), memo);
         if (goalStops(e, goal)) {
           actions[i] = sim::Action::Stop;
           decided[i] = 1;

@@ -10,10 +10,11 @@
 namespace navbench::feudalnav {
 
 GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
-                          const Features& goal, const GoalConfig& config, double min_confidence) {
+                          const Features& goal, const GoalConfig& config, double min_confidence,
+                          agents::FrameMemo* memo) {
   GoalEvidence e;
   e.median_depth = std::numeric_limits<double>::infinity();
-  const MatchResult m = matcher.match(current, goal, min_confidence);
+  const MatchResult m = matchShared(matcher, current, goal, min_confidence, memo);
   if (m.inliers < config.min_inliers) return e;
   e.confidence = m.confidence;
   e.inliers = m.inliers;

@@ -23,8 +23,10 @@ struct GoalEvidence {
 /// keypoints are scaled to it). A match that cannot reach `min_confidence`
 /// skips the geometric check and returns no evidence (the agent passes the
 /// lower of alpha_k and alpha_m: below it neither rule reads the evidence).
+/// With `memo` (the frame's, may be null) the match is shared (matchShared).
 GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
-                          const Features& goal, const GoalConfig& config, double min_confidence = 0.0);
+                          const Features& goal, const GoalConfig& config, double min_confidence = 0.0,
+                          agents::FrameMemo* memo = nullptr);
 
 /// The stop rule: confidence >= alpha_m and (median depth <= stop_depth_m
 /// or area ratio >= psi).

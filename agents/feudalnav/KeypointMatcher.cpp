@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdint>
 #include <limits>
 
@@ -169,14 +170,86 @@ MatchResult KeypointMatcher::match(const Features& a, const Features& b, double 
   return r;
 }
 
+namespace {
+
+/// Only what describe() reads: the detector, the keypoint count, the size.
+std::string keypointsKey(const KeypointMatcher& matcher, const cv::Mat& image) {
+  const KeypointMatcherConfig& c = matcher.config();
+  return fmt::format("keypoints {} {} {}x{}", detectorName(c.detector), c.max_features, image.cols, image.rows);
+}
+
+}  // namespace
+
 Features describeShared(const KeypointMatcher& matcher, const cv::Mat& image, agents::FrameMemo* memo) {
   if (!memo) return matcher.describe(image);
-  // Only what describe() reads: the detector, the keypoint count, the size.
-  const KeypointMatcherConfig& c = matcher.config();
-  const std::string key =
-      fmt::format("keypoints {} {} {}x{}", detectorName(c.detector), c.max_features, image.cols, image.rows);
+  const std::string key = keypointsKey(matcher, image);
   if (const Features* f = memo->find<Features>(key)) return *f;
   return memo->put(key, matcher.describe(image));
+}
+
+bool describedShared(const KeypointMatcher& matcher, const cv::Mat& image, const agents::FrameMemo* memo) {
+  return memo && memo->find<Features>(keypointsKey(matcher, image));
+}
+
+/// One match kept in a frame's memo: the other image's features (to know it
+/// again), the min_confidence it was asked with, and the answer. Not in an
+/// anonymous namespace: the memo's std::any compares types by name, and the
+/// torch agents' module holds its own copy of this code.
+struct SharedMatch {
+  Features other;
+  double min_confidence = 0.0;
+  MatchResult result;
+};
+
+namespace {
+
+bool sameFeatures(const Features& a, const Features& b) {
+  if (a.image_size != b.image_size || a.size() != b.size() || a.descriptors.size() != b.descriptors.size() ||
+      a.descriptors.type() != b.descriptors.type())
+    return false;
+  for (size_t k = 0; k < a.size(); ++k)
+    if (a.keypoints[k].pt != b.keypoints[k].pt) return false;
+  for (int r = 0; r < a.descriptors.rows; ++r)
+    if (std::memcmp(a.descriptors.ptr(r), b.descriptors.ptr(r), a.descriptors.cols * a.descriptors.elemSize()) != 0)
+      return false;
+  return true;
+}
+
+}  // namespace
+
+MatchResult matchShared(const KeypointMatcher& matcher, const Features& frame, const Features& other,
+                        double min_confidence, agents::FrameMemo* memo) {
+  if (!memo) return matcher.match(frame, other, min_confidence);
+  // Everything match() reads besides the two feature sets.
+  const KeypointMatcherConfig& c = matcher.config();
+  const std::string key = fmt::format("match {} {} {}x{} {} {} {} {} {} {} {}", detectorName(c.detector), c.max_features,
+                                      frame.image_size.width, frame.image_size.height, c.ratio, c.min_tentative,
+                                      c.f_threshold_px, c.h_threshold_px, c.inlier_saturation, c.ransac_iterations,
+                                      c.ransac_confidence);
+  std::vector<SharedMatch> kept;
+  if (const auto* found = memo->find<std::vector<SharedMatch>>(key)) kept = *found;
+  for (auto it = kept.begin(); it != kept.end(); ++it) {
+    if (!sameFeatures(it->other, other)) continue;
+    // match() skips the geometry exactly when the tentative count caps the
+    // confidence below what it is asked for; a kept answer serves any
+    // request unless it was skipped where this one would not be.
+    const MatchResult& r = it->result;
+    const double cap = std::min(1.0, static_cast<double>(r.tentative) / c.inlier_saturation);
+    if (r.tentative < c.min_tentative) return r;
+    if (cap < min_confidence) {
+      MatchResult skipped;
+      skipped.tentative = r.tentative;
+      return skipped;
+    }
+    if (cap >= it->min_confidence) return r;  // the geometry was run
+    kept.erase(it);
+    break;
+  }
+  SharedMatch m{other, min_confidence, matcher.match(frame, other, min_confidence)};
+  const MatchResult result = m.result;
+  kept.push_back(std::move(m));
+  memo->put(key, std::move(kept));
+  return result;
 }
 
 }  // namespace navbench::feudalnav

@@ -95,5 +95,16 @@ double matchConfidence(int tentative, int inliers, const KeypointMatcherConfig& 
 /// through `memo` (may be null) with every other caller that describes that
 /// frame at this size with this detector and keypoint count.
 Features describeShared(const KeypointMatcher& matcher, const cv::Mat& image, agents::FrameMemo* memo);
+/// Whether describeShared(matcher, image, memo) would find the keypoints made already.
+bool describedShared(const KeypointMatcher& matcher, const cv::Mat& image, const agents::FrameMemo* memo);
+
+/// matcher.match(frame, other, min_confidence) for `frame`, the keypoints of
+/// one step's frame (describeShared's), shared through `memo` (may be null)
+/// with every other caller that matches the same `other` (compared by value)
+/// with these settings: a wrapper and the agent it wraps both match the frame
+/// against the goal. The answer is always what match() gives for this
+/// min_confidence.
+MatchResult matchShared(const KeypointMatcher& matcher, const Features& frame, const Features& other,
+                        double min_confidence, agents::FrameMemo* memo);
 
 }  // namespace navbench::feudalnav

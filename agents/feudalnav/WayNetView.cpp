@@ -1,5 +1,6 @@
 #include "agents/feudalnav/WayNetView.h"
 
+#include "agents/feudalnav/AreaResize.h"
 #include "core/Error.h"
 
 #include <opencv2/imgproc.hpp>
@@ -33,7 +34,7 @@ void packWayNetInput(WayNetInput input, const float* const* frames, const cv::Ma
 void mapView(const MemoryProxyMap& map, const Eigen::Vector2f& location, const WayNetPreset& preset, cv::Mat& crop,
              cv::Mat& out) {
   map.crop(location, preset.crop_width, preset.crop_height, crop);
-  cv::resize(crop, out, cv::Size(preset.width, preset.height), 0, 0, cv::INTER_AREA);
+  areaResize(crop, cv::Size(preset.width, preset.height), out);  // cv::resize's values, skipping the black
 }
 
 void packWorkerDepth(const float* depth, int width, int height, const WorkerPreset& preset, float* out) {
@@ -49,7 +50,7 @@ void frameFromImages(const cv::Mat& rgb, const cv::Mat& depth, int width, int he
     fail("feudalnav: expected CV_8UC3 RGB and CV_32FC1 depth of one size, got types {} and {}", rgb.type(),
          depth.type());
   cv::Mat small_rgb, small_depth;
-  cv::resize(rgb, small_rgb, cv::Size(width, height), 0, 0, cv::INTER_AREA);
+  areaResize(rgb, cv::Size(width, height), small_rgb);
   cv::resize(depth, small_depth, cv::Size(width, height), 0, 0, cv::INTER_NEAREST);
   const size_t plane = static_cast<size_t>(width) * static_cast<size_t>(height);
   for (int y = 0; y < height; ++y) {

@@ -7,6 +7,7 @@ add_library(navbench_feudalnav_maps
   ${CMAKE_CURRENT_LIST_DIR}/MemoryProxyMap.cpp
   ${CMAKE_CURRENT_LIST_DIR}/FeudalNavConfig.cpp
   ${CMAKE_CURRENT_LIST_DIR}/WayNetView.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/AreaResize.cpp
 )
 target_link_libraries(navbench_feudalnav_maps
   PUBLIC navbench_agents Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json

@@ -43,7 +43,7 @@ PinholeCamera pinholeFromHfov(int width, int height, double hfov_deg) {
 
 GoalPose estimateGoalPose(const feudalnav::KeypointMatcher& matcher, const feudalnav::Features& current,
                           const cv::Mat& depth, const feudalnav::Features& goal, const cv::Mat& goal_depth,
-                          const PinholeCamera& camera, const GoalPoseConfig& config) {
+                          const PinholeCamera& camera, const GoalPoseConfig& config, agents::FrameMemo* memo) {
   if (depth.type() != CV_32FC1 || depth.empty()) fail("goal pose: depth must be a non-empty CV_32FC1 image");
   if (!goal_depth.empty() && goal_depth.type() != CV_32FC1) fail("goal pose: the goal depth must be CV_32FC1");
   if (current.image_size != cv::Size(camera.width, camera.height) || goal.image_size != current.image_size)
@@ -53,7 +53,7 @@ GoalPose estimateGoalPose(const feudalnav::KeypointMatcher& matcher, const feuda
   // Fewer than min_matches tentative matches cannot give min_matches inliers:
   // the matcher skips their geometry (its bound is tentative / saturation).
   const double bound = std::min(1.0, static_cast<double>(config.min_matches) / matcher.config().inlier_saturation);
-  const feudalnav::MatchResult m = matcher.match(current, goal, bound);
+  const feudalnav::MatchResult m = feudalnav::matchShared(matcher, current, goal, bound, memo);
   out.matches = m.inliers;
   if (m.inliers < config.min_matches) return out;
 

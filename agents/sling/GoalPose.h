@@ -51,10 +51,12 @@ struct GoalPose {
 /// axis, any size: keypoints are scaled to it; 0 = no geometry), against
 /// `goal` (the goal image's keypoints, same size and detector) and, when not
 /// empty, the goal's depth (CV_32FC1, any size), which the pose must agree
-/// with. Throws navbench::Error for a depth of another type or a keypoint
-/// image size that is not the camera's.
+/// with. With `memo` (the frame's, may be null) the keypoint match is shared
+/// (matchShared). Throws navbench::Error for a depth of another type or a
+/// keypoint image size that is not the camera's.
 GoalPose estimateGoalPose(const feudalnav::KeypointMatcher& matcher, const feudalnav::Features& current,
                           const cv::Mat& depth, const feudalnav::Features& goal, const cv::Mat& goal_depth,
-                          const PinholeCamera& camera, const GoalPoseConfig& config = {});
+                          const PinholeCamera& camera, const GoalPoseConfig& config = {},
+                          agents::FrameMemo* memo = nullptr);
 
 }  // namespace navbench::sling

@@ -27,7 +27,9 @@ class LastMileState final : public agents::Agent {
   cv::Mat goal_depth;
   bool has_target = false;
   GoalTarget target;
-  int since_estimate = 0;
+  int since_estimate = 0;   // steps since the target was last confirmed
+  int since_candidate = 0;  // steps since the candidate was estimated
+  int since_check = 0;      // steps since the last estimate was tried
   bool started = false;                  // a step was taken this episode
   sim::Action last = sim::Action::Stop;  // the previous step's action, for dead reckoning
   // An estimate is acted on once a second one agrees with it (or with the
@@ -47,6 +49,7 @@ class LastMileState final : public agents::Agent {
     } else {
       has_candidate = true;
       candidate = e;
+      since_candidate = 0;
     }
   }
 };
@@ -71,6 +74,8 @@ class LastMileModel final : public agents::AgentModel {
     std::vector<agents::Agent*> inner_agents;
     std::vector<agents::StepObservation> inner_obs;
     std::vector<size_t> inner_index;
+    std::vector<size_t> exploring;  // no estimate held: estimated after the wrapped agent acts
+    std::vector<agents::StepObservation> frames(obs.size());
     for (size_t i = 0; i < agents.size(); ++i) {
       auto& s = static_cast<LastMileState&>(*agents[i]);
       try {
@@ -78,19 +83,25 @@ class LastMileModel final : public agents::AgentModel {
           if (s.has_target) s.target = deadReckon(s.target, s.last, obs[i].collided, config);
           if (s.has_candidate) s.candidate = deadReckon(s.candidate, s.last, obs[i].collided, config);
           ++s.since_estimate;
+          ++s.since_candidate;
+          ++s.since_check;
         }
-        // The frame's keypoints go to the wrapped agent too (FeudalNav's goal
-        // check describes the frame the same way).
-        agents::StepObservation o = obs[i];
-        if (!o.memo) o.memo = std::make_shared<agents::FrameMemo>();
-        const PinholeCamera camera = pinholeFromHfov(o.rgb.cols, o.rgb.rows, config.hfov_deg);
-        const GoalPose g = estimateGoalPose(matcher, feudalnav::describeShared(matcher, o.rgb, o.memo.get()), o.depth,
-                                            s.goal, s.goal_depth, camera, config.pose);
-        if (g.valid) s.observe({g.forward_m, g.left_m}, config);
-        if (s.has_target && s.since_estimate > config.max_dead_reckoning) s.has_target = false;  // stale
-        if (s.has_target && driveTowards(s.target, o.depth, config, actions[i])) continue;
+        // The frame's keypoints and goal match are shared with the wrapped
+        // agent (FeudalNav's goal check computes the same ones).
+        frames[i] = obs[i];
+        if (!frames[i].memo) frames[i].memo = std::make_shared<agents::FrameMemo>();
+        const agents::StepObservation& o = frames[i];
+        if (s.has_target || s.has_candidate) {
+          estimate(s, o);
+          // Estimates not renewed for a while are dropped.
+          if (s.has_target && s.since_estimate > config.max_dead_reckoning) s.has_target = false;
+          if (s.has_candidate && s.since_candidate > config.max_dead_reckoning) s.has_candidate = false;
+          if (s.has_target && driveTowards(s.target, o.depth, config, actions[i])) continue;
+        } else {
+          exploring.push_back(i);
+        }
         inner_agents.push_back(s.inner.get());
-        inner_obs.push_back(std::move(o));
+        inner_obs.push_back(o);
         inner_index.push_back(i);
       } catch (const std::exception& e) {
         errors[i] = e.what();
@@ -105,11 +116,35 @@ class LastMileModel final : public agents::AgentModel {
         errors[inner_index[k]] = e[k];
       }
     }
+    // With no estimate held, this frame's can only become a candidate, acted
+    // on from the next step: it waits for the wrapped agent, whose own goal
+    // check may have described and matched the frame already, and is made
+    // on such frames or every check_every-th step.
+    for (const size_t i : exploring) {
+      if (!errors[i].empty()) continue;
+      auto& s = static_cast<LastMileState&>(*agents[i]);
+      try {
+        if (s.since_check >= config.check_every || feudalnav::describedShared(matcher, frames[i].rgb, frames[i].memo.get()))
+          estimate(s, frames[i]);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+      }
+    }
     for (size_t i = 0; i < agents.size(); ++i) {
       auto& s = static_cast<LastMileState&>(*agents[i]);
       s.last = actions[i];
       s.started = true;
     }
+  }
+
+  /// This frame's goal estimate, kept when valid.
+  void estimate(LastMileState& s, const agents::StepObservation& o) const {
+    const PinholeCamera camera = pinholeFromHfov(o.rgb.cols, o.rgb.rows, config.hfov_deg);
+    agents::FrameMemo* memo = o.memo.get();
+    const GoalPose g = estimateGoalPose(matcher, feudalnav::describeShared(matcher, o.rgb, memo), o.depth, s.goal,
+                                        s.goal_depth, camera, config.pose, memo);
+    s.since_check = 0;
+    if (g.valid) s.observe({g.forward_m, g.left_m}, config);
   }
 
   std::shared_ptr<const agents::AgentModel> inner;
@@ -128,6 +163,8 @@ void LastMileState::reset(const agents::EpisodeStart& start) {
   has_candidate = false;
   candidate = {};
   since_estimate = 0;
+  since_candidate = 0;
+  since_check = model.config.check_every;  // the first frame is tried
   started = false;
   last = sim::Action::Stop;
 }
@@ -191,6 +228,7 @@ agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner) {
     c.stop_radius_m = o.getDouble("sling_stop_radius_m", c.stop_radius_m);
     c.aim_deg = o.getDouble("sling_aim_deg", c.aim_deg);
     c.max_dead_reckoning = static_cast<int>(o.getInt("sling_max_dead_reckoning", c.max_dead_reckoning));
+    c.check_every = static_cast<int>(o.getInt("sling_check_every", c.check_every));
     c.pose.min_matches = static_cast<int>(o.getInt("sling_min_matches", c.pose.min_matches));
     c.hfov_deg = o.getDouble("sling_hfov_deg", c.hfov_deg);
     if (!(c.stop_radius_m > 0.0 && c.stop_radius_m < 1.0))
@@ -200,6 +238,8 @@ agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner) {
       fail("{}: option 'sling_aim_deg' must be in (0, 90), got {}", o.source(), c.aim_deg);
     if (c.max_dead_reckoning < 0)
       fail("{}: option 'sling_max_dead_reckoning' must be >= 0, got {}", o.source(), c.max_dead_reckoning);
+    if (c.check_every < 1)
+      fail("{}: option 'sling_check_every' must be at least 1, got {}", o.source(), c.check_every);
     if (c.pose.min_matches < 6)
       fail("{}: option 'sling_min_matches' must be at least 6, got {}", o.source(), c.pose.min_matches);
     if (!(c.hfov_deg > 0.0 && c.hfov_deg < 180.0))

@@ -1,8 +1,11 @@
 #pragma once
-// SLING's last mile as a wrapper around any agent: every step the current
-// frame is matched against the goal (GoalPose.h); once two estimates of the
-// goal camera's pose agree the wrapper drives there itself (turn towards it, step
-// forward where depth is clear) and stops within a radius of it. Between
+// SLING's last mile as a wrapper around any agent: the current frame is
+// matched against the goal (GoalPose.h) every step while an estimate is
+// held, else every check_every-th step and on each frame the wrapped agent's
+// own goal check described (their keypoints and match are shared through the
+// step's FrameMemo). Once two estimates of the goal camera's pose agree the
+// wrapper drives there itself (turn towards it, step forward where depth is
+// clear) and stops within a radius of it. Between
 // estimates it dead-reckons on the actions it commanded (never on the
 // simulator's pose). With no estimate, or a stale one, or the way ahead
 // blocked, the wrapped agent acts (batched as it would be alone) and its
@@ -22,6 +25,9 @@ struct LastMileConfig {
   double stop_radius_m = 0.5;    ///< stop once the goal is estimated this close (the success radius is 1 m)
   double aim_deg = 10.0;         ///< turn towards the goal while its bearing is farther off than this
   int max_dead_reckoning = 12;   ///< steps without a fresh estimate before the wrapped agent takes over again
+                                 ///< (and before an unconfirmed estimate is forgotten)
+  int check_every = 2;           ///< with no estimate held: try one every k-th step, or where the wrapped agent
+                                 ///< described the frame already (FeudalNav checks its goal every 2nd step)
   double confirm_m = 0.4;        ///< an estimate is used once the next one (dead-reckoned) agrees within this
   double forward_m = 0.25;       ///< the protocol's MOVE_FORWARD, for dead reckoning
   double turn_deg = 15.0;        ///< the protocol's turns, for dead reckoning
@@ -48,7 +54,7 @@ std::shared_ptr<const agents::AgentModel> withLastMile(std::shared_ptr<const age
 
 /// The registry entry "<inner>+sling": the inner agent's options plus
 /// sling_stop_radius_m, sling_aim_deg, sling_max_dead_reckoning,
-/// sling_min_matches and sling_hfov_deg.
+/// sling_check_every, sling_min_matches and sling_hfov_deg.
 agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner);
 
 }  // namespace navbench::sling

@@ -187,6 +187,45 @@ TEST(KeypointMatcher, SharedDescriptionsAreTheSameAndMadeOncePerSetting) {
   EXPECT_EQ(memo.size(), 3u);
 }
 
+bool sameMatch(const MatchResult& x, const MatchResult& y) {
+  return x.tentative == y.tentative && x.inliers == y.inliers && x.confidence == y.confidence && x.model == y.model &&
+         x.points_a == y.points_a && x.points_b == y.points_b;
+}
+
+TEST(KeypointMatcher, SharedMatchesAreWhatMatchGivesForEachMinConfidence) {
+  KeypointMatcherConfig c;
+  c.inlier_saturation = 1000;  // the tentative count caps the confidence well below 1
+  const KeypointMatcher m(c);
+  const cv::Mat a = texture(1);
+  const Features frame = m.describe(a), near = m.describe(warp(a, viewChange(12.0, 0.9, 15.0, -10.0, 2e-4))),
+                 far = m.describe(texture(2));
+  const MatchResult full = m.match(frame, near);
+  ASSERT_GT(full.inliers, 20);
+  const double cap = full.tentative / 1000.0;  // min_confidence above this skips the geometry
+  ASSERT_LT(cap, 0.6);
+  const double below = cap / 2.0, above = cap * 1.5;
+  ASSERT_EQ(m.match(frame, near, above).inliers, 0);
+  agents::FrameMemo memo;
+  // Skipped first, then asked with the geometry (run now), then both again
+  // (from the memo); another image is its own entry.
+  for (const double bound : {above, below, above, below, 0.0}) {
+    EXPECT_TRUE(sameMatch(matchShared(m, frame, near, bound, &memo), m.match(frame, near, bound))) << bound;
+    EXPECT_TRUE(sameMatch(matchShared(m, frame, far, bound, &memo), m.match(frame, far, bound))) << bound;
+  }
+  EXPECT_EQ(memo.size(), 1u);
+  EXPECT_TRUE(sameMatch(matchShared(m, frame, near, 0.0, nullptr), full));  // no memo: matched
+  // The memo belongs to one frame: what it holds is the answer (a frame with
+  // no keypoints, asked through it, gets the kept match).
+  Features empty;
+  empty.image_size = frame.image_size;
+  EXPECT_TRUE(sameMatch(matchShared(m, empty, near, 0.0, &memo), full));
+  // Other settings are another entry.
+  KeypointMatcherConfig c2 = c;
+  c2.ratio = 0.8;
+  EXPECT_EQ(matchShared(KeypointMatcher(c2), empty, near, 0.0, &memo).tentative, 0);
+  EXPECT_EQ(memo.size(), 2u);
+}
+
 TEST(KeypointMatcher, ConfidenceFormula) {
   const KeypointMatcherConfig c;  // saturation 50, at least 8 tentative
   EXPECT_DOUBLE_EQ(matchConfidence(100, 25, c), 0.25 * 0.5);

@@ -1,6 +1,7 @@
 // SLING's last-mile wrapper: dead reckoning and the drive rule against
 // hand-computed answers; the wrapped agent acts (and sees every frame) while
-// there is no estimate, and its errors stay its own; in a generated train home
+// there is no estimate, its errors stay its own, and the wrapper tries an
+// estimate on its schedule and on frames the wrapped agent described; in a generated train home
 // the wrapper, around an agent that only turns, drives to goals 1.5 m ahead and
 // every time it stops it is within the success radius; the registry entry
 // "<agent>+sling" checks its options and names a bad one.
@@ -59,38 +60,36 @@ TEST(SlingLastMile, DriveRule) {
 }
 
 /// Always the same action; counts the frames it is shown. An agent whose
-/// action is MoveForward fails on its third frame.
+/// action is MoveForward fails on its third frame. Every `describe_every`-th
+/// frame it describes the frame's keypoints, as FeudalNav's goal check does.
 class ScriptedModel final : public agents::AgentModel {
  public:
-  explicit ScriptedModel(sim::Action a) : action(a) {}
+  explicit ScriptedModel(sim::Action a, int every = 0) : action(a), describe_every(every) {}
   class State final : public agents::Agent {
    public:
     explicit State(const ScriptedModel& m) : model(m) {}
     void reset(const agents::EpisodeStart&) override {}
     sim::Action act(const agents::StepObservation& obs) override {
-      ++model.frames;
-      // The wrapper's keypoints of this frame come along (FeudalNav's goal
-      // check asks for the same ones): found, not described again.
-      const feudalnav::KeypointMatcher orb;
-      if (obs.memo && obs.memo->size() == 1) {
-        describeShared(orb, obs.rgb, obs.memo.get());
-        if (obs.memo->size() == 1) ++model.shared;
-      }
-      if (model.action == sim::Action::MoveForward && model.frames == 3) fail("scripted failure");
+      const int frame = ++model.frames;
+      if (model.describe_every > 0 && frame % model.describe_every == 0 && obs.memo)
+        describeShared(feudalnav::KeypointMatcher{}, obs.rgb, obs.memo.get());
+      if (model.action == sim::Action::MoveForward && frame == 3) fail("scripted failure");
       return model.action;
     }
     const ScriptedModel& model;
   };
   std::unique_ptr<agents::Agent> newAgent() const override { return std::make_unique<State>(*this); }
   sim::Action action;
+  int describe_every;
   mutable std::atomic<int> frames{0};
-  mutable std::atomic<int> shared{0};  ///< frames that came with the wrapper's keypoints
 };
 
 TEST(SlingLastMile, WithoutAnEstimateTheWrappedAgentActs) {
   for (const sim::Action inner_action : {sim::Action::TurnRight, sim::Action::MoveForward}) {
-    const auto inner = std::make_shared<ScriptedModel>(inner_action);
-    const auto model = withLastMile(inner, LastMileConfig{});
+    const auto inner = std::make_shared<ScriptedModel>(inner_action, 4);
+    LastMileConfig config;
+    config.check_every = 3;
+    const auto model = withLastMile(inner, config);
     auto agent = model->newAgent();
     agents::EpisodeStart start;
     start.goal.rgb = cv::Mat(480, 640, CV_8UC3, cv::Scalar(90, 90, 90));  // no keypoints: never an estimate
@@ -100,18 +99,23 @@ TEST(SlingLastMile, WithoutAnEstimateTheWrappedAgentActs) {
     obs.rgb = cv::Mat(480, 640, CV_8UC3, cv::Scalar(30, 140, 60));
     obs.depth = cv::Mat(480, 640, CV_32FC1, cv::Scalar(2.0f));
     std::vector<agents::Agent*> batch{agent.get()};
-    for (int step = 1; step <= 4; ++step) {
+    // The wrapper tries an estimate (its keypoints and match: two memo
+    // entries) on the first frame, every 3rd step after its last try, and on
+    // every frame the wrapped agent described (4, 8), finding its keypoints.
+    const std::vector<size_t> memo_entries{2, 0, 0, 2, 0, 0, 2, 2, 0};
+    for (int step = 1; step <= static_cast<int>(memo_entries.size()); ++step) {
+      obs.memo = std::make_shared<agents::FrameMemo>();
       std::vector<sim::Action> actions(1, sim::Action::Stop);
       std::vector<std::string> errors(1);
       model->actBatch(batch, {obs}, actions, errors);
       EXPECT_EQ(inner->frames, step);
-      EXPECT_EQ(inner->shared, step);
       if (inner_action == sim::Action::MoveForward && step == 3) {
         EXPECT_NE(errors[0].find("scripted failure"), std::string::npos);
         break;
       }
       EXPECT_TRUE(errors[0].empty()) << errors[0];
       EXPECT_EQ(actions[0], inner_action);
+      EXPECT_EQ(obs.memo->size(), memo_entries[static_cast<size_t>(step - 1)]) << "step " << step;
     }
   }
 }
@@ -151,7 +155,7 @@ TEST(SlingLastMile, DrivesToAGoalAheadAndStopsWithinTheRadius) {
         constexpr int kSteps = 45;  // a full turn (24) and the drive
         int steps = 0;
         for (; steps < kSteps; ++steps) {
-          const sim::Action a = agent->act({obs->rgb, obs->depth, obs->collided});
+          const sim::Action a = agent->act({obs->rgb, obs->depth, obs->collided, nullptr});
           if (a == sim::Action::Stop) break;
           obs = &sim.step(a);
         }
@@ -185,7 +189,8 @@ TEST(SlingLastMile, RegistryEntryWrapsAnAgentAndChecksItsOptions) {
   EXPECT_NE(spec.optionsYaml().find("sling_stop_radius_m: 0.3"), std::string::npos) << spec.optionsYaml();
   EXPECT_TRUE(spec.sensors().rgb && spec.sensors().depth);
   EXPECT_NE(spec.model()->newAgent(), nullptr);
-  for (const char* bad : {"sling_stop_radius_m: 1.5", "sling_aim_deg: 0", "sling_min_matches: 3", "sling_hfov_deg: nan"}) {
+  for (const char* bad : {"sling_stop_radius_m: 1.5", "sling_aim_deg: 0", "sling_min_matches: 3", "sling_hfov_deg: nan",
+                          "sling_check_every: 0"}) {
     const std::string msg = errorOf([&] { r.resolve("random+sling", bad, "my.yaml"); });
     EXPECT_NE(msg.find("my.yaml"), std::string::npos) << bad << ": " << msg;
     EXPECT_NE(msg.find(std::string(bad).substr(0, std::string(bad).find(':'))), std::string::npos) << msg;
