@@ -317,6 +317,18 @@ void MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height, 
   rendered_(from).copyTo(out(cv::Rect(static_cast<int>(ax - x0), static_cast<int>(ay - y0), from.width, from.height)));
 }
 
+cv::Mat MemoryProxyMap::cropView(const Eigen::Vector2f& centre, int width, int height, cv::Mat& scratch) const {
+  if (width >= 1 && height >= 1 && centre.allFinite()) {
+    const Eigen::Vector2f p = toPixel(centre);
+    const double x0 = std::floor(static_cast<double>(p.x()) + 0.5) - width / 2;  // as crop() places it
+    const double y0 = std::floor(static_cast<double>(p.y()) + 0.5) - height / 2;
+    if (x0 >= 0.0 && y0 >= 0.0 && x0 + width <= config_.width && y0 + height <= config_.height)
+      return rendered_(cv::Rect(static_cast<int>(x0), static_cast<int>(y0), width, height));
+  }
+  crop(centre, width, height, scratch);  // off the canvas in part, or bad arguments (named there)
+  return scratch;
+}
+
 cv::Mat MemoryProxyMap::crop(const Eigen::Vector2f& centre, int width, int height) const {
   cv::Mat out;
   crop(centre, width, height, out);

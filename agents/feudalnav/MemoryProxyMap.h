@@ -100,6 +100,10 @@ class MemoryProxyMap {
   /// for a non-positive size or a non-finite centre.
   void crop(const Eigen::Vector2f& centre, int width, int height, cv::Mat& out) const;
   cv::Mat crop(const Eigen::Vector2f& centre, int width, int height) const;
+  /// The same view without a copy where it lies wholly on the canvas (a
+  /// header into the map's rendered canvas, valid until the next add() or
+  /// reset()); elsewhere crop() into `scratch`, which is returned.
+  cv::Mat cropView(const Eigen::Vector2f& centre, int width, int height, cv::Mat& scratch) const;
 
   /// The whole canvas rendered (CV_8UC3, RGB) with the last observation's
   /// location ringed in cyan, for people.

@@ -33,8 +33,9 @@ void packWayNetInput(WayNetInput input, const float* const* frames, const cv::Ma
 
 void mapView(const MemoryProxyMap& map, const Eigen::Vector2f& location, const WayNetPreset& preset, cv::Mat& crop,
              cv::Mat& out) {
-  map.crop(location, preset.crop_width, preset.crop_height, crop);
-  areaResize(crop, cv::Size(preset.width, preset.height), out);  // cv::resize's values, skipping the black
+  // cv::resize's values, skipping the black, read off the canvas itself where the view lies on it.
+  areaResize(map.cropView(location, preset.crop_width, preset.crop_height, crop), cv::Size(preset.width, preset.height),
+             out);
 }
 
 void packWorkerDepth(const float* depth, int width, int height, const WorkerPreset& preset, float* out) {

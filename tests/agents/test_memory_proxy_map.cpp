@@ -181,6 +181,27 @@ TEST(MemoryProxyMap, CropIsCentredOnTheLocation) {
   EXPECT_THROW(map.crop({std::nanf(""), 0.0f}, 8, 8), Error);
 }
 
+TEST(MemoryProxyMap, CropViewEqualsTheCropWithoutACopyOnTheCanvas) {
+  MemoryProxyMap map(small(MpmVariant::Heat));
+  map.add(at(63, 31));
+  map.add(at(98, 2));
+  cv::Mat scratch;
+  // Inside (a header into the canvas: scratch untouched), at the edge, off
+  // the canvas in part, and far off; odd and even sizes.
+  for (const Eigen::Vector2f& centre : {at(63, 31), at(16, 12), at(100, 0), Eigen::Vector2f(1e6f, -1e6f)})
+    for (const auto& [w, h] : std::vector<std::pair<int, int>>{{32, 24}, {33, 25}}) {
+      scratch.release();
+      const cv::Mat view = map.cropView(centre, w, h, scratch);
+      const cv::Mat copy = map.crop(centre, w, h);
+      ASSERT_EQ(view.size(), copy.size());
+      EXPECT_EQ(cv::norm(view, copy, cv::NORM_INF), 0.0) << centre.transpose() << " " << w << "x" << h;
+      EXPECT_EQ(scratch.empty(), view.data != scratch.data);
+    }
+  EXPECT_TRUE(map.cropView(at(63, 31), 32, 24, scratch).isSubmatrix()) << "wholly on the canvas: no copy";
+  EXPECT_THROW(map.cropView(at(63, 31), 0, 24, scratch), Error);
+  EXPECT_THROW(map.cropView({std::nanf(""), 0.0f}, 8, 8, scratch), Error);
+}
+
 TEST(MemoryProxyMap, PointsOffTheCanvasAreClippedAndCounted) {
   MemoryProxyMap map(small(MpmVariant::Heat));
   // Just past the right edge (column 101.5): its window's left part lands.
