@@ -20,7 +20,12 @@ class FrameMemo {
     return it == entries_.end() ? nullptr : std::any_cast<T>(&it->second);
   }
   template <typename T>
-  const T& put(const std::string& key, T value) {
+  T* find(const std::string& key) {
+    const auto it = entries_.find(key);
+    return it == entries_.end() ? nullptr : std::any_cast<T>(&it->second);
+  }
+  template <typename T>
+  T& put(const std::string& key, T value) {
     std::any& slot = entries_[key];
     slot = std::move(value);
     return *std::any_cast<T>(&slot);

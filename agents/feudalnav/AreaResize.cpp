@@ -113,7 +113,7 @@ void areaResize(const cv::Mat& src, cv::Size size, cv::Mat& dst) {
   const bool shrinking = size.width >= 1 && size.height >= 1 && size.width <= src.cols && size.height <= src.rows;
   // OpenCV averages integral ratios another way (integer box sums).
   const bool integral = shrinking && src.cols % size.width == 0 && src.rows % size.height == 0;
-  if (src.depth() != CV_8U || !(cn == 1 || cn == 3 || cn == 4) || !shrinking || integral || src.empty()) {
+  if (src.depth() != CV_8U || !(cn == 1 || cn == 3 || cn == 4) || !shrinking || integral) {  // empty: not shrinking
     cv::resize(src, dst, size, 0, 0, cv::INTER_AREA);
     return;
   }

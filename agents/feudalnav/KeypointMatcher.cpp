@@ -226,9 +226,9 @@ MatchResult matchShared(const KeypointMatcher& matcher, const Features& frame, c
                                       frame.image_size.width, frame.image_size.height, c.ratio, c.min_tentative,
                                       c.f_threshold_px, c.h_threshold_px, c.inlier_saturation, c.ransac_iterations,
                                       c.ransac_confidence);
-  std::vector<SharedMatch> kept;
-  if (const auto* found = memo->find<std::vector<SharedMatch>>(key)) kept = *found;
-  for (auto it = kept.begin(); it != kept.end(); ++it) {
+  auto* kept = memo->find<std::vector<SharedMatch>>(key);
+  if (!kept) kept = &memo->put(key, std::vector<SharedMatch>{});
+  for (auto it = kept->begin(); it != kept->end(); ++it) {
     if (!sameFeatures(it->other, other)) continue;
     // match() skips the geometry exactly when the tentative count caps the
     // confidence below what it is asked for; a kept answer serves any
@@ -242,14 +242,11 @@ MatchResult matchShared(const KeypointMatcher& matcher, const Features& frame, c
       return skipped;
     }
     if (cap >= it->min_confidence) return r;  // the geometry was run
-    kept.erase(it);
+    kept->erase(it);
     break;
   }
-  SharedMatch m{other, min_confidence, matcher.match(frame, other, min_confidence)};
-  const MatchResult result = m.result;
-  kept.push_back(std::move(m));
-  memo->put(key, std::move(kept));
-  return result;
+  kept->push_back({other, min_confidence, matcher.match(frame, other, min_confidence)});
+  return kept->back().result;
 }
 
 }  // namespace navbench::feudalnav
