@@ -36,11 +36,15 @@ agents::AgentInfo pythonAgentInfo(const std::string& name) {
   agents::AgentInfo info;
   info.name = name;
   info.summary = "Python agent " + module + "." + cls;
-  info.sensors = {true, true};
-  info.configure = [module, cls](agents::AgentOptions& o) {
+  // The class's `sensors` and `uses_pose`, read once: the evaluator renders
+  // only the declared sensors and hands the pose only to uses_pose classes.
+  const PythonAgentDeclaration declared = pythonPlugin().describePythonAgent(module, cls, name);
+  info.sensors = declared.sensors;
+  info.uses_pose = declared.uses_pose;
+  info.configure = [module, cls, declared](agents::AgentOptions& o) {
     const std::string yaml = o.takeAll(), source = o.source();
-    return agents::ModelLoader([module, cls, yaml, source] {
-      return pythonPlugin().loadPythonAgent(module, cls, yaml, source);
+    return agents::ModelLoader([module, cls, declared, yaml, source] {
+      return pythonPlugin().loadPythonAgent(module, cls, declared, yaml, source);
     });
   };
   return info;

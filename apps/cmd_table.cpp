@@ -66,17 +66,38 @@ RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
       row_dirs.push_back(dir);
     }
   }
-  // Two runs of the same agent: label both rows with their run directory.
+  return {std::move(rows), std::move(row_dirs)};
+}
+
+/// A run directory's name, the last component of its path ("runs/a/" is "a"):
+/// what a clashing row is labelled with, so tables carry no machine paths.
+std::string runName(const std::string& dir) {
+  std::filesystem::path p(dir);
+  if (!p.has_filename()) p = p.parent_path();
+  return p.filename().string();
+}
+
+/// Rows of one agent that `same` cannot tell apart are labelled with their
+/// run directory's name.
+template <class Same>
+void labelClashes(std::vector<metrics::TableRow*> rows, const std::vector<std::string>& dirs, Same same) {
+  std::vector<std::string> labels(rows.size());
   for (std::size_t i = 0; i < rows.size(); ++i) {
-    const std::string name = rows[i].agent;
-    const auto clashes = std::count_if(rows.begin(), rows.end(),
-                                       [&](const metrics::TableRow& r) { return r.agent == name; });
-    if (clashes < 2) continue;
-    for (std::size_t k = i; k < rows.size(); ++k) {
-      if (rows[k].agent == name) rows[k].agent = name + " (" + row_dirs[k] + ")";
+    labels[i] = rows[i]->agent;
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+      if (k != i && rows[k]->agent == rows[i]->agent && same(i, k)) {
+        labels[i] += " (" + runName(dirs[i]) + ")";
+        break;
+      }
     }
   }
-  return {std::move(rows), std::move(row_dirs)};
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i]->agent = labels[i];
+}
+
+std::vector<metrics::TableRow*> pointers(std::vector<metrics::TableRow>& rows) {
+  std::vector<metrics::TableRow*> out;
+  for (metrics::TableRow& r : rows) out.push_back(&r);
+  return out;
 }
 
 /// Table 2: each run's modules from its config.yaml, measured rows in the
@@ -94,6 +115,10 @@ void printAblationTable(const TableOptions& options) {
     const std::string source = (std::filesystem::path(runs.dirs[i]) / eval::kRunConfigFileName).string();
     rows.push_back({metrics::ablationOfOptions(config.agent_options, source), std::move(runs.rows[i])});
   }
+  // Table 2's module columns tell most of its rows apart.
+  std::vector<metrics::TableRow*> measured;
+  for (metrics::AblationRow& r : rows) measured.push_back(&r.row);
+  labelClashes(measured, runs.dirs, [&](std::size_t i, std::size_t k) { return rows[i].ablation == rows[k].ablation; });
   const std::vector<metrics::AblationRow> paper = metrics::paperAblationRows();
   const auto rank = [&](const metrics::AblationRow& r) {
     const auto it = std::find_if(paper.begin(), paper.end(),
@@ -112,7 +137,9 @@ void printAblationTable(const TableOptions& options) {
 void runTable(const TableOptions& options) {
   if (options.table == 2) return printAblationTable(options);
   const metrics::TableFormat format = metrics::parseTableFormat(options.format);
-  std::vector<metrics::TableRow> rows = rowsOfRuns(options.run_dirs).rows;
+  RunRows runs = rowsOfRuns(options.run_dirs);
+  std::vector<metrics::TableRow> rows = std::move(runs.rows);
+  labelClashes(pointers(rows), runs.dirs, [](std::size_t, std::size_t) { return true; });
   if (options.with_paper) {
     for (auto& row : metrics::paperTableRows(1)) rows.push_back(std::move(row));
   }

@@ -1,6 +1,7 @@
 #include "demos/Trajectory.h"
 
 #include "core/Error.h"
+#include "core/Json.h"
 
 #include <nlohmann/json.hpp>
 
@@ -8,7 +9,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 namespace navbench::demos {
 
@@ -16,10 +16,13 @@ namespace {
 
 using json = nlohmann::json;
 
-sim::Action parseAction(const std::string& name, const std::string& path) {
+/// The action named by string field `f` ("demonstration 'PATH': field
+/// 'decisions[3].actions[0]' is unknown action 'jump'").
+sim::Action parseAction(const JsonField& f) {
+  const std::string name = f.asString();
   for (sim::Action a : {sim::Action::MoveForward, sim::Action::TurnLeft, sim::Action::TurnRight, sim::Action::Stop})
     if (name == sim::actionName(a)) return a;
-  fail("demonstration '{}': unknown action '{}'", path, name);
+  f.fail("is unknown action '" + name + "'");
 }
 
 }  // namespace
@@ -76,83 +79,68 @@ void writeTrajectory(const std::string& path, const Trajectory& t) {
   writeFileAtomic(path, j.dump() + "\n");
 }
 
+namespace {
+
+// A position [x, y, z] as floats (the JSON holds doubles written from floats).
+Eigen::Vector3f readPosition(const JsonField& p) {
+  if (!p.isArray() || p.size() != 3) p.fail("needs 3 numbers");
+  return Eigen::Vector3f(static_cast<float>(p.at(0).asDouble()), static_cast<float>(p.at(1).asDouble()),
+                         static_cast<float>(p.at(2).asDouble()));
+}
+
+}  // namespace
+
 Trajectory readTrajectory(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) fail("demonstration '{}' cannot be read", path);
-  std::stringstream text;
-  text << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(text.str());
-  } catch (const json::exception& e) {
-    fail("demonstration '{}' is not valid JSON: {}", path, e.what());
-  }
+  const JsonDoc doc = readJsonFile(path);  // "PATH: no such file", "PATH: malformed JSON at byte B: ..."
+  // Field errors read "demonstration 'PATH': field 'decisions[3].yaw' ...".
+  const JsonField j = doc.root().renamed(fmt::format("demonstration '{}'", path));
   Trajectory t;
-  std::string field = "kind";
-  try {
-    const std::string kind = j.value("kind", std::string("exploration"));
-    if (kind == "shortest_path")
-      t.kind = TrajectoryKind::ShortestPath;
-    else if (kind != "exploration")
-      fail("demonstration '{}': kind '{}' is not exploration or shortest_path", path, kind);
-    if (j.contains("goal")) {
-      field = "goal";
-      const json& g = j.at("goal");
-      TrajectoryGoal goal;
-      goal.episode_id = g.at("episode_id").get<std::string>();
-      goal.split = g.at("split").get<std::string>();
-      const auto p = g.at("position").get<std::vector<float>>();
-      if (p.size() != 3) fail("demonstration '{}': goal.position needs 3 numbers", path);
-      goal.pose.position = Eigen::Vector3f(p[0], p[1], p[2]);
-      goal.pose.yaw = g.at("yaw").get<float>();
-      goal.length_shortest = g.at("length_shortest").get<double>();
-      if (!goal.pose.isFinite() || !std::isfinite(goal.length_shortest))
-        fail("demonstration '{}': goal has a non-finite pose or length_shortest", path);
-      t.goal = goal;
+  const std::string kind = j.stringOr("kind", "exploration");
+  if (kind == "shortest_path")
+    t.kind = TrajectoryKind::ShortestPath;
+  else if (kind != "exploration")
+    fail("demonstration '{}': kind '{}' is not exploration or shortest_path", path, kind);
+  if (const std::optional<JsonField> g = j.find("goal")) {
+    TrajectoryGoal goal;
+    goal.episode_id = g->at("episode_id").asString();
+    goal.split = g->at("split").asString();
+    goal.pose.position = readPosition(g->at("position"));
+    goal.pose.yaw = static_cast<float>(g->at("yaw").asDouble());
+    goal.length_shortest = g->at("length_shortest").asDouble();
+    if (!goal.pose.isFinite() || !std::isfinite(goal.length_shortest))
+      g->fail("has a non-finite pose or length_shortest");
+    t.goal = goal;
+  }
+  if (t.kind == TrajectoryKind::ShortestPath && !t.goal)
+    fail("demonstration '{}': a shortest_path trajectory needs a goal", path);
+  t.scene_id = j.at("scene_id").asString();
+  t.scene_hash = j.at("scene_hash").asString();
+  t.seed = j.at("seed").asUint64();  // range-checked: a huge float is an error, not a wrap
+  t.coverage = j.at("coverage").asDouble();
+  for (const JsonField s : j.at("decisions")) {
+    Decision d;
+    d.pose.position = readPosition(s.at("position"));
+    d.pose.yaw = static_cast<float>(s.at("yaw").asDouble());
+    if (t.kind == TrajectoryKind::Exploration) {
+      const JsonField click = s.at("click");
+      if (!click.isArray() || click.size() != 2) click.fail("needs 2 numbers");
+      d.click = {click.at(0).asDouble(), click.at(1).asDouble()};
     }
-    if (t.kind == TrajectoryKind::ShortestPath && !t.goal)
-      fail("demonstration '{}': a shortest_path trajectory needs a goal", path);
-    field = "scene_id";
-    t.scene_id = j.at("scene_id").get<std::string>();
-    field = "scene_hash";
-    t.scene_hash = j.at("scene_hash").get<std::string>();
-    field = "seed";
-    // A float converted to an integer is undefined beyond its range: integers only.
-    if (!j.at("seed").is_number_unsigned()) fail("demonstration '{}': seed must be a non-negative integer", path);
-    t.seed = j.at("seed").get<uint64_t>();
-    field = "coverage";
-    t.coverage = j.at("coverage").get<double>();
-    const json& steps = j.at("decisions");
-    for (size_t i = 0; i < steps.size(); ++i) {
-      field = "decisions[" + std::to_string(i) + "]";
-      const json& s = steps[i];
-      Decision d;
-      const auto p = s.at("position").get<std::vector<float>>();
-      if (p.size() != 3) fail("demonstration '{}': {}.position needs 3 numbers", path, field);
-      d.pose.position = Eigen::Vector3f(p[0], p[1], p[2]);
-      d.pose.yaw = s.at("yaw").get<float>();
-      if (t.kind == TrajectoryKind::Exploration) {
-        const auto click = s.at("click").get<std::vector<double>>();
-        if (click.size() != 2) fail("demonstration '{}': {}.click needs 2 numbers", path, field);
-        d.click = {click[0], click[1]};
-      }
-      const auto actions = s.at("actions").get<std::vector<std::string>>();
-      const auto collided = s.at("collided").get<std::vector<bool>>();
-      if (actions.size() > 2 || collided.size() != actions.size())
-        fail("demonstration '{}': {} has {} actions and {} collided flags (0-2 each, equal)", path, field,
-             actions.size(), collided.size());
-      for (size_t k = 0; k < actions.size(); ++k) {
-        d.actions.actions[k] = parseAction(actions[k], path);
-        d.collided[k] = collided[k];
-      }
-      d.actions.count = static_cast<int>(actions.size());
-      d.room = s.at("room").get<std::string>();
-      if (!d.pose.isFinite() || !std::isfinite(d.click.u) || !std::isfinite(d.click.v))
-        fail("demonstration '{}': {} has a non-finite pose or click", path, field);
-      t.decisions.push_back(d);
+    const JsonField actions = s.at("actions");
+    const JsonField collided = s.at("collided");
+    if (!actions.isArray()) actions.failType("an array");
+    if (!collided.isArray()) collided.failType("an array");
+    if (actions.size() > 2 || collided.size() != actions.size())
+      s.fail(fmt::format("has {} actions and {} collided flags (0-2 each, equal)", actions.size(), collided.size()));
+    for (size_t k = 0; k < actions.size(); ++k) {
+      d.actions.actions[k] = parseAction(actions.at(k));
+      d.collided[k] = collided.at(k).asBool();
     }
-  } catch (const json::exception& e) {
-    fail("demonstration '{}': field '{}' is missing or malformed: {}", path, field, e.what());
+    d.actions.count = static_cast<int>(actions.size());
+    d.room = s.at("room").asString();
+    if (!d.pose.isFinite() || !std::isfinite(d.click.u) || !std::isfinite(d.click.v))
+      s.fail("has a non-finite pose or click");
+    t.decisions.push_back(d);
   }
   return t;
 }

@@ -1,6 +1,7 @@
 #include "episodes/Dataset.h"
 
 #include "core/Error.h"
+#include "core/Json.h"
 
 #include <nlohmann/json.hpp>
 #include <zlib.h>
@@ -16,7 +17,6 @@
 namespace navbench::episodes {
 
 namespace fs = std::filesystem;
-using nlohmann::json;
 using nlohmann::ordered_json;
 
 std::string splitPath(const std::string& dir, const Split& split, const std::string& prefix) {
@@ -111,105 +111,88 @@ std::string quoteNonFiniteTokens(const std::string& text) {
   return out;
 }
 
-/// Where a field lives, for error messages.
-struct Where {
-  const std::string& file;
-  std::string episode;  // "episode 'X'" or "episode #3"
+// Field errors read "FILE: episode 'X': field 'goals[0].rotation' ...": each
+// episode's fields are viewed with that prefix as their source and paths
+// relative to the episode (JsonField::renamed).
 
-  [[noreturn]] void fail(const std::string& field, const std::string& problem) const {
-    navbench::fail("{}: {}: field '{}' {}", file, episode, field, problem);
+double number(const JsonField& f) {
+  if (f.isString()) {
+    const std::string s = f.asString();
+    if (s == "NaN") f.fail("is NaN");
+    if (s == "Infinity" || s == "-Infinity") f.fail("is " + s + " (must be finite)");
   }
-};
-
-const char* typeName(const json& j) { return j.type_name(); }
-
-double number(const json& j, const std::string& field, const Where& where) {
-  if (j.is_string()) {
-    const std::string s = j.get<std::string>();
-    if (s == "NaN") where.fail(field, "is NaN");
-    if (s == "Infinity" || s == "-Infinity") where.fail(field, "is " + s + " (must be finite)");
-  }
-  if (!j.is_number()) where.fail(field, std::string("must be a number, got ") + typeName(j));
-  const double v = j.get<double>();
-  if (!std::isfinite(v)) where.fail(field, "is not finite");
-  return v;
+  return f.asDouble();  // "is a string, expected a number"
 }
 
 template <size_t N>
-std::array<double, N> numbers(const json& parent, const std::string& key, const std::string& field,
-                              const Where& where) {
-  auto it = parent.find(key);
-  if (it == parent.end()) where.fail(field, "is missing");
-  if (!it->is_array() || it->size() != N) {
-    where.fail(field, fmt::format("must be an array of {} numbers, got {}", N, it->dump()));
+std::array<double, N> numbers(const JsonField& parent, const std::string& key) {
+  const JsonField list = parent.at(key);
+  if (!list.isArray() || list.size() != N) {
+    list.fail(fmt::format("must be an array of {} numbers, got {}", N, list.raw().dump()));
   }
   std::array<double, N> out{};
-  for (size_t i = 0; i < N; ++i) out[i] = number((*it)[i], fmt::format("{}[{}]", field, i), where);
+  for (size_t i = 0; i < N; ++i) out[i] = number(list.at(i));
   return out;
 }
 
-std::array<double, 4> rotation(const json& parent, const std::string& key, const std::string& field,
-                               const Where& where) {
-  const auto q = numbers<4>(parent, key, field, where);
+std::array<double, 4> rotation(const JsonField& parent, const std::string& key) {
+  const auto q = numbers<4>(parent, key);
   if (q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3] < 1e-12) {
-    where.fail(field, "is a zero quaternion (expected [x, y, z, w] of unit length)");
+    parent.at(key).fail("is a zero quaternion (expected [x, y, z, w] of unit length)");
   }
   return q;
 }
 
-StoredPose storedPose(const json& obj, const std::string& field, const Where& where) {
-  if (!obj.is_object()) where.fail(field, std::string("must be an object, got ") + typeName(obj));
+StoredPose storedPose(const JsonField& obj) {
+  if (!obj.isObject()) obj.fail("must be an object, got " + obj.typeName());
   StoredPose p;
-  p.position = numbers<3>(obj, "position", field + ".position", where);
-  p.rotation = rotation(obj, "rotation", field + ".rotation", where);
+  p.position = numbers<3>(obj, "position");
+  p.rotation = rotation(obj, "rotation");
   return p;
 }
 
-Episode parseEpisode(const json& j, size_t index, const std::string& file, const Split& split) {
-  Where where{file, fmt::format("episode #{}", index)};
-  if (!j.is_object()) where.fail("episodes[" + std::to_string(index) + "]", "must be an object");
+/// `entry` is episodes[index] of `file`.
+Episode parseEpisode(const JsonField& entry, size_t index, const std::string& file, const Split& split) {
+  if (!entry.isObject()) {
+    entry.renamed(fmt::format("{}: episode #{}", file, index), entry.path()).fail("must be an object");
+  }
   Episode e;
   e.path_type = split.path_type;
   e.difficulty = split.difficulty;
 
-  auto id = j.find("episode_id");
-  if (id == j.end()) where.fail("episode_id", "is missing");
+  // Until the id is known the episode is named by its index.
+  const JsonField unnamed = entry.renamed(fmt::format("{}: episode #{}", file, index));
+  const JsonField id = unnamed.at("episode_id");
   // Habitat datasets use strings; some tools write integers.
-  if (id->is_string()) {
-    e.episode_id = id->get<std::string>();
-  } else if (id->is_number_integer()) {
-    e.episode_id = std::to_string(id->get<long long>());
+  if (id.isString()) {
+    e.episode_id = id.asString();
+  } else if (id.isInteger()) {
+    e.episode_id = std::to_string(id.asInt64());
   } else {
-    where.fail("episode_id", std::string("must be a string, got ") + typeName(*id));
+    id.fail("must be a string, got " + id.typeName());
   }
-  if (e.episode_id.empty()) where.fail("episode_id", "is empty");
-  where.episode = fmt::format("episode '{}'", e.episode_id);
+  if (e.episode_id.empty()) id.fail("is empty");
+  const JsonField j = entry.renamed(fmt::format("{}: episode '{}'", file, e.episode_id));
 
-  auto scene = j.find("scene_id");
-  if (scene == j.end()) where.fail("scene_id", "is missing");
-  if (!scene->is_string()) where.fail("scene_id", std::string("must be a string, got ") + typeName(*scene));
-  e.scene_id = scene->get<std::string>();
-  if (e.scene_id.empty()) where.fail("scene_id", "is empty");
+  const JsonField scene = j.at("scene_id");
+  e.scene_id = scene.asString();
+  if (e.scene_id.empty()) scene.fail("is empty");
 
-  e.start.position = numbers<3>(j, "start_position", "start_position", where);
-  e.start.rotation = rotation(j, "start_rotation", "start_rotation", where);
+  e.start.position = numbers<3>(j, "start_position");
+  e.start.rotation = rotation(j, "start_rotation");
 
-  auto goals = j.find("goals");
-  if (goals == j.end()) where.fail("goals", "is missing");
-  if (!goals->is_array() || goals->empty()) where.fail("goals", "must be a non-empty array");
-  e.goal = storedPose((*goals)[0], "goals[0]", where);
+  const JsonField goals = j.at("goals");
+  if (!goals.isArray() || goals.size() == 0) goals.fail("must be a non-empty array");
+  e.goal = storedPose(goals.at(0));
 
-  auto length = j.find("length_shortest");
-  if (length == j.end()) where.fail("length_shortest", "is missing");
-  e.length_shortest = number(*length, "length_shortest", where);
-  if (e.length_shortest < 0.0) {
-    where.fail("length_shortest", fmt::format("is negative ({})", e.length_shortest));
-  }
+  const JsonField length = j.at("length_shortest");
+  e.length_shortest = number(length);
+  if (e.length_shortest < 0.0) length.fail(fmt::format("is negative ({})", e.length_shortest));
 
-  auto info = j.find("info");
-  if (info != j.end() && info->is_object()) {
-    auto easy = info->find("easy_start");
-    if (easy != info->end() && !easy->is_null()) e.easy_start = storedPose(*easy, "info.easy_start", where);
+  // "info" is free-form in Habitat: only an object's easy_start is read.
+  if (j.has("info") && j.at("info").isObject()) {
+    const auto easy = j.at("info").find("easy_start");
+    if (easy && !easy->isNull()) e.easy_start = storedPose(*easy);
   }
   return e;
 }
@@ -245,25 +228,26 @@ std::string syntaxErrorContext(const std::string& text, size_t at) {
 std::vector<Episode> episodesFromJson(const std::string& text, const std::string& file,
                                       const Split& split) {
   const std::string quoted = quoteNonFiniteTokens(text);
-  json doc;
-  try {
-    doc = json::parse(quoted);
-  } catch (const json::parse_error& e) {
-    const size_t at = e.byte > 0 ? e.byte - 1 : 0;
-    fail("{}: malformed JSON at byte {}{}: {}", file, e.byte, syntaxErrorContext(quoted, at), e.what());
-  } catch (const json::exception& e) {  // e.g. a number too large for a double
-    fail("{}: malformed JSON: {}", file, e.what());
-  }
-  if (!doc.is_object()) fail("{}: malformed dataset: top level must be an object with \"episodes\"", file);
-  auto list = doc.find("episodes");
-  if (list == doc.end()) fail("{}: malformed dataset: field 'episodes' is missing", file);
-  if (!list->is_array()) fail("{}: malformed dataset: field 'episodes' must be an array", file);
+  const JsonDoc doc = [&] {
+    try {
+      return parseJson(quoted, file);
+    } catch (const JsonParseError& e) {
+      if (e.byte() == 0) throw;  // "FILE: malformed JSON: ..." (e.g. a number too large for a double)
+      fail("{}: malformed JSON at byte {}{}: {}", file, e.byte(), syntaxErrorContext(quoted, e.byte() - 1),
+           e.detail());
+    }
+  }();
+  const JsonField root = doc.root();
+  if (!root.isObject()) fail("{}: malformed dataset: top level must be an object with \"episodes\"", file);
+  if (!root.has("episodes")) fail("{}: malformed dataset: field 'episodes' is missing", file);
+  const JsonField list = root.at("episodes");
+  if (!list.isArray()) fail("{}: malformed dataset: field 'episodes' must be an array", file);
 
   std::vector<Episode> out;
-  out.reserve(list->size());
+  out.reserve(list.size());
   std::set<std::string> seen;
-  for (size_t i = 0; i < list->size(); ++i) {
-    out.push_back(parseEpisode((*list)[i], i, file, split));
+  for (size_t i = 0; i < list.size(); ++i) {
+    out.push_back(parseEpisode(list.at(i), i, file, split));
     if (!seen.insert(out.back().episode_id).second) {
       fail("{}: episode '{}': field 'episode_id' is duplicated (episode #{})", file,
            out.back().episode_id, i);

@@ -2,10 +2,12 @@
 
 #include "core/EnumNames.h"
 #include "core/Error.h"
+#include "core/Json.h"
 
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <limits>
 
 namespace navbench::metrics {
 
@@ -21,48 +23,39 @@ nlohmann::ordered_json number(double value) {
   return value;
 }
 
-const nlohmann::json& field(const nlohmann::json& json, const char* name) {
-  const auto it = json.find(name);
-  if (it == json.end()) fail("missing field '{}'", name);
-  return *it;
-}
+// Records are read through core/Json.h with no source name: RunLog prefixes
+// "FILE:LINE: bad record: " to every message.
 
-std::string stringField(const nlohmann::json& json, const char* name) {
-  const auto& value = field(json, name);
-  if (value.is_string()) return value.get<std::string>();
+std::string stringField(const JsonField& json, const char* name) {
+  const JsonField value = json.at(name);  // "missing field 'NAME'"
+  if (value.isString()) return value.asString();
   // NRNS episode ids are integers; accept them and keep the decimal text.
-  if (value.is_number_integer()) return value.dump();
-  fail("field '{}' must be a string, got {}", name, value.dump());
+  if (value.isInteger()) return value.raw().dump();
+  value.fail("must be a string, got " + value.raw().dump());
 }
 
-double doubleField(const nlohmann::json& json, const char* name) {
-  const auto& value = field(json, name);
-  if (value.is_number()) return value.get<double>();
-  if (value.is_null()) return std::numeric_limits<double>::quiet_NaN();
-  if (value == "inf") return std::numeric_limits<double>::infinity();
-  if (value == "-inf") return -std::numeric_limits<double>::infinity();
-  fail("field '{}' must be a number, null, \"inf\" or \"-inf\", got {}", name, value.dump());
+double doubleField(const JsonField& json, const char* name) {
+  const JsonField value = json.at(name);
+  if (value.isNumber()) return value.asDouble();
+  if (value.isNull()) return std::numeric_limits<double>::quiet_NaN();
+  if (value.isString() && value.asString() == "inf") return std::numeric_limits<double>::infinity();
+  if (value.isString() && value.asString() == "-inf") return -std::numeric_limits<double>::infinity();
+  value.fail("must be a number, null, \"inf\" or \"-inf\", got " + value.raw().dump());
 }
 
-double finiteField(const nlohmann::json& json, const char* name) {
+double finiteField(const JsonField& json, const char* name) {
   const double value = doubleField(json, name);
   if (!std::isfinite(value)) fail("field '{}' must be a finite number, got {}", name, value);
   return value;
 }
 
-bool boolField(const nlohmann::json& json, const char* name) {
-  const auto& value = field(json, name);
-  if (!value.is_boolean()) fail("field '{}' must be true or false, got {}", name, value.dump());
-  return value.get<bool>();
+bool boolField(const JsonField& json, const char* name) {
+  return json.at(name).asBool();  // "field 'NAME' is a string, expected a boolean"
 }
 
-int countField(const nlohmann::json& json, const char* name) {
-  const auto& value = field(json, name);
-  if (!value.is_number_integer() || value.get<long long>() < 0 ||
-      value.get<long long>() > std::numeric_limits<int>::max()) {
-    fail("field '{}' must be a non-negative integer, got {}", name, value.dump());
-  }
-  return value.get<int>();
+/// A non-negative int: "field 'NAME' = -3: not an integer in [0, 2147483647]".
+int countField(const JsonField& json, const char* name) {
+  return json.at(name).asInt(0, std::numeric_limits<int>::max());
 }
 
 bool sameDouble(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
@@ -108,13 +101,9 @@ std::string toJsonLine(const EpisodeResult& r) {
 }
 
 EpisodeResult parseEpisodeResult(const std::string& line) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(line);
-  } catch (const nlohmann::json::exception& e) {
-    fail("malformed JSON: {}", e.what());
-  }
-  if (!j.is_object()) fail("a record must be a JSON object, got {}", j.type_name());
+  const JsonDoc doc = parseJson(line, "");  // "malformed JSON at byte B: ..."
+  const JsonField j = doc.root();
+  if (!j.isObject()) fail("a record must be a JSON object, got {}", j.raw().type_name());
   EpisodeResult r;
   r.episode_id = stringField(j, "episode_id");
   r.scene_id = stringField(j, "scene_id");
@@ -125,7 +114,7 @@ EpisodeResult parseEpisodeResult(const std::string& line) {
   r.termination = parseTermination(stringField(j, "termination"));
   r.success = boolField(j, "success");
   r.spl = finiteField(j, "spl");
-  r.message = j.contains("message") ? stringField(j, "message") : std::string();
+  r.message = j.has("message") ? stringField(j, "message") : std::string();
   // length_shortest may be bad exactly when the episode is invalid.
   r.length_shortest = doubleField(j, "length_shortest");
   r.path_length = doubleField(j, "path_length");

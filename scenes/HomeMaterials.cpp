@@ -98,10 +98,15 @@ HomeMaterials makeHomeMaterials(SeededRng& rng, const HomeLayout& layout, sim::S
     look.wall = mk.addMaterial(room.name + "/wall", wall_tex, mk.tint(0.2f), wall_rep);
     look.ceiling = mk.addMaterial(room.name + "/ceiling", plaster, mk.tint(0.06f) * 0.97f, 2.0f);
     const bool warm = rng.chance(0.6);
-    // The components' draw order is the compiler's (unsequenced arguments);
-    // kept as it was so homes stay byte-identical.
-    look.light_color = warm ? V3(1.0f, rng.uniform(0.85f, 0.97f), rng.uniform(0.7f, 0.9f))
-                            : V3(rng.uniform(0.8f, 0.92f), rng.uniform(0.9f, 1.0f), 1.0f);
+    // The last component is drawn first: the order GCC gave these draws when
+    // they were unsequenced arguments and the homes were recorded.
+    if (warm) {
+      const float blue = rng.uniform(0.7f, 0.9f);
+      look.light_color = V3(1.0f, rng.uniform(0.85f, 0.97f), blue);
+    } else {
+      const float green = rng.uniform(0.9f, 1.0f);
+      look.light_color = V3(rng.uniform(0.8f, 0.92f), green, 1.0f);
+    }
     look.intensity = rng.uniform(0.85f, 1.15f);
     out.looks.push_back(look);
   }

@@ -74,6 +74,26 @@ Rgb hsv(float h, float s, float v) {
   return {(r + m) * 255, (g + m) * 255, (b + m) * 255};
 }
 
+// Draw order. No expression below takes two draws in an order the language
+// leaves open (function arguments are unsequenced), so every compiler makes
+// the same textures. Where one call used to take several draws as arguments,
+// the order kept is the one GCC gave them when the homes were recorded: the
+// last argument first.
+
+/// hsv() of a hue, saturation and value drawn from [h0, h1), [s0, s1) and
+/// [v0, v1): the value first, then the saturation, then the hue.
+Rgb drawHsv(SeededRng& rng, float h0, float h1, float s0, float s1, float v0, float v1) {
+  const float v = rng.uniform(v0, v1);
+  const float s = rng.uniform(s0, s1);
+  return hsv(rng.uniform(h0, h1), s, v);
+}
+
+/// A point with x in [x0, x1] and y in [y0, y1]: y drawn first.
+cv::Point drawPoint(SeededRng& rng, int x0, int x1, int y0, int y1) {
+  const int y = rng.range(y0, y1);
+  return {rng.range(x0, x1), y};
+}
+
 Rgb scale(const Rgb& c, float k) { return {c[0] * k, c[1] * k, c[2] * k}; }
 Rgb mix(const Rgb& a, const Rgb& b, float t) {
   return {a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t, a[2] + (b[2] - a[2]) * t};
@@ -87,7 +107,7 @@ void put(cv::Mat& img, int y, int x, const Rgb& c) {
 }
 
 cv::Mat wood(SeededRng& rng, int n) {
-  const Rgb base = hsv(rng.uniform(18, 38), rng.uniform(0.35f, 0.7f), rng.uniform(0.45f, 0.85f));
+  const Rgb base = drawHsv(rng, 18, 38, 0.35f, 0.7f, 0.45f, 0.85f);
   const int planks = rng.range(5, 7);  // rows of planks per tile
   Fbm grain(rng, 4, 4);
   Noise rings(rng, 8);
@@ -117,11 +137,13 @@ cv::Mat wood(SeededRng& rng, int n) {
 }
 
 cv::Mat tiles(SeededRng& rng, int n) {
-  const int count = rng.range(3, 5) * (rng.chance(0.3) ? 2 : 1);
-  const Rgb a = hsv(rng.uniform(0, 360), rng.uniform(0.05f, 0.5f), rng.uniform(0.6f, 0.95f));
-  const Rgb b = hsv(rng.uniform(0, 360), rng.uniform(0.1f, 0.6f), rng.uniform(0.3f, 0.8f));
+  const int tiles_per_side = rng.range(3, 5);
+  const int count = tiles_per_side * (rng.chance(0.3) ? 2 : 1);
+  const Rgb a = drawHsv(rng, 0, 360, 0.05f, 0.5f, 0.6f, 0.95f);
+  const Rgb b = drawHsv(rng, 0, 360, 0.1f, 0.6f, 0.3f, 0.8f);
   const bool checker = rng.chance(0.5);
-  const Rgb grout = hsv(rng.uniform(0, 360), 0.1f, rng.uniform(0.15f, 0.35f));
+  const float grout_v = rng.uniform(0.15f, 0.35f);
+  const Rgb grout = hsv(rng.uniform(0, 360), 0.1f, grout_v);
   Fbm speck(rng, 16, 3);
   std::vector<float> jitter(static_cast<size_t>(count * count));
   for (float& j : jitter) j = rng.uniform(0.85f, 1.15f);
@@ -142,8 +164,8 @@ cv::Mat tiles(SeededRng& rng, int n) {
 }
 
 cv::Mat carpet(SeededRng& rng, int n) {
-  const Rgb a = hsv(rng.uniform(0, 360), rng.uniform(0.3f, 0.7f), rng.uniform(0.35f, 0.7f));
-  const Rgb b = hsv(rng.uniform(0, 360), rng.uniform(0.2f, 0.6f), rng.uniform(0.15f, 0.5f));
+  const Rgb a = drawHsv(rng, 0, 360, 0.3f, 0.7f, 0.35f, 0.7f);
+  const Rgb b = drawHsv(rng, 0, 360, 0.2f, 0.6f, 0.15f, 0.5f);
   const int reps = rng.range(3, 6);
   const int style = rng.range(0, 2);
   Noise pile(rng, 128);
@@ -166,8 +188,8 @@ cv::Mat carpet(SeededRng& rng, int n) {
 }
 
 cv::Mat plaster(SeededRng& rng, int n) {
-  const Rgb base = hsv(rng.uniform(0, 360), rng.uniform(0.05f, 0.3f), rng.uniform(0.7f, 0.92f));
-  const Rgb spot = hsv(rng.uniform(0, 360), rng.uniform(0.1f, 0.4f), rng.uniform(0.35f, 0.6f));
+  const Rgb base = drawHsv(rng, 0, 360, 0.05f, 0.3f, 0.7f, 0.92f);
+  const Rgb spot = drawHsv(rng, 0, 360, 0.1f, 0.4f, 0.35f, 0.6f);
   Fbm mottle(rng, 4, 5);
   Noise fine(rng, 64);
   const int panels = rng.range(2, 3);
@@ -190,9 +212,9 @@ cv::Mat plaster(SeededRng& rng, int n) {
 }
 
 cv::Mat wallpaper(SeededRng& rng, int n) {
-  const Rgb bg = hsv(rng.uniform(0, 360), rng.uniform(0.1f, 0.5f), rng.uniform(0.6f, 0.95f));
-  const Rgb stripe = hsv(rng.uniform(0, 360), rng.uniform(0.2f, 0.6f), rng.uniform(0.4f, 0.8f));
-  const Rgb ink = hsv(rng.uniform(0, 360), rng.uniform(0.4f, 0.9f), rng.uniform(0.15f, 0.55f));
+  const Rgb bg = drawHsv(rng, 0, 360, 0.1f, 0.5f, 0.6f, 0.95f);
+  const Rgb stripe = drawHsv(rng, 0, 360, 0.2f, 0.6f, 0.4f, 0.8f);
+  const Rgb ink = drawHsv(rng, 0, 360, 0.4f, 0.9f, 0.15f, 0.55f);
   const int stripes = rng.range(3, 6);
   const float stripe_w = rng.uniform(0.15f, 0.35f);
   cv::Mat img(n, n, CV_8UC3);
@@ -228,11 +250,13 @@ cv::Mat wallpaper(SeededRng& rng, int n) {
 }
 
 cv::Mat fabric(SeededRng& rng, int n) {
-  const Rgb a = hsv(rng.uniform(0, 360), rng.uniform(0.3f, 0.8f), rng.uniform(0.35f, 0.8f));
-  const Rgb b = hsv(rng.uniform(0, 360), rng.uniform(0.2f, 0.7f), rng.uniform(0.2f, 0.6f));
+  const Rgb a = drawHsv(rng, 0, 360, 0.3f, 0.8f, 0.35f, 0.8f);
+  const Rgb b = drawHsv(rng, 0, 360, 0.2f, 0.7f, 0.2f, 0.6f);
   const int checks = rng.range(2, 4);
   const int weave = 64;
-  const Rgb line = hsv(rng.uniform(0, 360), rng.uniform(0.3f, 0.9f), rng.chance(0.5) ? rng.uniform(0.8f, 1.0f) : rng.uniform(0.05f, 0.2f));
+  const float line_v = rng.chance(0.5) ? rng.uniform(0.8f, 1.0f) : rng.uniform(0.05f, 0.2f);  // light or dark
+  const float line_s = rng.uniform(0.3f, 0.9f);
+  const Rgb line = hsv(rng.uniform(0, 360), line_s, line_v);
   Noise slub(rng, 32);
   cv::Mat img(n, n, CV_8UC3);
   for (int y = 0; y < n; ++y) {
@@ -258,10 +282,13 @@ cv::Mat foliage(SeededRng& rng, int n) {
   // Overlapping leaf ellipses, drawn 3x3 times shifted so the tile wraps.
   const int leaves = 90;
   for (int i = 0; i < leaves; ++i) {
-    const cv::Point c(rng.range(0, n - 1), rng.range(0, n - 1));
-    const cv::Size ax(rng.range(n / 30, n / 12), rng.range(n / 80 + 2, n / 30 + 2));
+    const cv::Point c = drawPoint(rng, 0, n - 1, 0, n - 1);
+    const int minor = rng.range(n / 80 + 2, n / 30 + 2);
+    const cv::Size ax(rng.range(n / 30, n / 12), minor);
     const double ang = rng.uniform(0, 180);
-    const cv::Scalar col = scalar(hsv(hue + rng.uniform(-20, 20), rng.uniform(0.5f, 0.9f), rng.uniform(0.3f, 0.8f)));
+    const float v = rng.uniform(0.3f, 0.8f);
+    const float s = rng.uniform(0.5f, 0.9f);
+    const cv::Scalar col = scalar(hsv(hue + rng.uniform(-20, 20), s, v));
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         cv::ellipse(img, c + cv::Point(dx * n, dy * n), ax, ang, 0, 360, col, -1, cv::LINE_8);
@@ -275,8 +302,11 @@ cv::Mat painting(SeededRng& rng, int n, bool poster) {
   const float hue = rng.uniform(0, 360);
   Fbm sky(rng, 2, 4);
   cv::Mat img(n, n, CV_8UC3);
-  const Rgb top = hsv(hue, rng.uniform(0.2f, 0.8f), rng.uniform(0.5f, 1.0f));
-  const Rgb bottom = hsv(hue + rng.uniform(60, 200), rng.uniform(0.2f, 0.8f), rng.uniform(0.2f, 0.8f));
+  const float top_v = rng.uniform(0.5f, 1.0f);
+  const Rgb top = hsv(hue, rng.uniform(0.2f, 0.8f), top_v);
+  const float bottom_v = rng.uniform(0.2f, 0.8f);
+  const float bottom_s = rng.uniform(0.2f, 0.8f);
+  const Rgb bottom = hsv(hue + rng.uniform(60, 200), bottom_s, bottom_v);
   for (int y = 0; y < n; ++y) {
     for (int x = 0; x < n; ++x) {
       const float t = std::clamp((y + 0.5f) / n + (sky.at((x + 0.5f) / n, (y + 0.5f) / n) - 0.5f) * 0.6f, 0.0f, 1.0f);
@@ -285,13 +315,17 @@ cv::Mat painting(SeededRng& rng, int n, bool poster) {
   }
   const int shapes = poster ? rng.range(4, 8) : rng.range(10, 22);
   for (int i = 0; i < shapes; ++i) {
-    const cv::Scalar col = scalar(hsv(rng.uniform(0, 360), rng.uniform(0.3f, 1.0f), rng.uniform(0.1f, 1.0f)));
-    const cv::Point c(rng.range(0, n - 1), rng.range(0, n - 1));
+    const cv::Scalar col = scalar(drawHsv(rng, 0, 360, 0.3f, 1.0f, 0.1f, 1.0f));
+    const cv::Point c = drawPoint(rng, 0, n - 1, 0, n - 1);
     const int r = rng.range(n / 20, n / 5);
     switch (rng.range(0, 3)) {
       case 0: cv::circle(img, c, r, col, -1, cv::LINE_8); break;
-      case 1: cv::rectangle(img, c, c + cv::Point(rng.range(-r * 2, r * 2), rng.range(-r * 2, r * 2)), col, -1); break;
-      case 2: cv::line(img, c, cv::Point(rng.range(0, n - 1), rng.range(0, n - 1)), col, rng.range(2, 8), cv::LINE_8); break;
+      case 1: cv::rectangle(img, c, c + drawPoint(rng, -r * 2, r * 2, -r * 2, r * 2), col, -1); break;
+      case 2: {
+        const int thickness = rng.range(2, 8);
+        cv::line(img, c, drawPoint(rng, 0, n - 1, 0, n - 1), col, thickness, cv::LINE_8);
+        break;
+      }
       default: {
         std::vector<cv::Point> tri = {c, c + cv::Point(rng.range(-r, r), r), c + cv::Point(r, rng.range(-r, r))};
         cv::fillConvexPoly(img, tri, col, cv::LINE_8);
@@ -317,8 +351,8 @@ cv::Mat painting(SeededRng& rng, int n, bool poster) {
 
 cv::Mat window(SeededRng& rng, int n) {
   Fbm clouds(rng, 4, 4);
-  const Rgb sky = hsv(rng.uniform(195, 220), rng.uniform(0.3f, 0.6f), rng.uniform(0.8f, 1.0f));
-  const Rgb grass = hsv(rng.uniform(70, 130), rng.uniform(0.4f, 0.8f), rng.uniform(0.3f, 0.6f));
+  const Rgb sky = drawHsv(rng, 195, 220, 0.3f, 0.6f, 0.8f, 1.0f);
+  const Rgb grass = drawHsv(rng, 70, 130, 0.4f, 0.8f, 0.3f, 0.6f);
   const int horizon = n * rng.range(50, 70) / 100;
   cv::Mat img(n, n, CV_8UC3);
   for (int y = 0; y < n; ++y) {
@@ -331,14 +365,17 @@ cv::Mat window(SeededRng& rng, int n) {
   // Houses and trees on the horizon.
   for (int i = 0; i < rng.range(3, 7); ++i) {
     const int x = rng.range(0, n - 1), w = rng.range(n / 12, n / 5), h = rng.range(n / 10, n / 4);
-    cv::rectangle(img, {x, horizon - h}, {x + w, horizon}, scalar(hsv(rng.uniform(0, 60), 0.4f, rng.uniform(0.4f, 0.9f))), -1);
+    const float wall_v = rng.uniform(0.4f, 0.9f);
+    cv::rectangle(img, {x, horizon - h}, {x + w, horizon}, scalar(hsv(rng.uniform(0, 60), 0.4f, wall_v)), -1);
     std::vector<cv::Point> roof = {{x - w / 8, horizon - h}, {x + w + w / 8, horizon - h}, {x + w / 2, horizon - h - h / 2}};
     cv::fillConvexPoly(img, roof, scalar(hsv(rng.uniform(0, 30), 0.6f, 0.35f)), cv::LINE_8);
     cv::rectangle(img, {x + w / 4, horizon - h * 2 / 3}, {x + w / 2, horizon - h / 3}, cv::Scalar(40, 50, 70), -1);
   }
   for (int i = 0; i < rng.range(2, 5); ++i) {
-    const cv::Point c(rng.range(0, n - 1), horizon - rng.range(n / 20, n / 8));
-    cv::circle(img, c, rng.range(n / 20, n / 10), scalar(hsv(rng.uniform(90, 140), 0.7f, 0.35f)), -1);
+    const int height = rng.range(n / 20, n / 8);
+    const cv::Point c(rng.range(0, n - 1), horizon - height);
+    const cv::Scalar leaves = scalar(hsv(rng.uniform(90, 140), 0.7f, 0.35f));
+    cv::circle(img, c, rng.range(n / 20, n / 10), leaves, -1);
   }
   // Mullions: the window frame's cross.
   cv::rectangle(img, {n / 2 - n / 50, 0}, {n / 2 + n / 50, n - 1}, cv::Scalar(235, 235, 230), -1);

@@ -78,14 +78,18 @@ void decorateRoom(SeededRng& rng, const SharedMaterials& mat, int r, HomeLayout&
   const int count = rng.range(1, 3);
   for (int k = 0; k < count; ++k) {
     const size_t side = static_cast<size_t>(rng.range(0, 3));
-    // The size and height draws are unsequenced arguments: their order is the
-    // compiler's, kept as it was so homes stay byte-identical.
+    // Centre height, then height, then width: the order GCC gave these draws
+    // when they were unsequenced arguments of put() and the homes were recorded.
     if (rng.chance(0.65)) {
       const int m = mat.paintings[static_cast<size_t>(rng.range(0, static_cast<int>(mat.paintings.size()) - 1))];
-      put(side, "painting", m, snapToGrid(rng.uniform(0.5f, 1.0f)), rng.uniform(0.4f, 0.8f), rng.uniform(1.35f, 1.65f), true);
+      const float yc = rng.uniform(1.35f, 1.65f);
+      const float h = rng.uniform(0.4f, 0.8f);
+      put(side, "painting", m, snapToGrid(rng.uniform(0.5f, 1.0f)), h, yc, true);
     } else {
       const int m = mat.posters[static_cast<size_t>(rng.range(0, static_cast<int>(mat.posters.size()) - 1))];
-      put(side, "poster", m, snapToGrid(rng.uniform(0.5f, 0.7f)), rng.uniform(0.7f, 1.0f), rng.uniform(1.3f, 1.6f), false);
+      const float yc = rng.uniform(1.3f, 1.6f);
+      const float h = rng.uniform(0.7f, 1.0f);
+      put(side, "poster", m, snapToGrid(rng.uniform(0.5f, 0.7f)), h, yc, false);
     }
   }
 }

@@ -25,6 +25,7 @@ function(navbench_add_test name)
 endfunction()
 
 navbench_add_test(test_core core/test_core.cpp LIBS navbench_core)
+navbench_add_test(test_json core/test_json.cpp LIBS navbench_core)
 # Layering: includes between our libraries follow the table in
 # scripts/check_layering.cmake. The source tree must pass; the fixture trees
 # check the checker (tests/layering/check_fixture.cmake asserts exit status
@@ -41,6 +42,10 @@ add_test(NAME layering_accepts_allowed COMMAND ${CMAKE_COMMAND}
 set_tests_properties(layering_source_tree layering_detects_violation layering_accepts_allowed
   PROPERTIES LABELS layering TIMEOUT 60)
 
+# Committed results, models and configs: no machine paths; every table file
+# names what made it and cites the shipped models' manifest hashes.
+navbench_add_test(test_committed_files results/test_committed_files.cpp LIBS navbench_core)
+target_compile_definitions(test_committed_files PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 navbench_add_test(test_pose sim/test_pose.cpp LIBS navbench_sim)
 navbench_add_test(test_collision_world sim/test_collision_world.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_simulator_motion sim/test_simulator_motion.cpp LIBS navbench_sim navbench_scenes)
@@ -96,6 +101,7 @@ navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp
   LIBS navbench_metrics nlohmann_json::nlohmann_json)
 navbench_add_test(test_dataset CLI episodes/test_dataset.cpp LIBS navbench_episodes)
 navbench_add_test(test_episode_generator episodes/test_episode_generator.cpp LIBS navbench_episodes navbench_scenes)
+navbench_add_test(test_episode_golden episodes/test_episode_golden.cpp LIBS navbench_episodes navbench_scenes)
 navbench_add_test(test_shortest_path_follower nav/test_shortest_path_follower.cpp LIBS navbench_nav navbench_episodes navbench_scenes)
 navbench_add_test(test_navigable_space CLI nav/test_navigable_space.cpp LIBS navbench_nav navbench_episodes navbench_scenes)
 navbench_add_test(test_geodesic nav/test_geodesic.cpp LIBS navbench_nav navbench_episodes)

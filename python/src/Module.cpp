@@ -3,6 +3,7 @@
 // Simulation runs with the GIL released.
 #include "ImageNavEnv.h"
 #include "MatArray.h"
+#include "PoseDict.h"
 
 #include "core/Error.h"
 #include "episodes/Dataset.h"
@@ -42,14 +43,6 @@ sim::Pose poseFrom(const std::array<float, 3>& position, float yaw_deg) {
   p.yaw = sim::degToRad(yaw_deg);
   p.requireFinite("pose");
   return p;
-}
-
-py::dict poseDict(const sim::Pose& p) {
-  py::dict d;
-  d["position"] = std::array<float, 3>{p.position.x(), p.position.y(), p.position.z()};
-  d["yaw_deg"] = sim::radToDeg(p.yaw);
-  d["rotation"] = p.quaternionXYZW();
-  return d;
 }
 
 /// One agent in one scene (sim/Simulator.h), loaded from a mesh file.

@@ -4,15 +4,22 @@
 // while one of them runs Python.
 //
 // The class's contract (README, "Python agents"):
+//   sensors = ("rgb", "depth") optional class attribute: the camera sensors it
+//                              reads, goal image included (() = blind: nothing rendered)
+//   uses_pose = False          optional class attribute: True gives obs["pose"]
 //   __init__(**options)        the --agent-config mapping as keyword arguments
 //   reset(goal, seed)          goal = {"rgb": H x W x 3 uint8, "depth": H x W float32}
-//   act(obs) -> action         obs = {"rgb", "depth", "collided"}; action = "move_forward",
-//                              "turn_left", "turn_right", "stop" (or a navbench.Action)
+//   act(obs) -> action         obs = {"rgb", "depth", "collided"} (+ "pose" when uses_pose);
+//                              action = "move_forward", "turn_left", "turn_right",
+//                              "stop" (or a navbench.Action)
 //   act_batch(agents, observations) -> actions   optional, a classmethod or
 //                              staticmethod: one call for a worker's batch (#5's batched step)
+// An image of a sensor the class does not declare is None, in the goal and
+// in every observation.
 #include "apps/PythonEntry.h"
 
 #include "MatArray.h"
+#include "PoseDict.h"
 
 #include "core/Error.h"
 
@@ -96,11 +103,83 @@ py::object fromYaml(const YAML::Node& n) {
   }
 }
 
-py::dict observationDict(const agents::StepObservation& o) {
+/// A printable form of a Python value for messages (its repr).
+std::string shown(const py::handle& h) {
+  try {
+    return py::repr(h).cast<std::string>();
+  } catch (const py::error_already_set&) {
+    return "<a value whose repr() fails>";
+  }
+}
+
+/// Imports `module` and returns its attribute `cls`; `name` (module.Class)
+/// names it in the error.
+py::object importClass(const std::string& module, const std::string& cls, const std::string& name) {
+  try {
+    return py::module_::import(module.c_str()).attr(cls.c_str());
+  } catch (const py::error_already_set& e) {
+    fail("Python agent {}: cannot load it: {}", name, pythonError(e));
+  }
+}
+
+/// The class attribute `sensors`: an iterable of sensor names (not a string).
+agents::Sensors declaredSensors(const py::object& klass, const std::string& agent) {
+  if (!py::hasattr(klass, "sensors")) return agents::Sensors{};  // both, as before sensors existed
+  const py::object value = klass.attr("sensors");
+  const char* want = "an iterable of sensor names from \"rgb\", \"depth\", e.g. (\"rgb\", \"depth\"), (\"depth\",) or ()";
+  if (py::isinstance<py::str>(value) || py::isinstance<py::bytes>(value))
+    fail("agent '{}': class attribute sensors = {} is a string; want {}", agent, shown(value), want);
+  py::iterator items;
+  try {
+    items = py::iter(value);
+  } catch (const py::error_already_set&) {
+    fail("agent '{}': class attribute sensors = {} is not iterable; want {}", agent, shown(value), want);
+  }
+  agents::Sensors sensors{false, false};
+  try {
+    for (; items != py::iterator::sentinel(); ++items) {
+      const py::handle item = *items;
+      const std::string name = py::isinstance<py::str>(item) ? item.cast<std::string>() : std::string();
+      if (name == "rgb") {
+        sensors.rgb = true;
+      } else if (name == "depth") {
+        sensors.depth = true;
+      } else {
+        fail("agent '{}': class attribute sensors = {} names an unknown sensor {}; want {}", agent, shown(value),
+             shown(item), want);
+      }
+    }
+  } catch (const py::error_already_set& e) {
+    fail("agent '{}': reading class attribute sensors = {} failed: {}", agent, shown(value), pythonError(e));
+  }
+  return sensors;
+}
+
+/// The class attribute `uses_pose`: True or False (default False).
+bool declaredUsesPose(const py::object& klass, const std::string& agent) {
+  if (!py::hasattr(klass, "uses_pose")) return false;
+  const py::object value = klass.attr("uses_pose");
+  if (!py::isinstance<py::bool_>(value))
+    fail("agent '{}': class attribute uses_pose = {} is not a bool; want True or False", agent, shown(value));
+  return value.cast<bool>();
+}
+
+/// An image as the agent sees it: None for a sensor it does not read (or
+/// one not rendered), else a copy.
+py::object image(const cv::Mat& m, bool reads) {
+  if (!reads || m.empty()) return py::none();
+  return matArray(m);
+}
+
+/// obs for act(): the images of the sensors the class reads, the collided
+/// flag and, for uses_pose classes (`pose` non-null), the true pose.
+py::dict observationDict(const agents::StepObservation& o, const agents::Sensors& sensors,
+                         const agents::PoseSensor* pose) {
   py::dict d;
-  d["rgb"] = matArray(o.rgb);
-  d["depth"] = matArray(o.depth);
+  d["rgb"] = image(o.rgb, sensors.rgb);
+  d["depth"] = image(o.depth, sensors.depth);
   d["collided"] = o.collided;
+  if (pose) d["pose"] = poseDict(pose->pose());
   return d;
 }
 
@@ -128,22 +207,22 @@ class PyAgentState final : public agents::Agent {
   void reset(const agents::EpisodeStart& start) override;
   sim::Action act(const agents::StepObservation& obs) override;
   py::object& self() { return self_; }
+  /// The episode's pose sensor for a uses_pose class, else null.
+  const agents::PoseSensor* pose() const { return pose_; }
 
  private:
   const PyAgentModel& model_;
   py::object self_;
+  const agents::PoseSensor* pose_ = nullptr;
 };
 
 class PyAgentModel final : public agents::AgentModel {
  public:
-  PyAgentModel(const std::string& module, const std::string& cls, const std::string& yaml, const std::string& source)
-      : name_(module + "." + cls) {
+  PyAgentModel(const std::string& module, const std::string& cls, const app::PythonAgentDeclaration& declared,
+               const std::string& yaml, const std::string& source)
+      : name_(module + "." + cls), declared_(declared) {
     py::gil_scoped_acquire gil;
-    try {
-      cls_ = py::module_::import(module.c_str()).attr(cls.c_str());
-    } catch (const py::error_already_set& e) {
-      fail("Python agent {}: cannot load it: {}", name_, pythonError(e));
-    }
+    cls_ = importClass(module, cls, name_);
     for (const char* method : {"reset", "act"})
       if (!py::hasattr(cls_, method)) fail("Python agent {}: the class has no {}() method", name_, method);
     batched_ = py::hasattr(cls_, "act_batch");
@@ -192,7 +271,7 @@ class PyAgentModel final : public agents::AgentModel {
       py::list selves, observations;
       for (size_t i = 0; i < agents.size(); ++i) {
         selves.append(static_cast<PyAgentState&>(*agents[i]).self());
-        observations.append(observationDict(obs[i]));
+        observations.append(observationDict(obs[i], declared_.sensors, static_cast<PyAgentState&>(*agents[i]).pose()));
       }
       const py::object out = cls_.attr("act_batch")(selves, observations);
       const py::list got = py::list(out);
@@ -213,19 +292,25 @@ class PyAgentModel final : public agents::AgentModel {
   }
 
   const std::string& name() const { return name_; }
+  const app::PythonAgentDeclaration& declared() const { return declared_; }
 
  private:
   std::string name_;
+  app::PythonAgentDeclaration declared_;
   py::object cls_, kwargs_;
   bool batched_ = false;
 };
 
 void PyAgentState::reset(const agents::EpisodeStart& start) {
+  const app::PythonAgentDeclaration& declared = model_.declared();
+  pose_ = declared.uses_pose ? start.pose : nullptr;
+  if (declared.uses_pose && !pose_)
+    fail("Python agent {} declares uses_pose = True but was given no pose sensor", model_.name());
   py::gil_scoped_acquire gil;
   try {
-    py::dict goal;
-    goal["rgb"] = matArray(start.goal.rgb);
-    goal["depth"] = matArray(start.goal.depth);
+    py::dict goal;  // the goal image of the declared sensors (Sensors covers it too)
+    goal["rgb"] = image(start.goal.rgb, declared.sensors.rgb);
+    goal["depth"] = image(start.goal.depth, declared.sensors.depth);
     self_.attr("reset")(goal, start.seed);
   } catch (const py::error_already_set& e) {
     fail("Python agent {}.reset: {}", model_.name(), pythonError(e));
@@ -235,16 +320,28 @@ void PyAgentState::reset(const agents::EpisodeStart& start) {
 sim::Action PyAgentState::act(const agents::StepObservation& obs) {
   py::gil_scoped_acquire gil;
   try {
-    return actionOf(self_.attr("act")(observationDict(obs)), model_.name() + ".act");
+    return actionOf(self_.attr("act")(observationDict(obs, model_.declared().sensors, pose_)), model_.name() + ".act");
   } catch (const py::error_already_set& e) {
     fail("Python agent {}.act: {}", model_.name(), pythonError(e));
   }
 }
 
+app::PythonAgentDeclaration describePythonAgent(const std::string& module, const std::string& cls,
+                                               const std::string& agent) {
+  startInterpreter();
+  py::gil_scoped_acquire gil;
+  const py::object klass = importClass(module, cls, module + "." + cls);
+  app::PythonAgentDeclaration declared;
+  declared.sensors = declaredSensors(klass, agent);
+  declared.uses_pose = declaredUsesPose(klass, agent);
+  return declared;
+}
+
 std::shared_ptr<const agents::AgentModel> loadPythonAgent(const std::string& module, const std::string& cls,
+                                                          const app::PythonAgentDeclaration& declared,
                                                           const std::string& options_yaml, const std::string& source) {
   startInterpreter();
-  return std::make_shared<PyAgentModel>(module, cls, options_yaml, source);
+  return std::make_shared<PyAgentModel>(module, cls, declared, options_yaml, source);
 }
 
 }  // namespace
@@ -253,6 +350,7 @@ std::shared_ptr<const agents::AgentModel> loadPythonAgent(const std::string& mod
 
 extern "C" __attribute__((visibility("default"))) const navbench::app::PythonEntryPoints* navbench_python_entry_points() {
   static const navbench::app::PythonEntryPoints table{navbench::app::kPythonEntryPointsVersion,
+                                                      &navbench::python::describePythonAgent,
                                                       &navbench::python::loadPythonAgent};
   return &table;
 }

@@ -48,3 +48,26 @@ class PlainActBatch:
 
     def act_batch(self, observations):
         return ["stop" for _ in observations]
+
+
+class UnknownSensor:
+    """Declares a sensor navbench does not have."""
+
+    sensors = ("depth", "sonar")
+
+    def reset(self, goal, seed):
+        pass
+
+    def act(self, obs):
+        return "stop"
+
+
+class SensorsNotIterable(UnknownSensor):
+    sensors = 3
+
+
+class PoseAsString(UnknownSensor):
+    """uses_pose must be True or False."""
+
+    sensors = ("rgb",)
+    uses_pose = "yes"

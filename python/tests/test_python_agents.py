@@ -1,7 +1,9 @@
 """Python agents through the C++ evaluator (`navbench eval --agent
 py:module:Class`): the same records for any threads and batch, options as
-keyword arguments, act_batch, resume, and errors that name their cause."""
+keyword arguments, act_batch, resume, declared sensors and pose, and errors
+that name their cause."""
 import json
+import math
 import os
 import pathlib
 import subprocess
@@ -79,3 +81,57 @@ def test_bad_agents_are_clear_errors(cli, data, tmp_path):
     assert p.returncode != 0 and "py:<module>:<Class>" in p.stderr
     p = run_eval(cli, data, tmp_path / "d", "py:failing_agents:PlainActBatch", check=False)
     assert p.returncode != 0 and "act_batch must be a classmethod or staticmethod" in p.stderr, p.stderr
+
+
+def seen_by(cli, data, tmp_path, cls):
+    """What py:sensor_agents:<cls> saw: its records and its calls, reset's and act's."""
+    out, record = tmp_path / cls, tmp_path / f"{cls}.jsonl"
+    options = tmp_path / f"{cls}.yaml"
+    options.write_text(f"record: '{record}'\n")
+    run_eval(cli, data, out, f"py:sensor_agents:{cls}", "--agent-config", str(options), "--threads", "2",
+             "--batch", "2")
+    rows = records(out)
+    assert len(rows) == 12 and all(r["termination"] != "agent_error" and r["steps"] == 1 for r in rows), rows
+    calls = [json.loads(line) for line in record.read_text().splitlines()]
+    resets = [{k: v for k, v in c.items() if k != "call"} for c in calls if c["call"] == "reset"]
+    acts = [{k: v for k, v in c.items() if k != "call"} for c in calls if c["call"] == "act"]
+    assert len(resets) == len(acts) == 12
+    return out, resets, acts
+
+
+def test_python_agents_see_only_the_sensors_they_declare(cli, data, tmp_path):
+    rgb, depth = [[24, 32, 3], "uint8"], [[24, 32], "float32"]
+    _, resets, acts = seen_by(cli, data, tmp_path, "Recorder")  # nothing declared: both, no pose
+    assert all(g == {"rgb": rgb, "depth": depth} for g in resets), resets[0]
+    assert all(o["rgb"] == rgb and o["depth"] == depth and "pose" not in o for o in acts), acts[0]
+    # sensors = (): nothing rendered; the goal and every observation hold None.
+    out, resets, acts = seen_by(cli, data, tmp_path, "Blind")
+    assert all(g == {"rgb": None, "depth": None} for g in resets), resets[0]
+    assert all(o["rgb"] is None and o["depth"] is None and "pose" not in o for o in acts), acts[0]
+    assert "uses_pose: true" not in (out / "config.yaml").read_text()
+    _, resets, acts = seen_by(cli, data, tmp_path, "DepthOnly")
+    assert all(g == {"rgb": None, "depth": depth} for g in resets), resets[0]
+    assert all(o["rgb"] is None and o["depth"] == depth for o in acts), acts[0]
+
+
+def test_a_python_agent_that_declares_uses_pose_gets_the_pose(cli, data, tmp_path):
+    out, resets, acts = seen_by(cli, data, tmp_path, "BlindWithPose")
+    assert all(g == {"rgb": None, "depth": None} for g in resets), resets[0]
+    for o in acts:
+        assert o["rgb"] is None and o["depth"] is None
+        pose = o["pose"]
+        assert len(pose["position"]) == 3 and len(pose["rotation"]) == 4, pose
+        assert all(math.isfinite(v) for v in pose["position"] + pose["rotation"] + [pose["yaw_deg"]]), pose
+    assert len({json.dumps(o["pose"]) for o in acts}) > 1  # each episode's own start
+    assert "uses_pose: true" in (out / "config.yaml").read_text()  # tables mark its rows
+
+
+def test_bad_declarations_are_clear_errors(cli, data, tmp_path):
+    p = run_eval(cli, data, tmp_path / "sonar", "py:failing_agents:UnknownSensor", check=False)
+    assert p.returncode != 0, p.stderr
+    assert "failing_agents:UnknownSensor" in p.stderr and "sensors" in p.stderr and "'sonar'" in p.stderr, p.stderr
+    p = run_eval(cli, data, tmp_path / "three", "py:failing_agents:SensorsNotIterable", check=False)
+    assert p.returncode != 0 and "sensors = 3" in p.stderr and "not iterable" in p.stderr, p.stderr
+    p = run_eval(cli, data, tmp_path / "yes", "py:failing_agents:PoseAsString", check=False)
+    assert p.returncode != 0, p.stderr
+    assert "failing_agents:PoseAsString" in p.stderr and "uses_pose = 'yes'" in p.stderr, p.stderr

@@ -104,16 +104,20 @@ TEST(CmdTable, WithPaperAddsPublishedRows) {
   EXPECT_DOUBLE_EQ(j[10]["curved"]["average"]["success"].get<double>(), 60.2);
 }
 
-TEST(CmdTable, SameAgentInTwoRunsIsLabelledByDirectory) {
+TEST(CmdTable, SameAgentInTwoRunsIsLabelledByTheDirectorysName) {
   ScratchDir dir("cmd_table_clash");
   writeRun(dir.path() / "a", "oracle");
   writeRun(dir.path() / "b", "oracle");
+  writeRun(dir.path() / "c", "random");
   const CliResult r = runCli("table '" + (dir.path() / "a").string() + "' '" +
-                                 (dir.path() / "b").string() + "' --format csv", dir);
+                                 (dir.path() / "b").string() + "/' '" + (dir.path() / "c").string() +
+                                 "' --format csv", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("oracle (" + (dir.path() / "a").string() + "),straight,easy,1,100.0,90.0"),
-            std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("oracle (" + (dir.path() / "b").string() + "),"), std::string::npos);
+  EXPECT_NE(r.out.find("\noracle (a),straight,easy,1,100.0,90.0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\noracle (b),"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nrandom,"), std::string::npos) << r.out;
+  // Only the name: a table carries no machine path.
+  EXPECT_EQ(r.out.find(dir.path().string()), std::string::npos) << r.out;
 }
 
 TEST(CmdTable, TruncatedTailIsAWarningNotAFailure) {
@@ -222,6 +226,19 @@ TEST(CmdTable, Table2LeadsRowsWithTheRunsModulesInThePapersOrder) {
       << csv.out;
   EXPECT_NE(csv.out.find("\n-,-,-,random,curved,hard,2,50.0,20.0\n"), std::string::npos) << csv.out;
   EXPECT_EQ(csv.out.find("(paper)"), std::string::npos);
+}
+
+TEST(CmdTable, Table2LabelsOnlyRowsItsModulesCannotTellApart) {
+  ScratchDir dir("cmd_table_2_clash");
+  writeConfiguredRun(dir.path() / "h1", "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n");
+  writeConfiguredRun(dir.path() / "h2", "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n");
+  writeConfiguredRun(dir.path() / "c", "feudalnav", "  mpm: C\n  waynet: rgbd-m\n  worker: det\n");
+  const auto run = [&](const char* name) { return "'" + (dir.path() / name).string() + "' "; };
+  const CliResult r = runCli("table --table 2 " + run("h1") + run("h2") + run("c") + "--format csv", dir);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("\nH,RGBD-M,Cl,feudalnav (h1),straight,easy,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nH,RGBD-M,Cl,feudalnav (h2),straight,easy,"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\nC,RGBD-M,Det,feudalnav,straight,easy,"), std::string::npos) << r.out;
 }
 
 TEST(CmdTable, Table2WithPaperAddsThePublishedAblationRows) {
