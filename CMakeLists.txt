@@ -118,13 +118,23 @@ function(navbench_include_root target dir)
   endif()
 endfunction()
 
+# A learned agent's part of the torch plugin: its target (linked into
+# libnavbench_torch.so) and the function, declared in HEADER, that registers
+# its agents and commands (agents/PluginRegistry.h). apps/CMakeLists.txt
+# generates the plugin's entry point from every part, so an agent edits no
+# shared list.
+function(navbench_torch_plugin_part)
+  cmake_parse_arguments(ARG "" "TARGET;REGISTER;HEADER" "" ${ARGN})
+  set_property(GLOBAL APPEND PROPERTY NAVBENCH_TORCH_PLUGIN_PARTS "${ARG_TARGET}|${ARG_REGISTER}|${ARG_HEADER}")
+endfunction()
+
 # One library per top-level dir, in dependency order; apps/ links them into
 # the navbench CLI. See the layering table in README.md.
 # learn/'s torch-free headers (ClickTraining.h, used by the plugin's entry table)
 # reach the CLI even when torch is absent.
 add_library(navbench_learn_headers INTERFACE)
 navbench_include_root(navbench_learn_headers learn)
-foreach(dir core sim scenes nav episodes metrics agents demos eval apps)
+foreach(dir core sim scenes nav episodes metrics perception agents demos eval apps)
   add_subdirectory(${dir})
 endforeach()
 if(NAVBENCH_TORCH)

@@ -12,7 +12,7 @@
 // one; the model is never reloaded). The evaluator runs B episodes per worker
 // in lockstep and asks the model for all B actions at once (actBatch), so a
 // learned model can run one batched forward pass.
-#include "agents/FrameMemo.h"
+#include "core/FrameMemo.h"
 #include "sim/Observation.h"
 #include "sim/Pose.h"
 

@@ -146,6 +146,16 @@ std::string AgentOptions::resolvedYaml() const {
   return out.c_str();
 }
 
+std::map<std::string, std::string> AgentOptions::resolvedValues() const {
+  std::map<std::string, std::string> out;
+  for (const auto& kv : impl_->resolved) {
+    YAML::Emitter text;
+    text << YAML::Flow << kv.second;
+    out[kv.first.as<std::string>()] = kv.second.IsScalar() ? kv.second.Scalar() : std::string(text.c_str());
+  }
+  return out;
+}
+
 void AgentOptions::requireAllUsed(const std::string& agent) const {
   const YAML::Node& given = impl_->given;
   if (!given || !given.IsMap()) return;

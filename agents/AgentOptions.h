@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <set>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -52,6 +53,9 @@ class AgentOptions {
   /// The options as resolved (every key asked for, with its effective
   /// value), as a YAML mapping in block style.
   std::string resolvedYaml() const;
+  /// The same, each value as its text (scalars as written, others as
+  /// one-line YAML), by key.
+  std::map<std::string, std::string> resolvedValues() const;
   /// Absolute paths of every file read through getModelFile().
   const std::vector<std::string>& modelFiles() const { return model_files_; }
   const std::string& source() const { return source_; }

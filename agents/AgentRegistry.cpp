@@ -61,6 +61,8 @@ AgentSpec::AgentSpec(AgentInfo info, const AgentOptions& resolved, ModelLoader l
     : info_(std::move(info)),
       options_yaml_(resolved.resolvedYaml()),
       model_files_(resolved.modelFiles()),
+      table_columns_(info_.table_columns ? info_.table_columns(resolved.resolvedValues())
+                                         : std::map<std::string, std::string>{}),
       loaded_(std::make_shared<Loaded>()) {
   loaded_->loader = std::move(loader);
 }
@@ -86,14 +88,21 @@ const AgentRegistry& AgentRegistry::builtin() {
 }
 
 struct AgentRegistry::Members {
-  std::mutex mutex;
+  std::recursive_mutex mutex;  // a wrapper family's make() finds the agent it wraps
   std::deque<AgentInfo> made;
 };
 
 void AgentRegistry::addFamily(std::string prefix, std::string pattern,
                               std::function<AgentInfo(const std::string& name)> make) {
   NAVBENCH_ASSERT(!prefix.empty() && static_cast<bool>(make));
-  families_.push_back({std::move(prefix), std::move(pattern), std::move(make)});
+  families_.push_back({std::move(prefix), "", std::move(pattern), std::move(make)});
+  if (!members_) members_ = std::make_shared<Members>();
+}
+
+void AgentRegistry::addSuffixFamily(std::string suffix, std::string pattern,
+                                    std::function<AgentInfo(const std::string& name)> make) {
+  NAVBENCH_ASSERT(!suffix.empty() && static_cast<bool>(make));
+  families_.push_back({"", std::move(suffix), std::move(pattern), std::move(make)});
   if (!members_) members_ = std::make_shared<Members>();
 }
 
@@ -115,8 +124,10 @@ const AgentInfo* AgentRegistry::find(const std::string& name) const {
     if (a.name == name) return &a;
   }
   for (const Family& f : families_) {
+    if (!f.suffix.empty() && name.size() <= f.suffix.size()) continue;  // "+sling" wraps nothing
     if (name.compare(0, f.prefix.size(), f.prefix) != 0) continue;
-    std::lock_guard<std::mutex> lock(members_->mutex);
+    if (name.compare(name.size() - f.suffix.size(), f.suffix.size(), f.suffix) != 0) continue;
+    std::lock_guard<std::recursive_mutex> lock(members_->mutex);
     for (const AgentInfo& a : members_->made)
       if (a.name == name) return &a;
     AgentInfo info = f.make(name);

@@ -12,6 +12,7 @@
 #include "agents/AgentOptions.h"
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -38,6 +39,17 @@ struct AgentInfo {
   /// Reads the true pose through EpisodeStart::pose (not privileged: the
   /// paper's metric-map baseline did); tables mark its rows with a dagger.
   bool uses_pose = false;
+  /// A learned agent's shipped model (its manifest, models/<dir>/model.json;
+  /// "" for agents without one), and the `kind` such a manifest declares:
+  /// `reproduce --models DIR` hands DIR to every agent whose kind DIR's
+  /// model.json declares, and DIR/<shipped dir name>/ to the others.
+  std::string default_model, model_kind;
+  /// Table 2's module columns of a run with these resolved options
+  /// ("mpm", "waynet", "llw" to the labels the paper prints); empty: the
+  /// agent has none ("-" in every column). The evaluator records them in the
+  /// run's config.yaml (`table_columns`), so tables need no agent to read them.
+  std::function<std::map<std::string, std::string>(const std::map<std::string, std::string>& options)>
+      table_columns;
 };
 
 /// A chosen agent with validated, resolved options. Its model is loaded on
@@ -53,6 +65,8 @@ class AgentSpec {
   const std::string& optionsYaml() const { return options_yaml_; }
   /// Absolute paths of the model files the options name (hashed into provenance.json).
   const std::vector<std::string>& modelFiles() const { return model_files_; }
+  /// Table 2's module columns of these options (AgentInfo::table_columns; empty: none).
+  const std::map<std::string, std::string>& tableColumns() const { return table_columns_; }
   /// The shared model, loaded once (thread-safe). Throws what the loader
   /// throws (navbench::Error naming a bad file).
   std::shared_ptr<const AgentModel> model() const;
@@ -62,6 +76,7 @@ class AgentSpec {
   AgentInfo info_;
   std::string options_yaml_;
   std::vector<std::string> model_files_;
+  std::map<std::string, std::string> table_columns_;
   std::shared_ptr<Loaded> loaded_;  // shared by copies of this spec
 };
 
@@ -77,6 +92,9 @@ class AgentRegistry {
   /// throws navbench::Error naming what is wrong with it. `pattern` shows
   /// the form in the unknown-agent error.
   void addFamily(std::string prefix, std::string pattern, std::function<AgentInfo(const std::string& name)> make);
+  /// The same for names ending in `suffix` (wrappers: "<agent>+sling").
+  void addSuffixFamily(std::string suffix, std::string pattern,
+                       std::function<AgentInfo(const std::string& name)> make);
   /// Names in registration order (families' members are not listed).
   std::vector<std::string> names() const;
   /// Null when unknown. A family member's info is made on first use and
@@ -99,7 +117,7 @@ class AgentRegistry {
 
  private:
   struct Family {
-    std::string prefix, pattern;
+    std::string prefix, suffix, pattern;
     std::function<AgentInfo(const std::string&)> make;
   };
   std::vector<AgentInfo> agents_;

@@ -1,12 +1,12 @@
 #pragma once
-// Every agent the CLI can run: the built-in ones (agents/) plus each learned
-// agent target linked into the CLI, registered here explicitly so that no
-// library below apps/ ever links a learned agent (or libtorch).
+// Every agent the CLI can run: the built-in ones (agents/), the learned
+// agents the torch plugin registers, and the families "<agent>+sling" and
+// "py:<module>:<Class>" (apps/Plugins.h).
 #include "agents/AgentRegistry.h"
 
 namespace navbench::app {
 
-/// Built-in agents first (table order), then the linked agent targets.
+/// Built-in agents first (table order), then the plugins'.
 const agents::AgentRegistry& agentCatalog();
 
 }  // namespace navbench::app

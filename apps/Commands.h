@@ -33,17 +33,13 @@ void registerBenchGeodesicCommand(CLI::App& bench);
 void registerDemosCommand(CLI::App& app);
 /// `navbench bench demos ...`: generation and frame-serving speed (cmd_demos.cpp).
 void registerBenchDemosCommand(CLI::App& bench);
-/// `navbench train clicknet ...`: networks on demonstration sets (cmd_train.cpp; torch via the plugin).
-void registerTrainCommand(CLI::App& app);
-/// `navbench train hlm ...`: FeudalNav's high-level manager (cmd_train_hlm.cpp); `train` is the group.
-void registerTrainHlmCommand(CLI::App& train);
-/// `navbench train feudalnav ...`: FeudalNav end to end (cmd_train_feudalnav.cpp).
-void registerTrainFeudalNavCommand(CLI::App& train);
-void registerTrainBcCommand(CLI::App& train);
-/// `navbench viz latent|mpm ...`: the HLM's Fig. 3 and Fig. 2 (cmd_viz_hlm.cpp).
-void registerVizCommand(CLI::App& app);
-/// `navbench bench hlm ...`: the HLM's per-step cost and match_ms (cmd_viz_hlm.cpp).
-void registerBenchHlmCommand(CLI::App& bench);
+/// `navbench train|viz ...` and plugin `bench` commands (cmd_plugin.cpp): the
+/// groups the plugins' commands live in, listed in --help.
+void registerPluginGroups(CLI::App& app);
+/// Runs argv when it names a plugin command (`navbench train NAME ...`, `viz
+/// NAME ...`, or a `bench NAME` that `bench` lacks); sets `handled`. Returns
+/// the command's exit code; throws navbench::Error for an unknown command.
+int runPluginCommand(int argc, char** argv, const CLI::App& app, bool& handled);
 /// `navbench hlm clusters ...`: FeudalNav's high-level manager clusters (cmd_hlm.cpp).
 void registerHlmCommand(CLI::App& app);
 /// `navbench bench hlm-match ...`: keypoint describe and match speed, SIFT and ORB (cmd_hlm.cpp).

@@ -1,6 +1,6 @@
 #include "apps/DemoSheet.h"
 
-#include "apps/TrainHomes.h"
+#include "demos/TrainHomes.h"
 #include "core/Error.h"
 #include "core/FileHash.h"
 #include "demos/DemoGenerator.h"

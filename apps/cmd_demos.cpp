@@ -6,8 +6,10 @@
 // holds and where its clicks fall. `navbench demos show DIR --trajectory N
 // --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (DemoSheet.h).
 #include "apps/Commands.h"
+
+#include "core/AtomicFile.h"
 #include "apps/DemoSheet.h"
-#include "apps/TrainHomes.h"
+#include "demos/TrainHomes.h"
 #include "core/Error.h"
 #include "core/SeededRng.h"
 #include "core/ThreadBudget.h"
@@ -46,7 +48,7 @@ void writePngAtomic(const std::string& path, const cv::Mat& rgb) {
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   std::vector<uchar> bytes;
   if (!cv::imencode(".png", bgr, bytes)) fail("cannot encode '{}' as PNG", path);
-  demos::writeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
+  writeFileAtomic(path, std::string(bytes.begin(), bytes.end()));
 }
 
 struct GenerateOptions {
@@ -63,7 +65,7 @@ void generateShortestPath(const GenerateOptions& o) {
   req.out = o.out;
   req.seed = o.seed;
   req.threads = o.threads;
-  const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, req.preset.scenes);
+  const std::vector<demos::DemoScene> scenes = demos::loadTrainHomes(o.scenes, req.preset.scenes);
   const demos::DemoSummary sum = demos::generateShortestPathDemos(scenes, req);
   std::printf("wrote %d shortest-path episodes, %lld steps (%s preset, seed %llu) to %s in %.1f s\n", sum.trajectories,
               sum.decisions, req.preset.name.c_str(), static_cast<unsigned long long>(o.seed), o.out.c_str(),
@@ -74,7 +76,7 @@ void generate(const GenerateOptions& o) {
   if (o.kind == "shortest-path") return generateShortestPath(o);
   if (o.kind != "exploration") fail("--kind '{}' is not exploration or shortest-path", o.kind);
   const demos::DemoPreset preset = demos::demoPreset(o.preset);
-  const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, preset.scenes);
+  const std::vector<demos::DemoScene> scenes = demos::loadTrainHomes(o.scenes, preset.scenes);
   demos::DemoRequest req;
   req.out = o.out;
   req.preset = preset;
@@ -100,7 +102,7 @@ struct BenchOptions {
 /// Generation speed (quick preset) and how fast a trainer is served the
 /// set's frames: every decision re-rendered as RGB-D at width x height.
 void bench(const BenchOptions& o) {
-  const std::vector<demos::DemoScene> scenes = loadTrainHomes(o.scenes, demos::demoPreset("quick").scenes);
+  const std::vector<demos::DemoScene> scenes = demos::loadTrainHomes(o.scenes, demos::demoPreset("quick").scenes);
   demos::DemoRequest req;
   req.out = o.out;
   req.preset = demos::demoPreset("quick");
@@ -114,7 +116,7 @@ void bench(const BenchOptions& o) {
   std::vector<std::vector<size_t>> batches;
   std::mt19937_64 rng(mixSeed(7));
   for (int pass = 0; pass < o.passes; ++pass)
-    for (auto& b : demos::splitBatches(demos::sampleOrder(data.size(), &rng), 32)) batches.push_back(std::move(b));
+    for (auto& b : splitBatches(sampleOrder(data.size(), &rng), 32)) batches.push_back(std::move(b));
   const ThreadBudget budget = planThreadBudget(o.workers, 0);
   sim::CameraSpec camera;
   camera.width = o.width;
@@ -125,7 +127,7 @@ void bench(const BenchOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   {
     demos::FramePrefetcher loader(data, batches, o.width, o.height, budget.workers);
-    demos::FrameBatch batch;
+    ImageBatch batch;
     const size_t plane = static_cast<size_t>(o.width) * static_cast<size_t>(o.height);
     while (loader.next(batch)) {
       frames += static_cast<long long>(batch.count());

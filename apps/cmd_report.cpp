@@ -1,6 +1,8 @@
 // `navbench report RUN_DIR... --out DIR [--title TEXT]`: a self-contained
 // HTML report of runs, DIR/index.html (eval/HtmlReport.h).
 #include "apps/Commands.h"
+
+#include "core/AtomicFile.h"
 #include "eval/HtmlReport.h"
 #include "eval/RunDirectory.h"
 #include "core/Error.h"
@@ -28,7 +30,7 @@ void runReport(const ReportOptions& o) {
   std::filesystem::create_directories(o.out, ec);
   if (ec) fail("cannot create '{}': {}", o.out, ec.message());
   const std::filesystem::path file = std::filesystem::path(o.out) / "index.html";
-  eval::writeFileAtomic(file, html);
+  writeFileAtomic(file, html);
   std::printf("wrote %s (%zu KB, %zu runs)\n", file.string().c_str(), html.size() / 1024, o.run_dirs.size());
 }
 

@@ -4,7 +4,8 @@
 // evaluates every registered agent into RUN_DIR/<agent>/ (each a complete
 // eval run directory), writes RUN_DIR/table.{md,csv,tex} and prints the table.
 #include "eval/BenchmarkData.h"
-#include "agents/feudalnav/FeudalNavConfig.h"
+
+#include "core/AtomicFile.h"
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
 #include "apps/Mpi.h"
@@ -15,16 +16,19 @@
 #include "metrics/PaperResults.h"
 #include "metrics/Table.h"
 #include "core/Error.h"
-#include "demos/Trajectory.h"
+#include "core/PortablePath.h"
 
 #include <fmt/format.h>
 
 #include <nlohmann/json.hpp>
+#include <yaml-cpp/yaml.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 #include <memory>
 #include <mutex>
 
@@ -51,9 +55,9 @@ struct ReproduceOptions {
   int height = 480;
   std::string progress = "auto";
   int table = 1;       ///< 1: every agent; 2: FeudalNav's 11 ablation rows
-  std::string models;  ///< FeudalNav model directory ("" = the shipped models/feudalnav-cpu)
+  std::string models;  ///< --models: a model directory or one laid out like models/ ("" = the shipped ones)
   int limit = 0;       ///< episodes per split (0 = the preset's all)
-  std::vector<std::string> agents;  ///< Table 1's agents ("" = every registered one); py:module:Class too
+  std::vector<std::string> agents;  ///< Table 1's agents (empty: configs/table1.yaml's); py:module:Class too
   bool mpi = false;                 ///< under mpirun: every run shared by the ranks (eval/EvalRun.h)
 };
 
@@ -62,38 +66,82 @@ struct ReproduceRun {
   std::string agent, config, name;
 };
 
-/// The runs of a table. FeudalNav's options files are written under
-/// RUN_DIR/configs/ so that --models reaches them; Table 2's rows are
-/// configs/feudalnav/<row>.yaml's settings.
+/// The model an agent runs with under --models DIR (AgentInfo::default_model):
+/// DIR itself when its manifest declares the agent's kind, else
+/// DIR/<the shipped model's directory name>/ when that holds a model, else
+/// "" (the shipped one).
+std::string modelUnder(const std::string& dir, const agents::AgentInfo& info) {
+  if (dir.empty() || info.default_model.empty()) return "";
+  const fs::path own = fs::path(dir) / "model.json";
+  if (fs::exists(own)) {
+    std::ifstream in(own);
+    const nlohmann::json m = nlohmann::json::parse(in, nullptr, false);
+    if (!m.is_discarded() && m.is_object() && m.value("kind", std::string()) == info.model_kind)
+      return fs::absolute(own).string();
+  }
+  const fs::path shipped = fs::path(dir) / pathName(fs::path(info.default_model).parent_path().string()) / "model.json";
+  return fs::exists(shipped) ? fs::absolute(shipped).string() : "";
+}
+
+/// Table 1's rows: configs/table1.yaml's `agents` (a list of agent names).
+std::vector<std::string> table1Agents() {
+  const std::string path = NAVBENCH_SOURCE_DIR "/configs/table1.yaml";
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::Exception& e) {
+    fail("'{}': {}", path, e.what());
+  }
+  std::vector<std::string> agents;
+  if (!root["agents"] || !root["agents"].IsSequence()) fail("'{}': 'agents' must be a list of agent names", path);
+  for (const YAML::Node& a : root["agents"]) agents.push_back(a.as<std::string>());
+  return agents;
+}
+
+/// The runs of a table. Each run's options file is written under
+/// RUN_DIR/configs/ (with the model --models gives it). Table 1: the agents
+/// asked for, or configs/table1.yaml's; Table 2: FeudalNav with each
+/// configs/feudalnav/*.yaml, in the paper's order of their module columns.
 std::vector<ReproduceRun> reproduceRuns(const ReproduceOptions& o, const fs::path& out) {
   const fs::path configs = out / "configs";
   fs::create_directories(configs);
-  const std::string model =
-      o.models.empty() ? std::string() : fs::absolute(fs::path(o.models) / "model.json").string();
-  auto feudalnavConfig = [&](const std::string& name, const std::string& settings) {
+  const agents::AgentRegistry& catalog = agentCatalog();
+  auto config = [&](const std::string& agent, const std::string& name, const std::string& settings) {
+    const agents::AgentInfo* info = catalog.find(agent);
+    if (!info) catalog.resolve(agent);  // the unknown-agent error, before any run
+    const std::string model = modelUnder(o.models, *info);
+    if (settings.empty() && model.empty()) return std::string();
     const fs::path path = configs / (name + ".yaml");
-    demos::writeFileAtomic(path.string(), settings + (model.empty() ? "" : "model: " + model + "\n"));
+    writeFileAtomic(path.string(), settings + (model.empty() ? "" : "model: " + model + "\n"));
     return path.string();
   };
   std::vector<ReproduceRun> runs;
   if (o.table == 1) {
-    // FeudalNav and its wrappers (feudalnav+sling) read --models.
-    for (const std::string& agent : o.agents.empty() ? agentCatalog().names() : o.agents) {
-      if (!agentCatalog().find(agent)) agentCatalog().resolve(agent);  // the unknown-agent error, before any run
+    for (const std::string& agent : o.agents.empty() ? table1Agents() : o.agents) {
       std::string dir = agent;
       std::replace(dir.begin(), dir.end(), ':', '-');  // py:module:Class
-      runs.push_back({agent, agent.rfind("feudalnav", 0) == 0 ? feudalnavConfig(agent, "") : "", dir});
+      runs.push_back({agent, config(agent, dir, ""), dir});
     }
     return runs;
   }
   if (o.table != 2) fail("--table must be 1 or 2, got {}", o.table);
-  for (const feudalnav::AblationRow& row : feudalnav::ablationRows()) {
-    const std::string name = "feudalnav-" + row.configName();
-    runs.push_back({"feudalnav",
-                    feudalnavConfig(name, fmt::format("mpm: {}\nwaynet: {}\nworker: {}\n", feudalnav::mapChoiceName(row.map),
-                                                      feudalnav::wayNetInputName(row.waynet),
-                                                      feudalnav::workerName(row.worker))),
-                    name});
+  const fs::path rows_dir = NAVBENCH_SOURCE_DIR "/configs/feudalnav";
+  std::vector<fs::path> files;
+  for (const auto& e : fs::directory_iterator(rows_dir))
+    if (e.path().extension() == ".yaml") files.push_back(e.path());
+  const std::vector<metrics::AblationRow> paper = metrics::paperAblationRows();
+  const auto rank = [&](const fs::path& f) {
+    const metrics::Ablation a = metrics::ablationOfColumns(catalog.resolveFile("feudalnav", f.string()).tableColumns());
+    const auto it = std::find_if(paper.begin(), paper.end(), [&](const metrics::AblationRow& p) { return p.ablation == a; });
+    return std::make_pair(it - paper.begin(), f.filename().string());
+  };
+  std::sort(files.begin(), files.end(), [&](const fs::path& a, const fs::path& b) { return rank(a) < rank(b); });
+  for (const fs::path& f : files) {
+    std::ifstream in(f);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string name = "feudalnav-" + f.stem().string();
+    runs.push_back({"feudalnav", config("feudalnav", name, text.str()), name});
   }
   return runs;
 }
@@ -159,7 +207,7 @@ void reproduce(const ReproduceOptions& o) {
     if (o.table == 2) {
       const eval::RunConfig config = eval::readRunConfig(e.out);
       for (auto& row : r.table)
-        ablation.push_back({metrics::ablationOfOptions(config.agent_options, e.out), row});
+        ablation.push_back({metrics::ablationOfColumns(config.table_columns), row});
     }
   }
   if (!lead) return;
@@ -210,7 +258,9 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_option("--progress", o->progress, "auto, live, log or quiet")->capture_default_str();
   cmd->add_option("--table", o->table, "1: every agent (Table 1); 2: FeudalNav's 11 ablation rows (Table 2)")
       ->capture_default_str();
-  cmd->add_option("--models", o->models, "FeudalNav model directory (default: the shipped models/feudalnav-cpu)");
+  cmd->add_option("--models", o->models,
+                  "a model directory (each agent whose kind its model.json declares runs with it) or a directory "
+                  "laid out like models/ (agent models by their shipped names); others use the shipped models");
   cmd->add_option("--limit", o->limit, "at most this many episodes per split (0 = all)")->capture_default_str();
   cmd->add_flag("--mpi", o->mpi, "under mpirun: each run's episodes shared by the ranks; rank 0 writes the tables");
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")

@@ -9,6 +9,7 @@
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
 #include "core/Error.h"
+#include "core/PortablePath.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -69,14 +70,6 @@ RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
   return {std::move(rows), std::move(row_dirs)};
 }
 
-/// A run directory's name, the last component of its path ("runs/a/" is "a"):
-/// what a clashing row is labelled with, so tables carry no machine paths.
-std::string runName(const std::string& dir) {
-  std::filesystem::path p(dir);
-  if (!p.has_filename()) p = p.parent_path();
-  return p.filename().string();
-}
-
 /// Rows of one agent that `same` cannot tell apart are labelled with their
 /// run directory's name.
 template <class Same>
@@ -86,7 +79,7 @@ void labelClashes(std::vector<metrics::TableRow*> rows, const std::vector<std::s
     labels[i] = rows[i]->agent;
     for (std::size_t k = 0; k < rows.size(); ++k) {
       if (k != i && rows[k]->agent == rows[i]->agent && same(i, k)) {
-        labels[i] += " (" + runName(dirs[i]) + ")";
+        labels[i] += " (" + pathName(dirs[i]) + ")";
         break;
       }
     }
@@ -113,7 +106,7 @@ void printAblationTable(const TableOptions& options) {
   for (std::size_t i = 0; i < runs.rows.size(); ++i) {
     const eval::RunConfig config = eval::readRunConfig(runs.dirs[i]);
     const std::string source = (std::filesystem::path(runs.dirs[i]) / eval::kRunConfigFileName).string();
-    rows.push_back({metrics::ablationOfOptions(config.agent_options, source), std::move(runs.rows[i])});
+    rows.push_back({metrics::ablationOfColumns(config.table_columns), std::move(runs.rows[i])});
   }
   // Table 2's module columns tell most of its rows apart.
   std::vector<metrics::TableRow*> measured;

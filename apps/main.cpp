@@ -25,14 +25,15 @@ int main(int argc, char** argv) {
   navbench::app::registerGeodesicCommand(app);
   navbench::app::registerBenchGeodesicCommand(*bench);
   navbench::app::registerDemosCommand(app);
-  navbench::app::registerTrainCommand(app);
   navbench::app::registerBenchDemosCommand(*bench);
   navbench::app::registerHlmCommand(app);
   navbench::app::registerBenchHlmMatchCommand(*bench);
-  navbench::app::registerVizCommand(app);
-  navbench::app::registerBenchHlmCommand(*bench);
+  navbench::app::registerPluginGroups(app);
 
   try {
+    bool handled = false;
+    const int code = navbench::app::runPluginCommand(argc, argv, app, handled);
+    if (handled) return code;
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e);

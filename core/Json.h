@@ -12,11 +12,13 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <limits>
 #include <optional>
 #include <string>
+#include <type_traits>
 
 namespace navbench {
 
@@ -200,5 +202,33 @@ class JsonField {
   void requireObject() const;
   [[noreturn]] void failRange(const std::string& lo, const std::string& hi) const;
 };
+
+/// `field` as a T with the reader's checks: an integer type must hold an
+/// integral value within T's range (1e300 or 3.5 for an int is a named
+/// error), a floating type a finite number, bool and std::string their own
+/// type; any other T (vectors, structs) goes to nlohmann's get<T>, whose
+/// errors are named by field.
+template <class T>
+T jsonValue(const JsonField& field) {
+  if constexpr (std::is_same_v<T, bool>) {
+    return field.asBool();
+  } else if constexpr (std::is_integral_v<T> && std::is_signed_v<T>) {
+    return static_cast<T>(field.asInt64(std::numeric_limits<T>::min(), std::numeric_limits<T>::max()));
+  } else if constexpr (std::is_integral_v<T>) {
+    return static_cast<T>(field.asUint64(0, std::numeric_limits<T>::max()));
+  } else if constexpr (std::is_floating_point_v<T>) {
+    const double v = field.asDouble();
+    if (std::abs(v) > static_cast<double>(std::numeric_limits<T>::max())) field.fail("is out of range");
+    return static_cast<T>(v);
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    return field.asString();
+  } else {
+    try {
+      return field.raw().template get<T>();
+    } catch (const nlohmann::json::exception& e) {
+      field.fail(e.what());
+    }
+  }
+}
 
 }  // namespace navbench

@@ -1,5 +1,7 @@
 #include "demos/DemoGenerator.h"
 
+#include "core/AtomicFile.h"
+
 #include "core/Error.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"

@@ -6,6 +6,7 @@
 #include "sim/Renderer.h"
 
 #include <algorithm>
+#include <set>
 #include <opencv2/core.hpp>
 
 namespace navbench::demos {
@@ -41,20 +42,19 @@ const Decision& DemoFrames::decision(size_t i) const {
 
 const Trajectory& DemoFrames::trajectoryOf(size_t i) const { return trajectories_[index_.at(i).first]; }
 
-std::vector<size_t> sampleOrder(size_t n, std::mt19937_64* rng) {
-  std::vector<size_t> order(n);
-  for (size_t i = 0; i < n; ++i) order[i] = i;
-  if (rng)
-    for (size_t i = n; i > 1; --i) std::swap(order[i - 1], order[uniformIndex(*rng, i)]);
-  return order;
+std::unique_ptr<BatchStream> DemoFrames::stream(std::vector<std::vector<size_t>> batches, int width, int height,
+                                                int workers) const {
+  return std::make_unique<FramePrefetcher>(*this, std::move(batches), width, height, workers);
 }
 
-std::vector<std::vector<size_t>> splitBatches(const std::vector<size_t>& order, size_t batch) {
-  if (batch == 0) fail("frame batches: batch size must be at least 1");
-  std::vector<std::vector<size_t>> out;
-  for (size_t i = 0; i < order.size(); i += batch)
-    out.emplace_back(order.begin() + static_cast<long>(i),
-                     order.begin() + static_cast<long>(std::min(order.size(), i + batch)));
+std::vector<std::string> heldOutHomes(const std::vector<Trajectory>& trajectories, int every) {
+  if (every < 2) fail("held-out homes: every must be at least 2, got {}", every);
+  std::set<std::string> ids;
+  for (const Trajectory& t : trajectories) ids.insert(t.scene_id);
+  std::vector<std::string> out;
+  int k = 0;
+  for (const std::string& id : ids)
+    if (k++ % every == every - 1) out.push_back(id);
   return out;
 }
 

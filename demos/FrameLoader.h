@@ -7,8 +7,10 @@
 //  - FramePrefetcher: renders a list of batches ahead of the consumer on
 //    `workers` threads, each with its own renderers, and hands them out in
 //    order, so a trainer's step and the next batch's rendering overlap.
-// No torch here: batches are plain float buffers a trainer wraps without a
-// copy (learn/).
+// No torch here: batches are plain float buffers (core/ImageBatch.h) a
+// trainer wraps without a copy; DemoFrames is the BatchSource learn/'s
+// Trainer reads, so learn/ never sees demonstrations.
+#include "core/ImageBatch.h"
 #include "demos/Trajectory.h"
 #include "sim/Scene.h"
 
@@ -31,7 +33,7 @@ struct FrameScene {
   std::shared_ptr<const sim::Scene> scene;
 };
 
-class DemoFrames {
+class DemoFrames final : public BatchSource {
  public:
   /// `scenes` by scene id; every trajectory's scene must be there with the
   /// same hash, else navbench::Error naming the trajectory's scene.
@@ -41,7 +43,10 @@ class DemoFrames {
   /// Reads a complete set (demoFiles(dir)).
   static std::vector<Trajectory> readSet(const std::string& dir);
 
-  size_t size() const { return index_.size(); }
+  size_t size() const override { return index_.size(); }
+  /// A FramePrefetcher of `batches` (BatchSource's interface).
+  std::unique_ptr<BatchStream> stream(std::vector<std::vector<size_t>> batches, int width, int height,
+                                      int workers) const override;
   const Decision& decision(size_t i) const;
   const Trajectory& trajectoryOf(size_t i) const;
   const std::vector<Trajectory>& trajectories() const { return trajectories_; }
@@ -55,22 +60,15 @@ class DemoFrames {
   float camera_height_;
 };
 
-/// Frames of some decisions, channels first: rgbd is count x 4 x H x W floats,
-/// RGB in [0, 1] then depth in meters (0 where nothing is hit).
-struct FrameBatch {
-  int width = 0, height = 0;
-  std::vector<size_t> samples;  ///< decision indices, in batch order
-  std::vector<float> rgbd;
-  size_t count() const { return samples.size(); }
-};
+/// Frames of some decisions (samples are decision indices).
+using FrameBatch = ImageBatch;
 
-/// 0 .. n-1, shuffled by `rng` when given (our own Fisher-Yates on
-/// uniformIndex: the same order on every platform).
-std::vector<size_t> sampleOrder(size_t n, std::mt19937_64* rng = nullptr);
-/// `order` cut into batches of `batch` (>= 1; the last may be shorter).
-std::vector<std::vector<size_t>> splitBatches(const std::vector<size_t>& order, size_t batch);
+/// Homes held out of training (for held-out figures): of the set's scene ids
+/// in sorted order, every `every`-th (index % every == every - 1; every >= 2,
+/// else navbench::Error). These are train homes: test homes are never seen.
+std::vector<std::string> heldOutHomes(const std::vector<Trajectory>& trajectories, int every = 10);
 
-class FramePrefetcher {
+class FramePrefetcher final : public BatchStream {
  public:
   /// Starts rendering `batches` (lists of decision indices) at width x
   /// height on `workers` threads (>= 1), at most `ahead` batches ahead of
@@ -84,7 +82,7 @@ class FramePrefetcher {
 
   /// The next batch in order into `out` (its buffers reused); false after
   /// the last. Rethrows a worker's error (e.g. no EGL context).
-  bool next(FrameBatch& out);
+  bool next(FrameBatch& out) override;
 
  private:
   void work(int worker);

@@ -1,5 +1,7 @@
 #include "demos/LavnExport.h"
 
+#include "core/AtomicFile.h"
+
 #include "core/Error.h"
 #include "core/ParallelFor.h"
 

@@ -1,5 +1,7 @@
 #include "demos/Trajectory.h"
 
+#include "core/AtomicFile.h"
+
 #include "core/Error.h"
 #include "core/Json.h"
 
@@ -29,20 +31,6 @@ sim::Action parseAction(const JsonField& f) {
 
 const char* trajectoryKindName(TrajectoryKind kind) {
   return kind == TrajectoryKind::ShortestPath ? "shortest_path" : "exploration";
-}
-
-void writeFileAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot write '{}'", tmp);
-    out << text;
-    out.flush();
-    if (!out) fail("cannot write '{}'", tmp);
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) fail("cannot rename '{}' to '{}': {}", tmp, path, ec.message());
 }
 
 void writeTrajectory(const std::string& path, const Trajectory& t) {

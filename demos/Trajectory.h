@@ -44,7 +44,5 @@ void writeTrajectory(const std::string& path, const Trajectory& t);
 /// field when it is missing, truncated or malformed.
 Trajectory readTrajectory(const std::string& path);
 
-/// Writes `text` to `path` through a temporary file and a rename.
-void writeFileAtomic(const std::string& path, const std::string& text);
 
 }  // namespace navbench::demos

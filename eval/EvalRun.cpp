@@ -60,6 +60,11 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   c["agent_options"] = YAML::Load(spec.optionsYaml());
   c["privileged"] = spec.privileged();
   if (spec.usesPose()) c["uses_pose"] = true;
+  if (!spec.tableColumns().empty()) {
+    YAML::Node columns(YAML::NodeType::Map);
+    for (const auto& [column, label] : spec.tableColumns()) columns[column] = label;
+    c["table_columns"] = columns;
+  }
   c["episodes"] = absolute(o.episodes_dir);
   c["episodes_count"] = eps.size();
   c["episodes_fingerprint"] = datasetFingerprint(eps);

@@ -378,7 +378,7 @@ std::string htmlReport(const ReportRequest& request) {
   for (const Agent& a : agents) {
     const auto it = std::find_if(runs.begin(), runs.end(), [&](const Run& r) { return r.dir == a.dir; });
     if (it == runs.end() || !it->has_config || !it->config.agent_options.count("mpm")) continue;
-    ablation.push_back({metrics::ablationOfOptions(it->config.agent_options, a.dir + "/config.yaml"), a.row});
+    ablation.push_back({metrics::ablationOfColumns(it->config.table_columns), a.row});
   }
   if (!ablation.empty()) {
     for (auto& r : metrics::paperAblationRows()) ablation.push_back(std::move(r));

@@ -1,5 +1,8 @@
 #include "eval/RunDirectory.h"
 
+#include "core/AtomicFile.h"
+#include "core/PortablePath.h"
+
 #include "eval/Evaluator.h"
 #include "metrics/Table.h"
 
@@ -61,7 +64,9 @@ std::string firstDifference(const YAML::Node& a, const YAML::Node& b) {
   for (const auto& kv : a) keys.push_back(kv.first.as<std::string>());
   for (const auto& kv : b) keys.push_back(kv.first.as<std::string>());
   for (const std::string& k : keys) {
-    if (isVolatile(k)) continue;
+    // table_columns is derived from agent_options (compared already); runs
+    // begun before it was recorded resume too.
+    if (isVolatile(k) || k == "table_columns") continue;
     const YAML::Node& ca = a;
     const YAML::Node& cb = b;
     const YAML::Node va = ca[k];
@@ -112,7 +117,14 @@ nlohmann::ordered_json commandLine() {
   nlohmann::ordered_json args = nlohmann::ordered_json::array();
   std::ifstream in("/proc/self/cmdline", std::ios::binary);
   std::string arg;
-  while (std::getline(in, arg, '\0')) args.push_back(arg);
+  // Recorded without machine paths (results and manifests are committed).
+  while (std::getline(in, arg, '\0')) {
+    const auto eq = arg.find('=');
+    if (arg.rfind("--", 0) == 0 && eq != std::string::npos)
+      args.push_back(arg.substr(0, eq + 1) + portableArgument(arg.substr(eq + 1)));
+    else
+      args.push_back(portableArgument(arg));
+  }
   return args;
 }
 
@@ -188,20 +200,6 @@ void writeTables(const fs::path& dir, const std::vector<metrics::TableRow>& rows
   writeFileAtomic(dir / "table.md", metrics::formatTable(rows, metrics::TableFormat::Markdown));
   writeFileAtomic(dir / "table.csv", metrics::formatTable(rows, metrics::TableFormat::Csv));
   writeFileAtomic(dir / "table.tex", metrics::formatTable(rows, metrics::TableFormat::Latex));
-}
-
-void writeFileAtomic(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) fail("cannot write '{}'", tmp.string());
-    out << text;
-    out.flush();
-    if (!out) fail("cannot write '{}'", tmp.string());
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail("cannot rename '{}' to '{}': {}", tmp.string(), path.string(), ec.message());
 }
 
 RunDirectory::RunDirectory(fs::path dir, const std::string& config_yaml, bool resume) : dir_(std::move(dir)) {
@@ -281,6 +279,14 @@ RunConfig readRunConfig(const fs::path& run_dir) {
   for (const auto& option : options) {
     const std::string key = option.first.IsScalar() ? option.first.Scalar() : flowText(option.first);
     config.agent_options[key] = option.second.IsScalar() ? option.second.Scalar() : flowText(option.second);
+  }
+  if (const YAML::Node columns = root["table_columns"]) {
+    if (!columns.IsMap()) fail("{}: 'table_columns' must be a mapping, got {}", file.string(), flowText(columns));
+    for (const auto& c : columns) {
+      if (!c.first.IsScalar() || !c.second.IsScalar())
+        fail("{}: 'table_columns' must map names to labels, got {}", file.string(), flowText(columns));
+      config.table_columns[c.first.Scalar()] = c.second.Scalar();
+    }
   }
   return config;
 }

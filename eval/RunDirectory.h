@@ -105,6 +105,9 @@ struct RunConfig {
   /// sequences and mappings as one-line YAML.
   std::map<std::string, std::string> agent_options;
   bool uses_pose = false;  ///< `uses_pose: true`: the agent read the true pose (tables mark it with a dagger)
+  /// `table_columns`: Table 2's module columns as the agent labelled them
+  /// (AgentInfo::table_columns; "mpm", "waynet", "llw"); empty when it has none.
+  std::map<std::string, std::string> table_columns;
 };
 
 /// Reads RUN_DIR/config.yaml. Throws navbench::Error naming the file when it
@@ -112,9 +115,6 @@ struct RunConfig {
 /// `agent_options` mapping (null counts as no options).
 RunConfig readRunConfig(const std::filesystem::path& run_dir);
 
-/// Writes `text` to `path` atomically (temp file in the same dir + rename).
-/// Throws navbench::Error naming the path.
-void writeFileAtomic(const std::filesystem::path& path, const std::string& text);
 
 /// Writes table.md, table.csv and table.tex of `rows` into `dir`, atomically.
 void writeTables(const std::filesystem::path& dir, const std::vector<metrics::TableRow>& rows);

@@ -1,15 +1,20 @@
-# navbench_learn: everything that touches libtorch (tensors from cv::Mat,
-# ResNet-18, thread setup, the training loop with checkpoints, the click
-# network). Only this target and learned-agent targets see torch; headers
-# without torch (ClickTraining.h) keep the CLI's translation units light.
+# navbench_learn: generic libtorch, shared by the learned agents (tensors from
+# cv::Mat, ResNet-18, thread setup, the training loop with checkpoints over a
+# BatchSource, module and float-array files, contrastive learning (SMoG,
+# MoCo) and the frozen latent encoder FeudalNav trains and BC reuses). It
+# depends on core only: data comes in through core/ImageBatch.h. Only this
+# target and learned-agent targets see torch; its torch-free headers
+# (LatentEncoder.h) reach the CLI through navbench_learn_headers.
 add_library(navbench_learn
   TensorImage.cpp
   ResNet.cpp
   TorchThreads.cpp
   Trainer.cpp
-  ClickTraining.cpp
+  TorchIo.cpp
+  Contrastive.cpp
+  LatentEncoder.cpp
 )
 navbench_include_root(navbench_learn learn)
 target_link_libraries(navbench_learn
-  PUBLIC navbench_core navbench_demos ${OpenCV_LIBS} ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json
+  PUBLIC navbench_core ${OpenCV_LIBS} ${TORCH_LIBRARIES} nlohmann_json::nlohmann_json
   PRIVATE navbench_warnings)

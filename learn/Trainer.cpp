@@ -1,8 +1,9 @@
 #include "learn/Trainer.h"
 
+#include "core/AtomicFile.h"
+
 #include "core/Error.h"
 #include "core/SeededRng.h"
-#include "demos/Trajectory.h"
 
 #include <ATen/CPUGeneratorImpl.h>
 #include <fmt/format.h>
@@ -188,7 +189,7 @@ void Trainer::checkpoint(int epoch) {
   state["history"] = historyJson(history_);
   state["wall_seconds"] = wall_seconds_;
   state["shuffle_rng"] = rng.str();
-  demos::writeFileAtomic((tmp / "state.json").string(), state.dump(2) + "\n");
+  writeFileAtomic((tmp / "state.json").string(), state.dump(2) + "\n");
   fs::remove_all(final_dir, ec);
   fs::rename(tmp, final_dir, ec);
   if (ec) fail("cannot rename '{}' to '{}': {}", tmp.string(), final_dir.string(), ec.message());
@@ -202,20 +203,20 @@ void Trainer::checkpoint(int epoch) {
 
 std::vector<std::vector<size_t>> Trainer::epochBatches(size_t samples) {
   if (config_.plan) return config_.plan(shuffle_);
-  return demos::splitBatches(demos::sampleOrder(samples, &shuffle_), static_cast<size_t>(config_.batch_size));
+  return splitBatches(sampleOrder(samples, &shuffle_), static_cast<size_t>(config_.batch_size));
 }
 
-const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, const Step& step,
+const std::vector<EpochRecord>& Trainer::fit(const BatchSource& data, const Step& step,
                                              const Validate& validate,
                                              const std::function<void(const EpochRecord&)>& after_epoch) {
   if (!restored_) restore();
-  if (data.size() == 0) fail("trainer: the demonstration set has no decisions");
+  if (data.size() == 0) fail("trainer: the dataset has no samples");
   const int first = static_cast<int>(history_.size());
   if (first >= config_.epochs) return history_;
   std::error_code ec;
   fs::create_directories(config_.out, ec);
   if (ec) fail("cannot create '{}': {}", config_.out, ec.message());
-  // One prefetcher for every epoch left, so renderers are made once; the
+  // One stream for every epoch left, so renderers are made once; the
   // shuffle state at each epoch's end goes into its checkpoint.
   std::vector<std::vector<size_t>> all;
   std::vector<std::mt19937_64> states;
@@ -230,12 +231,10 @@ const std::vector<EpochRecord>& Trainer::fit(const demos::DemoFrames& data, cons
   }
   shuffle_ = before;
   const size_t total_here = all.size();
-  std::unique_ptr<demos::FramePrefetcher> loader;
-  if (config_.render)
-    loader = std::make_unique<demos::FramePrefetcher>(data, std::move(all), config_.width, config_.height,
-                                                      config_.render_workers);
+  std::unique_ptr<BatchStream> loader;
+  if (config_.render) loader = data.stream(std::move(all), config_.width, config_.height, config_.render_workers);
   TrainProgress progress(config_.label, config_.epochs, per_epoch.front());
-  demos::FrameBatch batch;
+  ImageBatch batch;
   size_t done_here = 0;
   model_.train();
   for (int e = first; e < config_.epochs; ++e) {

@@ -1,6 +1,7 @@
 #pragma once
 // The training loop every learned navbench model uses: seeded shuffling of a
-// demonstration set, batches rendered ahead by demos::FramePrefetcher, a
+// dataset (a BatchSource, core/ImageBatch.h: e.g. a demonstration set's
+// frames, rendered ahead by its prefetcher), a
 // checkpoint after every epoch (model, optimizer, RNG states, epoch, loss
 // history) and --resume from the newest one, and a progress line (epoch,
 // iteration/total, loss, it/s, ETA).
@@ -12,7 +13,7 @@
 // epoch it was in is redone, and the result is the same as an uninterrupted
 // run (shuffles and torch's RNG come from the checkpointed state). Callers
 // seed torch (torch::manual_seed) before they build the model.
-#include "demos/FrameLoader.h"
+#include "core/ImageBatch.h"
 
 #include <nlohmann/json.hpp>
 #include <torch/nn/module.h>
@@ -32,7 +33,7 @@ struct TrainerConfig {
   int epochs = 1;              ///< total epochs of the run, including resumed ones
   int batch_size = 32;
   int width = 128, height = 96;  ///< frame size rendered for the model
-  int render_workers = 1;      ///< FramePrefetcher threads
+  int render_workers = 1;      ///< threads the source makes batches on
   /// false: no frames are rendered; each step gets a batch holding only its
   /// sample indices (models that learn from precomputed features).
   bool render = true;
@@ -59,7 +60,7 @@ class Trainer {
  public:
   /// One optimisation step on a batch: forward, loss, backward, optimizer
   /// step; returns the batch loss.
-  using Step = std::function<double(const demos::FrameBatch&)>;
+  using Step = std::function<double(const ImageBatch&)>;
 
   Trainer(TrainerConfig config, torch::nn::Module& model, torch::optim::Optimizer& optimizer);
 
@@ -75,7 +76,7 @@ class Trainer {
   /// Trains the epochs left after restore(); `validate`, when given, runs
   /// after each epoch; after_epoch(record) runs once a checkpoint is written
   /// (tests interrupt there).
-  const std::vector<EpochRecord>& fit(const demos::DemoFrames& data, const Step& step,
+  const std::vector<EpochRecord>& fit(const BatchSource& data, const Step& step,
                                       const Validate& validate = {},
                                       const std::function<void(const EpochRecord&)>& after_epoch = {});
 

@@ -200,34 +200,6 @@ std::string render(const std::vector<AblationRow>& rows, TableFormat format, boo
   return {};
 }
 
-// One option's values and the labels the paper prints for them.
-struct Choice {
-  std::string_view value;
-  std::string_view label;
-};
-constexpr Choice kMpmChoices[] = {{"none", "-"}, {"C", "C"}, {"A", "A"}, {"H", "H"}};
-constexpr Choice kWayNetChoices[] = {
-    {"rgb", "RGB"}, {"rgbd", "RGBD"}, {"3rgbd", "3 RGBD"}, {"rgbd-m", "RGBD-M"}, {"3rgbd-m", "3 RGBD-M"}};
-constexpr Choice kWorkerChoices[] = {{"det", "Det"}, {"cl", "Cl"}};
-
-template <std::size_t N>
-std::string moduleLabel(const std::map<std::string, std::string>& options, const std::string& key,
-                        const Choice (&choices)[N], std::string_view source) {
-  const auto it = options.find(key);
-  if (it == options.end()) return "-";
-  const auto same = [](std::string_view a, std::string_view b) {
-    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](char x, char y) {
-      return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
-    });
-  };
-  std::string expected;
-  for (const Choice& choice : choices) {
-    if (same(choice.value, it->second)) return std::string(choice.label);
-    expected += (expected.empty() ? "" : ", ") + std::string(choice.value);
-  }
-  fail("{}: agent_options.{} '{}' is not one of {}", source, key, it->second, expected);
-}
-
 }  // namespace
 
 std::string_view tableFormatName(TableFormat f) { return kFormatNames[static_cast<int>(f)]; }
@@ -273,11 +245,15 @@ std::string formatAblationTable(const std::vector<AblationRow>& rows, TableForma
   return render(rows, format, true);
 }
 
-Ablation ablationOfOptions(const std::map<std::string, std::string>& options, std::string_view source) {
+Ablation ablationOfColumns(const std::map<std::string, std::string>& columns) {
   Ablation a;
-  a.mpm = moduleLabel(options, "mpm", kMpmChoices, source);
-  a.waynet = moduleLabel(options, "waynet", kWayNetChoices, source);
-  a.llw = moduleLabel(options, "worker", kWorkerChoices, source);
+  const auto label = [&](const char* key) {
+    const auto it = columns.find(key);
+    return it == columns.end() ? std::string("-") : it->second;
+  };
+  a.mpm = label("mpm");
+  a.waynet = label("waynet");
+  a.llw = label("llw");
   return a;
 }
 

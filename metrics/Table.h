@@ -62,13 +62,9 @@ struct AblationRow {
   TableRow row;
 };
 
-/// The modules of an agent's resolved options, FeudalNav's: `mpm` (none, C,
-/// A, H), `waynet` (rgb, rgbd, 3rgbd, rgbd-m, 3rgbd-m), `worker` (det, cl),
-/// matched case-insensitively; an absent option gives "-" (random, oracle).
-/// Throws navbench::Error "SOURCE: agent_options.KEY 'VALUE' is not one of
-/// ..." for another value.
-Ablation ablationOfOptions(const std::map<std::string, std::string>& agent_options,
-                           std::string_view source);
+/// Table 2's module columns of a run as its agent labelled them (the run's
+/// config.yaml `table_columns`: "mpm", "waynet", "llw"); "-" where absent.
+Ablation ablationOfColumns(const std::map<std::string, std::string>& columns);
 
 /// Renders rows in the Table 2 layout; the text ends with a newline.
 std::string formatAblationTable(const std::vector<AblationRow>& rows, TableFormat format);

@@ -5,8 +5,8 @@
 // sampling, dropout off.
 #include "agents/bc/BcConfig.h"
 #include "agents/bc/BcNets.h"
-#include "agents/feudalnav/HlmTraining.h"
-#include "agents/feudalnav/TorchIo.h"
+#include "learn/LatentEncoder.h"
+#include "learn/TorchIo.h"
 #include "core/Error.h"
 #include "core/FileHash.h"
 #include "learn/TorchThreads.h"
@@ -44,7 +44,7 @@ class BcModel final : public agents::AgentModel {
   explicit BcModel(const BcOptions& o) : kind(o.kind) {
     learn::configureTorchThreads(o.torch_threads);
     const fs::path dir = fs::path(o.model).parent_path();
-    const nlohmann::json m = feudalnav::readJson(o.model);
+    const nlohmann::json m = learn::readJson(o.model);
     try {
       if (m.at("kind").get<std::string>() != bcKindName(kind))
         fail("'{}' is a {} model, not {}", o.model, m.at("kind").get<std::string>(), bcKindName(kind));
@@ -58,7 +58,7 @@ class BcModel final : public agents::AgentModel {
       if (hash != e.at("weights_fnv1a64").get<std::string>())
         fail("'{}': encoder '{}' has hash {}, the model was trained with {}", o.model, weights.string(), hash,
              e.at("weights_fnv1a64").get<std::string>());
-      encoder = feudalnav::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
+      encoder = learn::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
       const int dim = m.at("config").at("feature_dim").get<int>();
       if (dim != encoder->dimension()) fail("'{}': feature_dim {} but the encoder gives {}", o.model, dim, encoder->dimension());
     } catch (const nlohmann::json::exception& e) {
@@ -66,11 +66,11 @@ class BcModel final : public agents::AgentModel {
     }
     if (kind == BcKind::Gru) {
       gru = BcGruNet(encoder->dimension(), preset.hidden);
-      feudalnav::loadModule(*gru, dir / "net.pt");
+      learn::loadModule(*gru, dir / "net.pt");
       gru->eval();
     } else {
       mapnet = BcMapNet(encoder->dimension(), preset.map_width, preset.hidden);
-      feudalnav::loadModule(*mapnet, dir / "net.pt");
+      learn::loadModule(*mapnet, dir / "net.pt");
       mapnet->eval();
     }
   }
@@ -79,7 +79,7 @@ class BcModel final : public agents::AgentModel {
 
   /// Features of RGB frames (any size; area-resized to the encoder's), count x dim.
   std::vector<float> features(const std::vector<const cv::Mat*>& rgb) const {
-    demos::FrameBatch b;
+    ImageBatch b;
     b.width = encoder->width();
     b.height = encoder->height();
     const size_t plane = static_cast<size_t>(b.width) * static_cast<size_t>(b.height);
@@ -160,7 +160,7 @@ class BcModel final : public agents::AgentModel {
   BcKind kind;
   BcPreset preset;
   MetricMapConfig map_config;
-  std::unique_ptr<feudalnav::LatentEncoder> encoder;
+  std::unique_ptr<learn::LatentEncoder> encoder;
   mutable BcGruNet gru{nullptr};  // eval-mode forward changes nothing: safe from many workers
   mutable BcMapNet mapnet{nullptr};
 };

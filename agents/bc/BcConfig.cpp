@@ -1,6 +1,7 @@
 #include "agents/bc/BcConfig.h"
 
 #include "core/Error.h"
+#include "core/Json.h"
 
 namespace navbench::bc {
 
@@ -40,19 +41,16 @@ nlohmann::json bcPresetJson(const BcPreset& p) {
 }
 
 BcPreset bcPresetFromJson(const nlohmann::json& j) {
+  // Range-checked: a model file's preset is user input (a huge float is a named error).
+  const JsonField f(j, "BC preset");
   BcPreset p;
-  try {
-    p.name = j.at("preset").get<std::string>();
-    p.epochs = j.at("epochs").get<int>();
-    p.batch = j.at("batch").get<int>();
-    p.lr = j.at("lr").get<double>();
-    p.hidden = j.at("hidden").get<int>();
-    p.map_width = j.at("map_width").get<int>();
-    p.max_trajectories = j.value("max_trajectories", 0);
-  } catch (const nlohmann::json::exception& e) {
-    fail("BC preset: {}", e.what());
-  }
-  if (p.hidden < 1 || p.map_width < 1) fail("BC preset: hidden {} and map_width {} must be >= 1", p.hidden, p.map_width);
+  p.name = f.at("preset").asString();
+  p.epochs = f.at("epochs").asInt(0, 1000000);
+  p.batch = f.at("batch").asInt(1, 1 << 20);
+  p.lr = f.at("lr").asDouble();
+  p.hidden = f.at("hidden").asInt(1, 1 << 16);
+  p.map_width = f.at("map_width").asInt(1, 1 << 16);
+  p.max_trajectories = f.intOr("max_trajectories", 0, 0, 1 << 30);
   return p;
 }
 
@@ -69,22 +67,21 @@ nlohmann::json metricMapConfigJson(const MetricMapConfig& c) {
 }
 
 MetricMapConfig metricMapConfigFromJson(const nlohmann::json& j) {
+  const JsonField f(j, "metric map config");
   MetricMapConfig c;
-  try {
-    c.size = j.at("size").get<int>();
-    c.cell_m = j.at("cell_m").get<float>();
-    c.extent_cells = j.at("extent_cells").get<int>();
-    c.min_height = j.at("min_height").get<float>();
-    c.max_height = j.at("max_height").get<float>();
-    c.max_depth = j.at("max_depth").get<float>();
-    const auto s = j.at("sample_size").get<std::array<int, 2>>();
-    c.sample_width = s[0];
-    c.sample_height = s[1];
-    c.camera_height = j.at("camera_height").get<float>();
-    c.camera.hfov_deg = j.at("hfov_deg").get<float>();
-  } catch (const nlohmann::json::exception& e) {
-    fail("metric map config: {}", e.what());
-  }
+  c.size = f.at("size").asInt(1, 4096);
+  c.cell_m = static_cast<float>(f.at("cell_m").asDouble());
+  c.extent_cells = f.at("extent_cells").asInt(1, 1 << 16);
+  c.min_height = static_cast<float>(f.at("min_height").asDouble());
+  c.max_height = static_cast<float>(f.at("max_height").asDouble());
+  c.max_depth = static_cast<float>(f.at("max_depth").asDouble());
+  const JsonField s = f.at("sample_size");
+  if (s.size() != 2) s.fail("is not [width, height]");
+  c.sample_width = s.at(0).asInt(1, 4096);
+  c.sample_height = s.at(1).asInt(1, 4096);
+  c.camera_height = static_cast<float>(f.at("camera_height").asDouble());
+  c.camera.hfov_deg = static_cast<float>(f.at("hfov_deg").asDouble());
+  if (!(c.camera.hfov_deg > 0.0f && c.camera.hfov_deg < 180.0f)) f.at("hfov_deg").fail("is outside (0, 180)");
   return c;
 }
 
@@ -105,6 +102,8 @@ agents::AgentInfo describeBcAgent(BcKind kind,
                      : "BC ResNet+Metric Map: egocentric occupancy map from depth and ground-truth pose, MLP (uses pose)";
   info.uses_pose = kind == BcKind::MetricMap;
   info.sensors = {true, kind == BcKind::MetricMap};
+  info.default_model = default_model;
+  info.model_kind = bcKindName(kind);
   info.configure = [kind, load, default_model](agents::AgentOptions& o) {
     BcOptions b;
     b.kind = kind;

@@ -2,11 +2,13 @@
 #include "agents/feudalnav/FeudalNavAgent.h"
 
 #include "agents/DetWorker.h"
+#include "agents/feudalnav/FeudalNavManifest.h"
 #include "agents/feudalnav/FeudalNavNets.h"
 #include "agents/feudalnav/GoalMatch.h"
-#include "agents/feudalnav/HlmTraining.h"
+#include "agents/feudalnav/HlmModel.h"
+#include "learn/LatentEncoder.h"
 #include "agents/feudalnav/KeypointClusters.h"
-#include "agents/feudalnav/TorchIo.h"
+#include "learn/TorchIo.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "core/Error.h"
 #include "learn/TorchThreads.h"
@@ -42,13 +44,13 @@ class FeudalNavState final : public agents::Agent {
   std::deque<std::vector<float>> frames;  // WayNet-size frames, newest first (at most 3)
   std::vector<float> encoder_frame;       // at the encoder's size
   std::vector<float> goal_feature;
-  Features goal;
+  perception::Features goal;
   std::vector<sim::Action> pending;       // Det's second action
   long decisions = 0;                     // since reset
   int turns = 0;                          // turns in a row
   sim::Action last = sim::Action::Stop;   // the previous action
   // C: the episode's online clusters (centres' keypoints, newest last).
-  std::vector<Features> centres;
+  std::vector<perception::Features> centres;
   std::vector<int> centre_ids;
   cv::Mat crop, view;                     // map view scratch
 };
@@ -58,14 +60,12 @@ class FeudalNavModel final : public agents::AgentModel {
   explicit FeudalNavModel(const FeudalNavOptions& o) : options(o) {
     learn::configureTorchThreads(o.torch_threads);
     const fs::path dir = fs::path(o.model).parent_path();
-    const nlohmann::json m = readJson(o.model);
-    if (m.value("kind", std::string()) != "feudalnav")
-      fail("'{}' is not a FeudalNav model (kind '{}')", o.model, m.value("kind", std::string()));
+    const FeudalNavManifest m = readFeudalNavManifest(o.model);
     try {
-      goal = goalConfigFromJson(m.at("goal"));
-      const fs::path hlm = dir / m.at("hlm").get<std::string>();
-      const nlohmann::json hm = readJson(hlm / "model.json");
-      encoder = loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
+      goal = m.goal;
+      const fs::path hlm = dir / m.hlm;
+      const nlohmann::json hm = learn::readJson(hlm / "model.json");
+      encoder = learn::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
       imitator = loadIsomapImitator(hlm.string(), o.torch_threads);
       mpm = mpmConfigFromJson(hm.at("config").at("mpm"));
       if (o.map) mpm.variant = *o.map;
@@ -75,24 +75,24 @@ class FeudalNavModel final : public agents::AgentModel {
       if (!fs::exists(wdir / "model.json"))
         fail("FeudalNav model '{}' has no {}: train it with `navbench train feudalnav --waynets {} --resume`",
              dir.string(), name, name.substr(7));
-      const nlohmann::json wm = readJson(wdir / "model.json");
+      const nlohmann::json wm = learn::readJson(wdir / "model.json");
       waynet_preset = wayNetPresetFromJson(wm.at("config").at("preset"));
       waynet = WayNet(o.waynet, waynet_preset);
-      loadModule(*waynet, wdir / "waynet.pt");
+      learn::loadModule(*waynet, wdir / "waynet.pt");
       waynet->eval();
       if (o.worker == WorkerKind::Cl) {
-        const fs::path kdir = dir / m.at("worker").get<std::string>();
-        const nlohmann::json km = readJson(kdir / "model.json");
+        const fs::path kdir = dir / m.worker;
+        const nlohmann::json km = learn::readJson(kdir / "model.json");
         worker_preset = workerPresetFromJson(km.at("config").at("preset"));
         worker = WorkerNet(worker_preset);
-        loadModule(*worker, kdir / "worker.pt");
+        learn::loadModule(*worker, kdir / "worker.pt");
         worker->eval();
       }
     } catch (const nlohmann::json::exception& e) {
       fail("'{}': malformed FeudalNav manifest: {}", o.model, e.what());
     }
     matcher.emplace(goalMatcherConfig(goal));
-    KeypointMatcherConfig cc;  // the clusters' matcher: ORB at 320x240, as clusters.json was made
+    perception::KeypointMatcherConfig cc;  // the clusters' matcher: ORB at 320x240, as clusters.json was made
     cluster_matcher.emplace(cc);
   }
 
@@ -128,7 +128,7 @@ class FeudalNavModel final : public agents::AgentModel {
 
   /// The features of frames (count x 4 x H x W at the encoder's size).
   void encode(const std::vector<const float*>& frames, std::vector<float>& out) const {
-    demos::FrameBatch b;
+    ImageBatch b;
     b.width = encoder->width();
     b.height = encoder->height();
     const size_t size = static_cast<size_t>(4 * b.width * b.height);
@@ -138,13 +138,13 @@ class FeudalNavModel final : public agents::AgentModel {
     encoder->encode(b, out);  // stateless forward: safe from many workers
   }
   /// `memo` (may be null): the frame's keypoints when a wrapper described them.
-  Features describeForGoal(const cv::Mat& rgb, agents::FrameMemo* memo = nullptr) const {
-    if (rgb.cols == goal.match_width && rgb.rows == goal.match_height) return describeShared(*matcher, rgb, memo);
+  perception::Features describeForGoal(const cv::Mat& rgb, FrameMemo* memo = nullptr) const {
+    if (rgb.cols == goal.match_width && rgb.rows == goal.match_height) return perception::describeShared(*matcher, rgb, memo);
     cv::Mat resized;
     cv::resize(rgb, resized, cv::Size(goal.match_width, goal.match_height), 0, 0, cv::INTER_AREA);
-    return describeShared(*matcher, resized, memo);
+    return perception::describeShared(*matcher, resized, memo);
   }
-  Features describeForClusters(const cv::Mat& rgb) const {
+  perception::Features describeForClusters(const cv::Mat& rgb) const {
     cv::Mat resized;
     cv::resize(rgb, resized, cv::Size(320, 240), 0, 0, cv::INTER_AREA);
     return cluster_matcher->describe(resized);
@@ -156,11 +156,11 @@ class FeudalNavModel final : public agents::AgentModel {
   double cluster_alpha = 0.35;
   WayNetPreset waynet_preset;
   WorkerPreset worker_preset;
-  std::unique_ptr<LatentEncoder> encoder;
+  std::unique_ptr<learn::LatentEncoder> encoder;
   std::unique_ptr<IsomapImitator> imitator;
   mutable WayNet waynet{nullptr};    // eval-mode forward changes nothing: safe from many workers
   mutable WorkerNet worker{nullptr};
-  std::optional<KeypointMatcher> matcher, cluster_matcher;
+  std::optional<perception::KeypointMatcher> matcher, cluster_matcher;
 };
 
 FeudalNavState::FeudalNavState(const FeudalNavModel& m) : model(m) {
@@ -253,7 +253,7 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       if (s.map) {
         int cluster = -1;
         if (mpm.variant == MpmVariant::Clusters) {
-          const Features f = describeForClusters(obs[i].rgb);
+          const perception::Features f = describeForClusters(obs[i].rgb);
           double best = -1.0;
           const size_t first = s.centres.size() > kClusterWindow ? s.centres.size() - kClusterWindow : 0;
           for (size_t c = first; c < s.centres.size(); ++c) {
@@ -274,7 +274,7 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       double dot = 0.0;
       for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
       if (s.decisions++ % options.goal_every == 0 && 1.0 - dot <= goal.gate) {
-        agents::FrameMemo* memo = obs[i].memo.get();
+        FrameMemo* memo = obs[i].memo.get();
         const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb, memo), obs[i].depth, s.goal, goal,
                                             std::min(goal.alpha_k, goal.alpha_m), memo);
         if (goalStops(e, goal)) {

@@ -18,6 +18,7 @@
 #include "agents/feudalnav/FeudalNavConfig.h"
 
 #include <functional>
+#include <map>
 #include <memory>
 
 namespace navbench::feudalnav {
@@ -29,6 +30,12 @@ std::shared_ptr<const agents::AgentModel> loadFeudalNavModel(const FeudalNavOpti
 /// The registry entry: `feudalnav` with options model, mpm, waynet, worker,
 /// goal_every, no_reversal, max_turns, torch_threads; `load` builds the model (the CLI passes the plugin's
 /// loadFeudalNavModel). `default_model` is the shipped model directory.
+/// Table 2's module columns of resolved FeudalNav options: "mpm" (-, C, A,
+/// H), "waynet" (RGB, RGBD, 3 RGBD, RGBD-M, 3 RGBD-M) and "llw" (Det, Cl), as
+/// the paper prints them; an option that is absent gives no column. Throws
+/// navbench::Error naming the option for a value FeudalNav does not take.
+std::map<std::string, std::string> feudalNavTableColumns(const std::map<std::string, std::string>& options);
+
 agents::AgentInfo describeFeudalNavAgent(std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load,
                                          std::string default_model);
 

@@ -4,7 +4,57 @@
 
 #include "core/Error.h"
 
+#include <algorithm>
+#include <cctype>
+#include <map>
+#include <string_view>
+
 namespace navbench::feudalnav {
+
+namespace {
+
+// One option's values and the labels the paper's Table 2 prints for them.
+struct Choice {
+  const char* value;
+  const char* label;
+};
+constexpr Choice kMpmChoices[] = {{"none", "-"}, {"C", "C"}, {"A", "A"}, {"H", "H"}};
+constexpr Choice kWayNetChoices[] = {
+    {"rgb", "RGB"}, {"rgbd", "RGBD"}, {"3rgbd", "3 RGBD"}, {"rgbd-m", "RGBD-M"}, {"3rgbd-m", "3 RGBD-M"}};
+constexpr Choice kWorkerChoices[] = {{"det", "Det"}, {"cl", "Cl"}};
+
+bool sameLetters(const std::string& a, const char* b) {
+  const std::string_view v(b);
+  return a.size() == v.size() && std::equal(a.begin(), a.end(), v.begin(), [](char x, char y) {
+           return std::tolower(static_cast<unsigned char>(x)) == std::tolower(static_cast<unsigned char>(y));
+         });
+}
+
+template <std::size_t N>
+void addLabel(const std::map<std::string, std::string>& options, const char* key, const char* column,
+              const Choice (&choices)[N], std::map<std::string, std::string>& out) {
+  const auto it = options.find(key);
+  if (it == options.end()) return;
+  std::string expected;
+  for (const Choice& c : choices) {
+    if (sameLetters(it->second, c.value)) {
+      out[column] = c.label;
+      return;
+    }
+    expected += (expected.empty() ? "" : ", ") + std::string(c.value);
+  }
+  fail("option {} '{}' is not one of {}", key, it->second, expected);
+}
+
+}  // namespace
+
+std::map<std::string, std::string> feudalNavTableColumns(const std::map<std::string, std::string>& options) {
+  std::map<std::string, std::string> out;
+  addLabel(options, "mpm", "mpm", kMpmChoices, out);
+  addLabel(options, "waynet", "waynet", kWayNetChoices, out);
+  addLabel(options, "worker", "llw", kWorkerChoices, out);
+  return out;
+}
 
 agents::AgentInfo describeFeudalNavAgent(
     std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load, std::string default_model) {
@@ -12,6 +62,9 @@ agents::AgentInfo describeFeudalNavAgent(
   info.name = "feudalnav";
   info.summary = "FeudalNav: memory proxy map, WayNet, Det/Cl worker, keypoint goal stop (trained, no pose)";
   info.sensors = {true, true};
+  info.default_model = default_model;
+  info.model_kind = "feudalnav";
+  info.table_columns = feudalNavTableColumns;
   info.configure = [load, default_model](agents::AgentOptions& o) {
     FeudalNavOptions f;
     f.model = o.getModelFile("model", default_model);

@@ -1,6 +1,9 @@
 #include "agents/feudalnav/FeudalNavConfig.h"
 
 #include "core/Error.h"
+#include "core/Json.h"
+
+#include <limits>
 
 #include <array>
 
@@ -37,7 +40,14 @@ T parsed(const nlohmann::json& from, T defaults, const char* what) {
     if (!from.is_object()) fail("{}: expected an object, got {}", what, from.dump());
     for (const auto& [key, value] : from.items()) {
       if (!merged.contains(key)) fail("{}: unknown field '{}'", what, key);
-      merged[key] = value;
+      // Numbers range-checked against the field's type (an int field of 1e300 is a named error).
+      const JsonField field(value, what, key);
+      if (merged[key].is_number_integer())
+        merged[key] = field.asInt64(std::numeric_limits<int>::min(), std::numeric_limits<int>::max());
+      else if (merged[key].is_number_float())
+        merged[key] = field.asDouble();
+      else
+        merged[key] = value;
     }
     return merged.get<T>();
   } catch (const nlohmann::json::exception& e) {

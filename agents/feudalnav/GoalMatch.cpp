@@ -9,12 +9,12 @@
 
 namespace navbench::feudalnav {
 
-GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
-                          const Features& goal, const GoalConfig& config, double min_confidence,
-                          agents::FrameMemo* memo) {
+GoalEvidence goalEvidence(const perception::KeypointMatcher& matcher, const perception::Features& current, const cv::Mat& depth,
+                          const perception::Features& goal, const GoalConfig& config, double min_confidence,
+                          FrameMemo* memo) {
   GoalEvidence e;
   e.median_depth = std::numeric_limits<double>::infinity();
-  const MatchResult m = matchShared(matcher, current, goal, min_confidence, memo);
+  const perception::MatchResult m = perception::matchShared(matcher, current, goal, min_confidence, memo);
   if (m.inliers < config.min_inliers) return e;
   e.confidence = m.confidence;
   e.inliers = m.inliers;
@@ -46,9 +46,9 @@ bool goalStops(const GoalEvidence& e, const GoalConfig& c) {
 
 bool goalOverrides(const GoalEvidence& e, const GoalConfig& c) { return e.inliers > 0 && e.confidence >= c.alpha_k; }
 
-KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config) {
-  KeypointMatcherConfig k;
-  k.detector = Detector::Orb;
+perception::KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config) {
+  perception::KeypointMatcherConfig k;
+  k.detector = perception::Detector::Orb;
   k.max_features = config.max_features;
   return k;
 }

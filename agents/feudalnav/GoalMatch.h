@@ -4,7 +4,7 @@
 // GoalConfig's match size), reduced to what the stop rule and the waypoint
 // override read (FeudalNavConfig.h, GoalConfig).
 #include "agents/feudalnav/FeudalNavConfig.h"
-#include "agents/feudalnav/KeypointMatcher.h"
+#include "perception/KeypointMatcher.h"
 
 #include <opencv2/core.hpp>
 
@@ -24,9 +24,9 @@ struct GoalEvidence {
 /// skips the geometric check and returns no evidence (the agent passes the
 /// lower of alpha_k and alpha_m: below it neither rule reads the evidence).
 /// With `memo` (the frame's, may be null) the match is shared (matchShared).
-GoalEvidence goalEvidence(const KeypointMatcher& matcher, const Features& current, const cv::Mat& depth,
-                          const Features& goal, const GoalConfig& config, double min_confidence = 0.0,
-                          agents::FrameMemo* memo = nullptr);
+GoalEvidence goalEvidence(const perception::KeypointMatcher& matcher, const perception::Features& current, const cv::Mat& depth,
+                          const perception::Features& goal, const GoalConfig& config, double min_confidence = 0.0,
+                          FrameMemo* memo = nullptr);
 
 /// The stop rule: confidence >= alpha_m and (median depth <= stop_depth_m
 /// or area ratio >= psi).
@@ -35,6 +35,6 @@ bool goalStops(const GoalEvidence& e, const GoalConfig& config);
 bool goalOverrides(const GoalEvidence& e, const GoalConfig& config);
 
 /// The matcher goal recognition uses (ORB, GoalConfig::max_features).
-KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config);
+perception::KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config);
 
 }  // namespace navbench::feudalnav

@@ -3,7 +3,7 @@
 // shortest-path walks in train homes, each matched against its episode's
 // goal and, as a negative, against another episode's goal more than 3 m
 // away (a goal of the same home nearby is no negative: the frame may truly
-// show it). apps/GoalCalibration.h makes the samples.
+// show it). train/GoalCalibration.h makes the samples.
 //  - alpha_k: the lowest confidence (0.01 steps) at which at most 2% of the
 //    negatives (own frames more than 3 m from the goal, and foreign goals)
 //    override the waypoint;

@@ -1,6 +1,7 @@
 #include "agents/feudalnav/HlmModel.h"
 
 #include "core/Error.h"
+#include "core/Json.h"
 
 #include <set>
 
@@ -75,13 +76,8 @@ nlohmann::json hlmPresetJson(const HlmPreset& p) {
 
 HlmPreset hlmPresetFromJson(const nlohmann::json& j) {
   HlmPreset p;
-  auto get = [&j](const char* key, auto& field) {
-    try {
-      field = j.at(key).get<std::decay_t<decltype(field)>>();
-    } catch (const nlohmann::json::exception& e) {
-      fail("model config: field '{}': {}", key, e.what());
-    }
-  };
+  const JsonField config(j, "model config");
+  auto get = [&config](const char* key, auto& field) { field = jsonValue<std::decay_t<decltype(field)>>(config.at(key)); };
   get("preset", p.name);
   std::vector<int> input;
   get("input", input);
@@ -105,15 +101,16 @@ HlmPreset hlmPresetFromJson(const nlohmann::json& j) {
   return p;
 }
 
-std::vector<std::string> heldOutHomes(const std::vector<demos::Trajectory>& trajectories, int every) {
-  if (every < 2) fail("held-out homes: every must be at least 2, got {}", every);
-  std::set<std::string> ids;
-  for (const demos::Trajectory& t : trajectories) ids.insert(t.scene_id);
-  std::vector<std::string> out;
-  int k = 0;
-  for (const std::string& id : ids)
-    if (k++ % every == every - 1) out.push_back(id);
-  return out;
+learn::LatentEncoderManifest hlmEncoderManifest(const HlmPreset& preset, uint64_t seed, bool smog) {
+  learn::LatentEncoderManifest m;
+  m.width = preset.width;
+  m.height = preset.height;
+  m.resnet_width = preset.resnet_width;
+  m.hidden = preset.hidden;
+  m.dimension = 128;
+  m.predictor = smog;
+  m.seed = seed;
+  return m;
 }
 
 }  // namespace navbench::feudalnav

@@ -1,21 +1,23 @@
 #pragma once
 // FeudalNav's high-level manager as a trained model: what `navbench train
 // hlm` builds (presets, request, result) and what a trained model directory
-// offers its users (an encoder per latent space, the isomap imitator).
-// Torch-free header: the CLI includes it; the torch code behind it lives in
-// the plugin (agents/feudalnav/hlm.cmake).
+// offers its users (an encoder per latent space, learn/LatentEncoder.h, and
+// the isomap imitator). Torch-free header: the CLI includes it; the torch
+// code behind it lives in the plugin (tiers.cmake, train/).
 //
 // A model directory:
 //   clusters.json                 the keypoint clusters the positives come from
-//   smog/ [moco/]                 encoder weights (encoder.pt) and checkpoints
+//   smog/ [moco/]                 encoder weights (encoder.pt), their manifest (model.json,
+//                                 learn/LatentEncoder.h), training record (encoder.json), checkpoints
 //   features.f32                  SMoG features of every decision (N x 128 float32, set order)
 //   isomap.json                   the landmark Isomap fit (landmarks, stages' seconds)
 //   imitator.pt                   the 128 -> 256 -> 2 MLP
 //   model.json                    the manifest (written last: its presence means done)
-#include "demos/FrameLoader.h"
+#include "learn/LatentEncoder.h"
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
@@ -48,11 +50,6 @@ nlohmann::json hlmPresetJson(const HlmPreset& preset);
 /// or mistyped field.
 HlmPreset hlmPresetFromJson(const nlohmann::json& config);
 
-/// Homes held out of HLM training for Fig. 3 and the MPM figure: of the
-/// set's scene ids in sorted order, every `every`-th (index % every ==
-/// every - 1). These are train homes: test homes are never seen.
-std::vector<std::string> heldOutHomes(const std::vector<demos::Trajectory>& trajectories, int every = 10);
-
 struct HlmTrainRequest {
   std::string demos_dir, out;
   HlmPreset preset;
@@ -75,18 +72,6 @@ struct HlmTrainResult {
   std::string model_json;
 };
 
-/// A latent space of a trained model: frames (FrameBatch, RGB used) to
-/// L2-normalised features.
-class LatentEncoder {
- public:
-  virtual ~LatentEncoder() = default;
-  virtual int dimension() const = 0;
-  virtual int width() const = 0;   ///< the input size frames must be rendered at
-  virtual int height() const = 0;
-  /// count x dimension floats, row-major, replacing `out`.
-  virtual void encode(const demos::FrameBatch& batch, std::vector<float>& out) = 0;
-};
-
 /// The isomap imitator: features to 2-D map coordinates (standardised units).
 class IsomapImitator {
  public:
@@ -95,12 +80,13 @@ class IsomapImitator {
   virtual void project(const float* features, size_t count, std::vector<float>& out) = 0;
 };
 
-/// The encoders a model directory can give: "smog", "moco" (trained with
-/// --baselines) and "random_init" (a ResNet-18 of the same shape with
-/// seeded random weights: ImageNet weights cannot be had offline).
-inline const std::vector<std::string>& latentEncoderNames() {
-  static const std::vector<std::string> names = {"smog", "moco", "random_init"};
-  return names;
-}
+/// A trained model's imitator (MODEL_DIR/imitator.pt), torch using `threads`
+/// threads (0: one per core). Its encoder is learn::loadLatentEncoder(MODEL_DIR,
+/// "smog"). Throws navbench::Error naming a missing or unreadable file.
+std::unique_ptr<IsomapImitator> loadIsomapImitator(const std::string& model_dir, int threads);
+
+/// The manifest of MODEL_DIR/NAME/encoder.json (learn/LatentEncoder.h) for an
+/// encoder trained with `preset`: SMoG's network has a predictor, MoCo's not.
+learn::LatentEncoderManifest hlmEncoderManifest(const HlmPreset& preset, uint64_t seed, bool smog);
 
 }  // namespace navbench::feudalnav

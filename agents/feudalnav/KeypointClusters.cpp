@@ -31,7 +31,7 @@ int KeypointClusters::add(size_t frame, const ClusterConfidence& confidence) {
   return best;
 }
 
-KeypointClusters clusterSequence(const std::vector<Features>& sequence, const KeypointMatcher& matcher, double alpha) {
+KeypointClusters clusterSequence(const std::vector<perception::Features>& sequence, const perception::KeypointMatcher& matcher, double alpha) {
   KeypointClusters clusters(alpha);
   const ClusterConfidence conf = [&](size_t frame, size_t centre) {
     // Confidences below alpha never decide anything: skip their geometry.

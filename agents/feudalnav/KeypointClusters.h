@@ -5,7 +5,7 @@
 // otherwise becomes a new centre. Centres never move. Starting from the
 // centres of a home's earlier trajectories shares them across the home (the
 // paper builds clusters "per environment").
-#include "agents/feudalnav/KeypointMatcher.h"
+#include "perception/KeypointMatcher.h"
 #include "sim/Pose.h"
 
 #include <cstddef>
@@ -45,7 +45,7 @@ class KeypointClusters {
 /// Clusters `sequence` in order with `matcher`'s confidence (its
 /// min_confidence = alpha, which changes no decision); frame ids are
 /// indices into `sequence`.
-KeypointClusters clusterSequence(const std::vector<Features>& sequence, const KeypointMatcher& matcher, double alpha);
+KeypointClusters clusterSequence(const std::vector<perception::Features>& sequence, const perception::KeypointMatcher& matcher, double alpha);
 
 /// How close the frames that share a cluster are: over every unordered pair
 /// of distinct frames with the same cluster id, those whose positions lie

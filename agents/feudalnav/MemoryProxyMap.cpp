@@ -1,5 +1,6 @@
 #include "agents/feudalnav/MemoryProxyMap.h"
 
+#include "core/Json.h"
 #include "core/Error.h"
 
 #include <opencv2/imgproc.hpp>
@@ -103,13 +104,9 @@ nlohmann::json mpmConfigJson(const MemoryProxyMapConfig& c) {
 
 MemoryProxyMapConfig mpmConfigFromJson(const nlohmann::json& j) {
   MemoryProxyMapConfig c;
-  auto get = [&j](const char* key, auto& field) {
-    if (!j.contains(key)) return;
-    try {
-      field = j.at(key).get<std::decay_t<decltype(field)>>();
-    } catch (const nlohmann::json::exception& e) {
-      fail("memory proxy map config: field '{}': {}", key, e.what());
-    }
+  const JsonField config(j, "memory proxy map config");
+  auto get = [&config](const char* key, auto& field) {
+    if (const auto f = config.find(key)) field = jsonValue<std::decay_t<decltype(field)>>(*f);
   };
   std::string variant = mpmVariantName(c.variant);
   get("variant", variant);

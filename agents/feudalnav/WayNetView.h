@@ -2,7 +2,7 @@
 // What WayNet and the Cl worker read, packed the same way in training and in
 // the agent (torch-free: plain float buffers a network wraps without a copy).
 // A frame is planar floats, 4 x H x W: RGB in [0, 1], then depth in meters
-// (demos::FrameBatch's layout).
+// (ImageBatch's layout).
 //  - WayNet's input, channels first: for each stacked frame (newest first)
 //    RGB and, where the variant reads it, depth / 10 m clipped to [0, 1];
 //    then, for -M variants, the map view's RGB / 255.

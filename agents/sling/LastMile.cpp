@@ -23,7 +23,7 @@ class LastMileState final : public agents::Agent {
 
   const LastMileModel& model;
   std::unique_ptr<agents::Agent> inner;
-  feudalnav::Features goal;
+  perception::Features goal;
   cv::Mat goal_depth;
   bool has_target = false;
   GoalTarget target;
@@ -60,9 +60,9 @@ class LastMileModel final : public agents::AgentModel {
       : inner(std::move(inner_model)), config(c), matcher(matcherConfig(c)) {
     if (!inner) fail("sling: no agent to wrap");
   }
-  static feudalnav::KeypointMatcherConfig matcherConfig(const LastMileConfig& c) {
-    feudalnav::KeypointMatcherConfig k;
-    k.detector = feudalnav::Detector::Orb;
+  static perception::KeypointMatcherConfig matcherConfig(const LastMileConfig& c) {
+    perception::KeypointMatcherConfig k;
+    k.detector = perception::Detector::Orb;
     k.max_features = c.max_features;
     return k;
   }
@@ -89,7 +89,7 @@ class LastMileModel final : public agents::AgentModel {
         // The frame's keypoints and goal match are shared with the wrapped
         // agent (FeudalNav's goal check computes the same ones).
         frames[i] = obs[i];
-        if (!frames[i].memo) frames[i].memo = std::make_shared<agents::FrameMemo>();
+        if (!frames[i].memo) frames[i].memo = std::make_shared<FrameMemo>();
         const agents::StepObservation& o = frames[i];
         if (s.has_target || s.has_candidate) {
           estimate(s, o);
@@ -124,7 +124,7 @@ class LastMileModel final : public agents::AgentModel {
       if (!errors[i].empty()) continue;
       auto& s = static_cast<LastMileState&>(*agents[i]);
       try {
-        if (s.since_check >= config.check_every || feudalnav::describedShared(matcher, frames[i].rgb, frames[i].memo.get()))
+        if (s.since_check >= config.check_every || perception::describedShared(matcher, frames[i].rgb, frames[i].memo.get()))
           estimate(s, frames[i]);
       } catch (const std::exception& e) {
         errors[i] = e.what();
@@ -139,9 +139,9 @@ class LastMileModel final : public agents::AgentModel {
 
   /// This frame's goal estimate, kept when valid.
   void estimate(LastMileState& s, const agents::StepObservation& o) const {
-    const PinholeCamera camera = pinholeFromHfov(o.rgb.cols, o.rgb.rows, config.hfov_deg);
-    agents::FrameMemo* memo = o.memo.get();
-    const GoalPose g = estimateGoalPose(matcher, feudalnav::describeShared(matcher, o.rgb, memo), o.depth, s.goal,
+    const perception::PinholeCamera camera = perception::pinholeFromHfov(o.rgb.cols, o.rgb.rows, config.hfov_deg);
+    FrameMemo* memo = o.memo.get();
+    const perception::GoalPose g = perception::estimateGoalPose(matcher, perception::describeShared(matcher, o.rgb, memo), o.depth, s.goal,
                                         s.goal_depth, camera, config.pose, memo);
     s.since_check = 0;
     if (g.valid) s.observe({g.forward_m, g.left_m}, config);
@@ -149,7 +149,7 @@ class LastMileModel final : public agents::AgentModel {
 
   std::shared_ptr<const agents::AgentModel> inner;
   LastMileConfig config;
-  feudalnav::KeypointMatcher matcher;
+  perception::KeypointMatcher matcher;
 };
 
 LastMileState::LastMileState(const LastMileModel& m) : model(m), inner(m.inner->newAgent()) {}
@@ -223,6 +223,9 @@ agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner) {
   info.privileged = inner.privileged;
   info.uses_pose = inner.uses_pose;
   info.sensors = {true, true};
+  info.default_model = inner.default_model;
+  info.model_kind = inner.model_kind;
+  info.table_columns = inner.table_columns;
   info.configure = [inner](agents::AgentOptions& o) {
     LastMileConfig c;
     c.stop_radius_m = o.getDouble("sling_stop_radius_m", c.stop_radius_m);

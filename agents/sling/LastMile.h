@@ -12,14 +12,14 @@
 // actions are dead-reckoned too.
 #include "agents/Agent.h"
 #include "agents/AgentRegistry.h"
-#include "agents/sling/GoalPose.h"
+#include "perception/GoalPose.h"
 
 #include <memory>
 
 namespace navbench::sling {
 
 struct LastMileConfig {
-  GoalPoseConfig pose;
+  perception::GoalPoseConfig pose;
   int max_features = 1024;       ///< ORB keypoints per image (matched at the observation's size)
   double hfov_deg = 120.0;       ///< the protocol's camera
   double stop_radius_m = 0.5;    ///< stop once the goal is estimated this close (the success radius is 1 m)

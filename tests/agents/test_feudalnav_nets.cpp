@@ -3,7 +3,7 @@
 // learns the Det rule's mapping from (depth, waypoint) to actions.
 #include "agents/DetWorker.h"
 #include "agents/feudalnav/FeudalNavNets.h"
-#include "agents/feudalnav/FeudalNavTraining.h"
+#include "agents/feudalnav/train/FeudalNavTraining.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "core/SeededRng.h"
 

@@ -15,6 +15,7 @@
 
 namespace navbench::feudalnav {
 namespace {
+using namespace navbench::perception;
 
 TEST(FeudalNavConfig, InputsHaveThePapersChannels) {
   EXPECT_EQ(wayNetChannels(WayNetInput::Rgb), 3);

@@ -23,6 +23,7 @@
 
 namespace navbench::sling {
 namespace {
+using namespace navbench::perception;
 
 constexpr double kDeg = M_PI / 180.0;
 
@@ -72,7 +73,7 @@ class ScriptedModel final : public agents::AgentModel {
     sim::Action act(const agents::StepObservation& obs) override {
       const int frame = ++model.frames;
       if (model.describe_every > 0 && frame % model.describe_every == 0 && obs.memo)
-        describeShared(feudalnav::KeypointMatcher{}, obs.rgb, obs.memo.get());
+        describeShared(perception::KeypointMatcher{}, obs.rgb, obs.memo.get());
       if (model.action == sim::Action::MoveForward && frame == 3) fail("scripted failure");
       return model.action;
     }
@@ -104,7 +105,7 @@ TEST(SlingLastMile, WithoutAnEstimateTheWrappedAgentActs) {
     // every frame the wrapped agent described (4, 8), finding its keypoints.
     const std::vector<size_t> memo_entries{2, 0, 0, 2, 0, 0, 2, 2, 0};
     for (int step = 1; step <= static_cast<int>(memo_entries.size()); ++step) {
-      obs.memo = std::make_shared<agents::FrameMemo>();
+      obs.memo = std::make_shared<FrameMemo>();
       std::vector<sim::Action> actions(1, sim::Action::Stop);
       std::vector<std::string> errors(1);
       model->actBatch(batch, {obs}, actions, errors);

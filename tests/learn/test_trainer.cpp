@@ -4,7 +4,7 @@
 // same losses as an uninterrupted run, and bad resumes are named.
 #include "core/Error.h"
 #include "core/Hash.h"
-#include "learn/ClickTraining.h"
+#include "agents/feudalnav/train/ClickTraining.h"
 #include "learn/Trainer.h"
 #include "scenes/MeshLoader.h"
 #include "support/RunCli.h"
@@ -24,6 +24,7 @@ namespace {
 
 namespace fs = std::filesystem;
 using navbench::testing::runCli;
+using namespace navbench::feudalnav;  // the click network is the Trainer's test model
 
 const fs::path kData = NAVBENCH_DEMOS_DATA;
 

@@ -183,12 +183,14 @@ TEST(CmdTable, BadInputExitsNonZeroNamingTheProblem) {
 
 namespace {
 // A run directory of `agent` with the fixture's records and a config.yaml
-// holding `options` (YAML lines under agent_options, "" for none).
+// holding `columns` (YAML lines under table_columns, as the evaluator records
+// the agent's module labels; "" for none).
 std::vector<EpisodeResult> writeConfiguredRun(const std::filesystem::path& run_dir, const std::string& agent,
-                                              const std::string& options) {
+                                              const std::string& columns) {
   auto records = writeRun(run_dir, agent);
-  std::ofstream(run_dir / "config.yaml") << "agent: " << agent << "\nagent_options:" << (options.empty() ? " {}" : "")
-                                         << "\n" << options << "privileged: false\nthreads: 1\n";
+  std::ofstream(run_dir / "config.yaml") << "agent: " << agent << "\nagent_options: {}\n"
+                                         << (columns.empty() ? "" : "table_columns:\n" + columns)
+                                         << "privileged: false\nthreads: 1\n";
   return records;
 }
 }  // namespace
@@ -198,9 +200,9 @@ TEST(CmdTable, Table2LeadsRowsWithTheRunsModulesInThePapersOrder) {
   const auto h = dir.path() / "h_rgbdm_cl";
   const auto none = dir.path() / "none_rgb_det";
   const auto random = dir.path() / "random";
-  const auto h_records = writeConfiguredRun(h, "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n  seed: 3\n");
-  const auto none_records = writeConfiguredRun(none, "feudalnav_det", "  mpm: none\n  waynet: rgb\n  worker: det\n");
-  const auto random_records = writeConfiguredRun(random, "random", "  seed: 0\n");
+  const auto h_records = writeConfiguredRun(h, "feudalnav", "  mpm: H\n  waynet: RGBD-M\n  llw: Cl\n");
+  const auto none_records = writeConfiguredRun(none, "feudalnav_det", "  mpm: \"-\"\n  waynet: RGB\n  llw: Det\n");
+  const auto random_records = writeConfiguredRun(random, "random", "");
   // Given random, H/RGBD-M/Cl, -/RGB/Det; printed in the paper's order
   // (-/RGB/Det is its first row, H/RGBD-M/Cl its tenth), random (no modules) last.
   const std::string dirs = "'" + random.string() + "' '" + h.string() + "' '" + none.string() + "'";
@@ -230,9 +232,9 @@ TEST(CmdTable, Table2LeadsRowsWithTheRunsModulesInThePapersOrder) {
 
 TEST(CmdTable, Table2LabelsOnlyRowsItsModulesCannotTellApart) {
   ScratchDir dir("cmd_table_2_clash");
-  writeConfiguredRun(dir.path() / "h1", "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n");
-  writeConfiguredRun(dir.path() / "h2", "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n");
-  writeConfiguredRun(dir.path() / "c", "feudalnav", "  mpm: C\n  waynet: rgbd-m\n  worker: det\n");
+  writeConfiguredRun(dir.path() / "h1", "feudalnav", "  mpm: H\n  waynet: RGBD-M\n  llw: Cl\n");
+  writeConfiguredRun(dir.path() / "h2", "feudalnav", "  mpm: H\n  waynet: RGBD-M\n  llw: Cl\n");
+  writeConfiguredRun(dir.path() / "c", "feudalnav", "  mpm: C\n  waynet: RGBD-M\n  llw: Det\n");
   const auto run = [&](const char* name) { return "'" + (dir.path() / name).string() + "' "; };
   const CliResult r = runCli("table --table 2 " + run("h1") + run("h2") + run("c") + "--format csv", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -243,7 +245,7 @@ TEST(CmdTable, Table2LabelsOnlyRowsItsModulesCannotTellApart) {
 
 TEST(CmdTable, Table2WithPaperAddsThePublishedAblationRows) {
   ScratchDir dir("cmd_table_2_paper");
-  writeConfiguredRun(dir.path() / "run", "feudalnav", "  mpm: H\n  waynet: rgbd-m\n  worker: cl\n");
+  writeConfiguredRun(dir.path() / "run", "feudalnav", "  mpm: H\n  waynet: RGBD-M\n  llw: Cl\n");
   const std::string run = "'" + (dir.path() / "run").string() + "'";
   const CliResult r = runCli("table " + run + " --table 2 --format csv --with-paper", dir);
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -306,11 +308,12 @@ TEST(CmdTable, Table2BadConfigExitsNonZeroNamingTheFile) {
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("options_list/config.yaml: 'agent_options'"), std::string::npos) << r.err;
 
-  // A module value the paper does not have: file, field and value named.
-  writeConfiguredRun(dir.path() / "bad_mpm", "feudalnav", "  mpm: Z\n  waynet: rgbd-m\n  worker: cl\n");
-  r = table2(dir.path() / "bad_mpm");
+  // table_columns that is not a mapping of labels: file and field named.
+  writeRun(dir.path() / "bad_columns", "feudalnav");
+  std::ofstream(dir.path() / "bad_columns" / "config.yaml") << "agent: feudalnav\nagent_options: {}\ntable_columns: [H]\n";
+  r = table2(dir.path() / "bad_columns");
   EXPECT_NE(r.exit_code, 0);
-  EXPECT_NE(r.err.find("bad_mpm/config.yaml: agent_options.mpm 'Z'"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad_columns/config.yaml: 'table_columns' must be a mapping"), std::string::npos) << r.err;
 
   // --with-ablation belongs to Table 1; only tables 1 and 2 exist.
   writeConfiguredRun(dir.path() / "fine", "feudalnav", "  mpm: H\n");

@@ -293,27 +293,8 @@ TEST(AblationTable, JsonLeadsEachRowWithItsModules) {
   EXPECT_EQ(j[0].begin().key(), "mpm");
 }
 
-TEST(AblationTable, ModulesOfAgentOptionsAreThePapersLabels) {
-  const auto of = [](std::map<std::string, std::string> options) {
-    return ablationOfOptions(options, "run/config.yaml");
-  };
-  EXPECT_EQ(of({{"mpm", "H"}, {"waynet", "rgbd-m"}, {"worker", "cl"}}), (Ablation{"H", "RGBD-M", "Cl"}));
-  EXPECT_EQ(of({{"mpm", "none"}, {"waynet", "3rgbd"}, {"worker", "det"}}), (Ablation{"-", "3 RGBD", "Det"}));
-  EXPECT_EQ(of({{"mpm", "c"}, {"waynet", "3RGBD-M"}, {"worker", "Det"}}), (Ablation{"C", "3 RGBD-M", "Det"}));
-  EXPECT_EQ(of({{"mpm", "A"}, {"waynet", "rgb"}}), (Ablation{"A", "RGB", "-"}));
-  EXPECT_EQ(of({{"waynet", "rgbd"}}).waynet, "RGBD");
-  // Random and oracle have none of these options.
-  EXPECT_EQ(of({{"seed", "0"}, {"stop_radius", "0.75"}}), Ablation{});
-  EXPECT_EQ(of({}), Ablation{});
-  try {
-    of({{"mpm", "Q"}});
-    FAIL() << "no error";
-  } catch (const navbench::Error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("run/config.yaml"), std::string::npos) << what;
-    EXPECT_NE(what.find("agent_options.mpm 'Q'"), std::string::npos) << what;
-    EXPECT_NE(what.find("none, C, A, H"), std::string::npos) << what;
-  }
-  EXPECT_THROW(of({{"waynet", "depth"}}), navbench::Error);
-  EXPECT_THROW(of({{"worker", "rl"}}), navbench::Error);
+TEST(AblationTable, ModulesAreTheRunsTableColumns) {
+  EXPECT_EQ(ablationOfColumns({{"mpm", "H"}, {"waynet", "RGBD-M"}, {"llw", "Cl"}}), (Ablation{"H", "RGBD-M", "Cl"}));
+  EXPECT_EQ(ablationOfColumns({{"waynet", "3 RGBD"}}), (Ablation{"-", "3 RGBD", "-"}));
+  EXPECT_EQ(ablationOfColumns({}), Ablation{});  // random, oracle: no modules
 }

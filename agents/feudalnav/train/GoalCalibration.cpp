@@ -1,0 +1,184 @@
+#include "agents/feudalnav/train/GoalCalibration.h"
+
+#include "core/AtomicFile.h"
+
+#include "agents/feudalnav/GoalThresholds.h"
+#include "agents/feudalnav/WayNetView.h"
+#include "learn/LatentEncoder.h"
+#include "core/Error.h"
+#include "demos/TrainHomes.h"
+#include "demos/Trajectory.h"
+#include "episodes/EpisodeGenerator.h"
+#include "nav/Geodesic.h"
+#include "nav/NavigableSpace.h"
+#include "scenes/MeshLoader.h"
+#include "sim/CollisionWorld.h"
+#include "metrics/Spl.h"
+#include "nav/ShortestPathFollower.h"
+#include "sim/Simulator.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+namespace navbench::feudalnav {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+
+/// A train home ready to walk: mesh, collision and geodesic (its navigable
+/// map cached beside the file, as the evaluator's scene cache does).
+struct WalkableHome {
+  std::shared_ptr<const sim::Scene> scene;
+  std::shared_ptr<const sim::CollisionWorld> collision;
+  std::shared_ptr<const nav::Geodesic> geodesic;
+};
+
+class Homes {
+ public:
+  const WalkableHome& get(const std::string& path) {
+    WalkableHome& h = homes_[path];
+    if (!h.scene) {
+      h.scene = std::make_shared<const sim::Scene>(scenes::loadScene(path, scenes::UpAxis::Y));
+      h.collision = std::make_shared<const sim::CollisionWorld>(*h.scene, sim::AgentShape{});
+      nav::NavigableConfig nav;
+      h.geodesic = std::make_shared<const nav::Geodesic>(
+          nav::NavigableSpace::loadOrBuild(*h.scene, path + ".navmap", nav));
+    }
+    return h;
+  }
+
+ private:
+  std::map<std::string, WalkableHome> homes_;
+};
+
+double cosineDistance(const float* a, const float* b, int n) {
+  double dot = 0.0;
+  for (int i = 0; i < n; ++i) dot += static_cast<double>(a[i]) * b[i];
+  return 1.0 - dot;  // features are unit vectors
+}
+
+}  // namespace
+
+GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
+  if (r.resume && fs::exists(r.out)) {
+    std::ifstream in(r.out);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      fail("'{}': malformed JSON: {}", r.out, e.what());
+    }
+    return {goalConfigFromJson(j.at("thresholds")), j.dump(2) + "\n"};
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  // Train homes only: a test home is refused by its mesh hash.
+  std::vector<fs::path> files;
+  for (const std::string& f : demos::trainHomeFiles(r.scenes, r.homes, "goal calibration")) files.push_back(f);
+
+  Homes cache;
+  std::vector<episodes::GeneratorScene> gen;
+  for (const fs::path& f : files) {
+    const WalkableHome* res = &cache.get(f.string());
+    gen.push_back({f.filename().string(), res->scene, res->collision, res->geodesic});
+  }
+  episodes::GeneratorConfig config;
+  const int per_split = std::max(1, (r.episodes + 5) / 6);
+  config.quotas = {per_split, per_split, per_split, per_split, per_split, per_split};
+  config.seed = r.seed + 101;
+  config.threads = r.threads;
+  std::fprintf(stderr, "goal calibration: %d episodes in %zu train homes ...\n", 6 * per_split, files.size());
+  const std::vector<episodes::Episode> eps = episodes::EpisodeGenerator(config).generate(gen);
+  if (eps.size() < 2) fail("goal calibration: the train homes in '{}' gave {} episodes", r.scenes, eps.size());
+
+  std::unique_ptr<learn::LatentEncoder> encoder = learn::loadLatentEncoder(r.hlm_dir, "smog", r.threads);
+  const GoalConfig defaults;
+  const perception::KeypointMatcher matcher(goalMatcherConfig(defaults));
+  const cv::Size match_size(defaults.match_width, defaults.match_height);
+  ImageBatch batch;
+  batch.width = encoder->width();
+  batch.height = encoder->height();
+  batch.samples = {0};
+  batch.rgbd.resize(static_cast<size_t>(4 * batch.width * batch.height));
+  std::vector<float> feature;
+  auto encode = [&](const sim::Observation& o) {
+    frameFromImages(o.rgb, o.depth, batch.width, batch.height, batch.rgbd.data());
+    encoder->encode(batch, feature);
+    return feature;
+  };
+  auto describe = [&](const cv::Mat& rgb) {
+    cv::Mat resized = rgb;
+    if (rgb.size() != match_size) cv::resize(rgb, resized, match_size, 0, 0, cv::INTER_AREA);
+    return matcher.describe(resized);
+  };
+
+  std::vector<GoalSample> samples;
+  std::vector<perception::Features> goals(eps.size());
+  std::vector<std::vector<float>> goal_features(eps.size());
+  std::map<std::string, std::unique_ptr<sim::Simulator>> sims;
+  auto simOf = [&](const std::string& scene_id) -> sim::Simulator& {
+    auto& s = sims[scene_id];
+    if (!s) {
+      const WalkableHome* res = &cache.get((fs::path(r.scenes) / scene_id).string());
+      s = std::make_unique<sim::Simulator>(res->scene, res->collision, sim::SimulatorConfig{});
+    }
+    return *s;
+  };
+  for (size_t e = 0; e < eps.size(); ++e) {
+    sim::Simulator& s = simOf(eps[e].scene_id);
+    const sim::Observation g = s.renderAt(eps[e].goal.toPose());
+    goals[e] = describe(g.rgb);
+    goal_features[e] = encode(g);
+  }
+  for (size_t e = 0; e < eps.size(); ++e) {
+    const episodes::Episode& ep = eps[e];
+    const size_t other = (e + eps.size() / 2) % eps.size();  // another episode's goal: a negative
+    sim::Simulator& s = simOf(ep.scene_id);
+    const WalkableHome* res = &cache.get((fs::path(r.scenes) / ep.scene_id).string());
+    nav::ShortestPathFollower follower(*res->geodesic);
+    const sim::Pose goal_pose = ep.goal.toPose();
+    const metrics::Point3 goal_point = ep.goal.position;
+    const sim::Observation* o = &s.reset(ep.start.toPose());
+    for (int step = 0; step < 300; ++step) {
+      GoalSample smp;
+      const auto& p = s.pose().position;
+      const metrics::Point3 here{static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
+      smp.distance = metrics::euclideanDistance(here, goal_point);
+      const std::vector<float> f = encode(*o);
+      smp.latent = cosineDistance(f.data(), goal_features[e].data(), encoder->dimension());
+      const perception::Features cur = describe(o->rgb);
+      smp.own = goalEvidence(matcher, cur, o->depth, goals[e], defaults);
+      if (eps[other].scene_id != ep.scene_id || metrics::euclideanDistance(here, eps[other].goal.position) > 3.0)
+        smp.foreign = goalEvidence(matcher, cur, o->depth, goals[other], defaults);
+      samples.push_back(smp);
+      const sim::Action a = follower.nextAction(s.pose(), goal_pose.position);
+      if (a == sim::Action::Stop) break;
+      o = &s.step(a);
+    }
+    std::fprintf(stderr, "\rgoal calibration: episode %zu/%zu, %zu frames", e + 1, eps.size(), samples.size());
+  }
+  std::fprintf(stderr, "\n");
+  const GoalThresholds chosen = chooseGoalThresholds(samples);
+  GoalCalibration out;
+  out.config = chosen.config;
+  nlohmann::ordered_json j = chosen.report;
+  j["episodes"] = eps.size();
+  j["homes"] = files.size();
+  j["scenes"] = fs::path(r.scenes).filename().string();  // by name: no machine path in the model
+  j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  out.json = j.dump(2) + "\n";
+  writeFileAtomic(r.out, out.json);
+  return out;
+}
+
+}  // namespace navbench::feudalnav

@@ -1,0 +1,91 @@
+// File helpers of the FeudalNav torch stages (TorchIo.h).
+#include "learn/TorchIo.h"
+
+#include "core/Error.h"
+
+#include <torch/serialize.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+
+namespace navbench::learn {
+
+namespace fs = std::filesystem;
+
+void saveModule(torch::nn::Module& m, const fs::path& path) {
+  try {
+    torch::serialize::OutputArchive archive;
+    m.save(archive);
+    archive.save_to(path.string() + ".tmp");
+  } catch (const c10::Error& e) {
+    fail("cannot write '{}': {}", path.string(), e.what_without_backtrace());
+  }
+  std::error_code ec;
+  fs::rename(path.string() + ".tmp", path, ec);
+  if (ec) fail("cannot write '{}': {}", path.string(), ec.message());
+}
+
+void loadModule(torch::nn::Module& m, const fs::path& path) {
+  if (!fs::exists(path)) fail("'{}' is missing: train the model first (navbench train hlm or train feudalnav)", path.string());
+  try {
+    torch::serialize::InputArchive archive;
+    archive.load_from(path.string());
+    m.load(archive);
+  } catch (const c10::Error& e) {
+    fail("'{}': cannot load it: {}", path.string(), e.what_without_backtrace());
+  }
+}
+
+nlohmann::json readJson(const fs::path& path) {
+  std::ifstream in(path);
+  if (!in) fail("cannot read '{}'", path.string());
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    fail("'{}': malformed JSON: {}", path.string(), e.what());
+  }
+}
+
+void writeFloats(const fs::path& path, const std::vector<float>& v) {
+  const std::string tmp = path.string() + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(float)));
+    if (!out) fail("cannot write '{}'", tmp);
+  }
+  std::error_code ec;
+  fs::rename(tmp, path, ec);
+  if (ec) fail("cannot write '{}': {}", path.string(), ec.message());
+}
+
+std::vector<float> readFloats(const fs::path& path, size_t count) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) fail("cannot read '{}'", path.string());
+  std::vector<float> v(count);
+  in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(count * sizeof(float)));
+  if (static_cast<size_t>(in.gcount()) != count * sizeof(float) || in.peek() != EOF)
+    fail("'{}' does not hold {} floats", path.string(), count);
+  return v;
+}
+
+void stageProgress(const char* stage, size_t done, size_t total, Clock::time_point t0) {
+  static Clock::time_point last;
+  const bool end = done == total;
+  if (!end && Clock::now() - last < std::chrono::seconds(isatty(fileno(stderr)) ? 0 : 10)) return;
+  last = Clock::now();
+  const double s = secondsSince(t0), rate = s > 0 ? static_cast<double>(done) / s : 0.0;
+  std::fprintf(stderr, "%s%s: %zu/%zu %.1f/s ETA %.0fs%s", isatty(fileno(stderr)) ? "\r\033[K" : "", stage, done,
+               total, rate, rate > 0 ? static_cast<double>(total - done) / rate : 0.0,
+               end || !isatty(fileno(stderr)) ? "\n" : "");
+  std::fflush(stderr);
+}
+
+nlohmann::json deviationsFromPaper(const nlohmann::json& paper, const nlohmann::json& mine, const char* name_key) {
+  nlohmann::json deviations = nlohmann::json::object();
+  for (const auto& [key, value] : paper.items())
+    if (key != name_key && mine[key] != value) deviations[key] = {{"paper", value}, {"here", mine[key]}};
+  return deviations;
+}
+
+}  // namespace navbench::learn

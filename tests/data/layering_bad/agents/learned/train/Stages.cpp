@@ -1,0 +1,3 @@
+// Training code may read demonstrations and include its own agent.
+#include "agents/learned/Policy.h"
+#include "demos/Frames.h"
