@@ -18,7 +18,6 @@ add_executable(navbench
   cmd_plugin.cpp
   DemoSheet.cpp
   Plugin.cpp
-  PythonPlugin.cpp
   Mpi.cpp
 )
 navbench_include_root(navbench apps)

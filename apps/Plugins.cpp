@@ -2,7 +2,6 @@
 
 #include "agents/sling/LastMile.h"
 #include "apps/Plugin.h"
-#include "apps/PythonPlugin.h"
 #include "core/Error.h"
 #include "eval/RunDirectory.h"
 
@@ -14,10 +13,9 @@ namespace {
 
 constexpr const char* kSlingSuffix = "+sling";
 
-/// Loads libnavbench_torch.so and lets it register; "" or why not.
-std::string registerTorchPlugin(agents::PluginRegistry& registry) {
-  const std::string file = "libnavbench_torch.so";
-  const std::string missing = "libtorch: install libtorch-dev (scripts/install-deps.sh) and rebuild";
+/// Loads the plugin `file` beside the executable and lets it register; ""
+/// or why not (`missing`: what to install when the build left it out).
+std::string registerPlugin(const std::string& file, const std::string& missing, agents::PluginRegistry& registry) {
   std::string error;
   void* abi = pluginEntry(file, "navbench_plugin_abi", missing, error);
   if (!abi) return error;
@@ -37,7 +35,16 @@ const Plugins& plugins() {
   std::call_once(once, [] {
     p.agents = agents::AgentRegistry::builtin();
     agents::PluginRegistry registry{p.agents, p.commands, [] { return eval::processProvenanceJson(); }};
-    p.torch_error = registerTorchPlugin(registry);
+    p.torch_error = registerPlugin("libnavbench_torch.so",
+                                   "libtorch: install libtorch-dev (scripts/install-deps.sh) and rebuild", registry);
+    // Python agents, "py:<module>:<Class>": the plugin adds their family.
+    const std::string python_error = registerPlugin(
+        "libnavbench_python_agents.so",
+        "Python agents: install pybind11-dev and python3-dev (scripts/install-deps.sh) and rebuild", registry);
+    if (!python_error.empty())
+      p.agents.addFamily("py:", "py:<module>:<Class>", [python_error](const std::string& name) -> agents::AgentInfo {
+        fail("agent '{}': {}", name, python_error);
+      });
     agents::AgentRegistry* all = &p.agents;
     p.agents.addSuffixFamily(kSlingSuffix, std::string("<agent>") + kSlingSuffix, [all](const std::string& name) {
       const std::string inner = name.substr(0, name.size() - std::char_traits<char>::length(kSlingSuffix));
@@ -45,7 +52,6 @@ const Plugins& plugins() {
       if (!info) fail("unknown agent '{}' (in '{}')", inner, name);
       return sling::lastMileAgentInfo(*info);
     });
-    p.agents.addFamily("py:", "py:<module>:<Class>", pythonAgentInfo);
   });
   return p;
 }

@@ -3,8 +3,8 @@
 // plus every agent and command the plugins beside the executable register
 // (agents/PluginRegistry.h). libnavbench_torch.so (the learned agents, their
 // training and figures) is loaded on first use, so commands that need no
-// learned agent start without libtorch; libnavbench_python_agents.so on the
-// first py: agent (PythonPlugin.h).
+// learned agent start without libtorch; libnavbench_python_agents.so adds
+// the Python agents' family, whose interpreter starts on the first py: agent.
 #include "agents/AgentRegistry.h"
 #include "agents/PluginRegistry.h"
 

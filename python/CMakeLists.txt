@@ -20,7 +20,6 @@ endforeach()
 # that embeds the interpreter, next to the navbench executable
 # (apps/PythonEntry.h). Only its entry point is exported.
 add_library(navbench_python_agents MODULE src/PythonAgent.cpp)
-navbench_include_root(navbench_python_agents apps)
 target_link_libraries(navbench_python_agents PRIVATE navbench_warnings navbench_agents yaml-cpp pybind11::embed)
 set_target_properties(navbench_python_agents PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/apps

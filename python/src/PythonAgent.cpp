@@ -16,7 +16,7 @@
 //                              staticmethod: one call for a worker's batch (#5's batched step)
 // An image of a sensor the class does not declare is None, in the goal and
 // in every observation.
-#include "apps/PythonEntry.h"
+#include "agents/PluginRegistry.h"
 
 #include "MatArray.h"
 #include "PoseDict.h"
@@ -37,6 +37,14 @@ namespace py = pybind11;
 namespace navbench::python {
 
 namespace {
+
+/// What a Python agent class declares about itself in class attributes:
+/// `sensors` (names from "rgb", "depth"; default both) and `uses_pose`
+/// (a bool; default False).
+struct PythonAgentDeclaration {
+  agents::Sensors sensors;  ///< the camera sensors the class reads (goal image included)
+  bool uses_pose = false;   ///< the class reads the true pose (obs["pose"])
+};
 
 /// Python's message and traceback of the exception being handled.
 std::string pythonError(const py::error_already_set& e) { return e.what(); }
@@ -218,7 +226,7 @@ class PyAgentState final : public agents::Agent {
 
 class PyAgentModel final : public agents::AgentModel {
  public:
-  PyAgentModel(const std::string& module, const std::string& cls, const app::PythonAgentDeclaration& declared,
+  PyAgentModel(const std::string& module, const std::string& cls, const PythonAgentDeclaration& declared,
                const std::string& yaml, const std::string& source)
       : name_(module + "." + cls), declared_(declared) {
     py::gil_scoped_acquire gil;
@@ -292,17 +300,17 @@ class PyAgentModel final : public agents::AgentModel {
   }
 
   const std::string& name() const { return name_; }
-  const app::PythonAgentDeclaration& declared() const { return declared_; }
+  const PythonAgentDeclaration& declared() const { return declared_; }
 
  private:
   std::string name_;
-  app::PythonAgentDeclaration declared_;
+  PythonAgentDeclaration declared_;
   py::object cls_, kwargs_;
   bool batched_ = false;
 };
 
 void PyAgentState::reset(const agents::EpisodeStart& start) {
-  const app::PythonAgentDeclaration& declared = model_.declared();
+  const PythonAgentDeclaration& declared = model_.declared();
   pose_ = declared.uses_pose ? start.pose : nullptr;
   if (declared.uses_pose && !pose_)
     fail("Python agent {} declares uses_pose = True but was given no pose sensor", model_.name());
@@ -326,19 +334,19 @@ sim::Action PyAgentState::act(const agents::StepObservation& obs) {
   }
 }
 
-app::PythonAgentDeclaration describePythonAgent(const std::string& module, const std::string& cls,
+PythonAgentDeclaration describePythonAgent(const std::string& module, const std::string& cls,
                                                const std::string& agent) {
   startInterpreter();
   py::gil_scoped_acquire gil;
   const py::object klass = importClass(module, cls, module + "." + cls);
-  app::PythonAgentDeclaration declared;
+  PythonAgentDeclaration declared;
   declared.sensors = declaredSensors(klass, agent);
   declared.uses_pose = declaredUsesPose(klass, agent);
   return declared;
 }
 
 std::shared_ptr<const agents::AgentModel> loadPythonAgent(const std::string& module, const std::string& cls,
-                                                          const app::PythonAgentDeclaration& declared,
+                                                          const PythonAgentDeclaration& declared,
                                                           const std::string& options_yaml, const std::string& source) {
   startInterpreter();
   return std::make_shared<PyAgentModel>(module, cls, declared, options_yaml, source);
@@ -346,11 +354,39 @@ std::shared_ptr<const agents::AgentModel> loadPythonAgent(const std::string& mod
 
 }  // namespace
 
+/// The AgentInfo of `name` = "py:<module>:<Class>" (module dotted, both
+/// Python identifiers): every agent option becomes a keyword argument of the
+/// class. The module is imported here, to read the class's declared `sensors`
+/// and `uses_pose`. Throws navbench::Error for a malformed name, a module or
+/// class that does not import, or a bad declaration.
+agents::AgentInfo pythonAgentInfo(const std::string& name) {
+  static const std::regex form(R"(py:([A-Za-z_][A-Za-z0-9_]*(?:\.[A-Za-z_][A-Za-z0-9_]*)*):([A-Za-z_][A-Za-z0-9_]*))");
+  std::smatch m;
+  if (!std::regex_match(name, m, form))
+    fail("agent '{}': a Python agent is named py:<module>:<Class> (e.g. py:my_agents:RandomAgent)", name);
+  const std::string module = m[1], cls = m[2];
+  agents::AgentInfo info;
+  info.name = name;
+  info.summary = "Python agent " + module + "." + cls;
+  // Read once: the evaluator renders only the declared sensors and hands the
+  // pose only to uses_pose classes.
+  const PythonAgentDeclaration declared = describePythonAgent(module, cls, name);
+  info.sensors = declared.sensors;
+  info.uses_pose = declared.uses_pose;
+  info.configure = [module, cls, declared](agents::AgentOptions& o) {
+    const std::string yaml = o.takeAll(), source = o.source();
+    return agents::ModelLoader(
+        [module, cls, declared, yaml, source] { return loadPythonAgent(module, cls, declared, yaml, source); });
+  };
+  return info;
+}
+
 }  // namespace navbench::python
 
-extern "C" __attribute__((visibility("default"))) const navbench::app::PythonEntryPoints* navbench_python_entry_points() {
-  static const navbench::app::PythonEntryPoints table{navbench::app::kPythonEntryPointsVersion,
-                                                      &navbench::python::describePythonAgent,
-                                                      &navbench::python::loadPythonAgent};
-  return &table;
+// The plugin's entry points (agents/PluginRegistry.h): the family of Python agents.
+extern "C" __attribute__((visibility("default"))) int navbench_plugin_abi() { return navbench::agents::kPluginAbi; }
+
+extern "C" __attribute__((visibility("default"))) void navbench_plugin_register(
+    navbench::agents::PluginRegistry* registry) {
+  registry->agents.addFamily("py:", "py:<module>:<Class>", &navbench::python::pythonAgentInfo);
 }
