@@ -22,7 +22,8 @@ const char* const kGroups[][2] = {{"train", "train learned agents on demonstrati
 std::string listing(const std::string& group) {
   std::string out;
   for (const agents::PluginCommand& c : plugins().commands)
-    if (c.group == group) out += "  " + c.name + std::string(c.name.size() < 18 ? 18 - c.name.size() : 1, ' ') + c.summary + "\n";
+    if (c.group == group)
+      out += "  " + c.name + std::string(c.name.size() < 18 ? 18 - c.name.size() : 1, ' ') + c.summary + "\n";
   if (!plugins().torch_error.empty()) out += "  (not available: " + plugins().torch_error + ")\n";
   return out;
 }
@@ -52,11 +53,13 @@ int runPluginCommand(int argc, char** argv, const CLI::App& app, bool& handled) 
   if (!plugin_group) return 0;
   handled = true;
   if (argc < 3 || isHelp(argv[2])) {
-    std::printf("navbench %s COMMAND ARGS... (COMMAND --help for its options)\n%s", group.c_str(), listing(group).c_str());
+    std::printf("navbench %s COMMAND ARGS... (COMMAND --help for its options)\n%s", group.c_str(),
+                listing(group).c_str());
     return argc < 3 ? 1 : 0;
   }
   const agents::PluginCommand* command = findPluginCommand(group, argv[2]);
-  if (!command) fail("unknown command 'navbench {} {}'; the plugins' {} commands:\n{}", group, argv[2], group, listing(group));
+  if (!command)
+    fail("unknown command 'navbench {} {}'; the plugins' {} commands:\n{}", group, argv[2], group, listing(group));
   return command->run(std::vector<std::string>(argv + 3, argv + argc));
 }
 

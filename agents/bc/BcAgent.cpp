@@ -8,6 +8,7 @@
 #include "learn/LatentEncoder.h"
 #include "learn/TorchIo.h"
 #include "core/Error.h"
+#include "core/Json.h"
 #include "core/FileHash.h"
 #include "learn/TorchThreads.h"
 
@@ -59,7 +60,7 @@ class BcModel final : public agents::AgentModel {
         fail("'{}': encoder '{}' has hash {}, the model was trained with {}", o.model, weights.string(), hash,
              e.at("weights_fnv1a64").get<std::string>());
       encoder = learn::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
-      const int dim = m.at("config").at("feature_dim").get<int>();
+      const int dim = JsonField(m, o.model).at("config").at("feature_dim").asInt(1, 1 << 16);
       if (dim != encoder->dimension()) fail("'{}': feature_dim {} but the encoder gives {}", o.model, dim, encoder->dimension());
     } catch (const nlohmann::json::exception& e) {
       fail("'{}': malformed BC manifest: {}", o.model, e.what());

@@ -70,3 +70,29 @@ TEST(FeudalNavShipped, AMissingWayNetIsAClearError) {
 
 }  // namespace
 }  // namespace navbench
+
+namespace navbench {
+namespace {
+
+// The torch plugin's commands reach the CLI through its registration (no
+// list in apps/): `train` lists every learned agent's, and an unknown one is
+// an error that lists them.
+TEST(PluginCommands, TrainListsThePluginsCommandsAndRefusesAnUnknownOne) {
+  const testing::CliResult help = testing::runCli("train --help");
+  EXPECT_EQ(help.code, 0) << help.output;
+  for (const char* name : {"hlm", "feudalnav", "clicknet", "bc_gru", "bc_metric_map"})
+    EXPECT_NE(help.output.find(std::string("  ") + name + " "), std::string::npos) << name << "\n" << help.output;
+  const testing::CliResult unknown = testing::runCli("train no_such_agent --demos x");
+  EXPECT_NE(unknown.code, 0);
+  EXPECT_NE(unknown.output.find("unknown command 'navbench train no_such_agent'"), std::string::npos) << unknown.output;
+  EXPECT_NE(unknown.output.find("feudalnav"), std::string::npos) << unknown.output;
+  const testing::CliResult viz = testing::runCli("viz --help");
+  EXPECT_NE(viz.output.find("  mpm "), std::string::npos) << viz.output;
+  // A plugin's bench command beside the CLI's own.
+  const testing::CliResult bench = testing::runCli("bench hlm --help");
+  EXPECT_EQ(bench.code, 0) << bench.output;
+  EXPECT_NE(bench.output.find("--models"), std::string::npos) << bench.output;
+}
+
+}  // namespace
+}  // namespace navbench

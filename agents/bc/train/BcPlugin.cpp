@@ -75,16 +75,16 @@ void registerBcPlugin(agents::PluginRegistry& r) {
     r.commands.push_back(agents::cliCommand("train", bcKindName(kind), summary, [kind, provenance](CLI::App& app) {
       auto o = std::make_shared<TrainBcOptions>();
       CLI::App* cmd = &app;
-    cmd->add_option("--demos", o->demos, "shortest-path set (navbench demos generate --kind shortest-path)")->required();
-    cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
-    cmd->add_option("--out", o->out, "model directory (model.json, net.pt, checkpoints/)")->required();
-    cmd->add_option("--encoder", o->encoder, "HLM directory whose SMoG encoder is frozen")->capture_default_str();
-    cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
-    cmd->add_option("--epochs", o->epochs, "total epochs (0 = the preset's)")->capture_default_str();
-    cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
-    cmd->add_option("--threads", o->threads, "torch intra-op threads (0 = one per core)")->capture_default_str();
-    cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
-    cmd->add_flag("--resume", o->resume, "continue from the newest checkpoint in --out");
+      cmd->add_option("--demos", o->demos, "shortest-path set (navbench demos generate --kind shortest-path)")->required();
+      cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
+      cmd->add_option("--out", o->out, "model directory (model.json, net.pt, checkpoints/)")->required();
+      cmd->add_option("--encoder", o->encoder, "HLM directory whose SMoG encoder is frozen")->capture_default_str();
+      cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
+      cmd->add_option("--epochs", o->epochs, "total epochs (0 = the preset's)")->capture_default_str();
+      cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
+      cmd->add_option("--threads", o->threads, "torch intra-op threads (0 = one per core)")->capture_default_str();
+      cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
+      cmd->add_flag("--resume", o->resume, "continue from the newest checkpoint in --out");
       cmd->callback([kind, o, provenance] {
         o->provenance = nlohmann::json::parse(provenance());
         trainBcModel(kind, *o);

@@ -21,20 +21,20 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
       "train", "hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator", [provenance](CLI::App& app) {
         auto o = std::make_shared<TrainHlmOptions>();
         CLI::App* cmd = &app;
-  cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
-  cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
-  cmd->add_option("--out", o->out, "model directory")->required();
-  cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
-  cmd->add_flag("--baselines", o->baselines, "also train MoCo on the same positives (for viz latent)");
-  cmd->add_option("--hold-out-every", o->hold_out_every,
-                  "hold every N-th home (by scene id) out of training, for viz latent and viz mpm")
-      ->capture_default_str();
-  cmd->add_option("--groups", o->groups, "SMoG's K (0 = the preset's)")->capture_default_str();
-  cmd->add_option("--smog-epochs", o->smog_epochs, "SMoG epochs (0 = the preset's)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "torch and matching threads (0 = one per core)")->capture_default_str();
-  cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
-  cmd->add_flag("--resume", o->resume, "continue: finished stages and epochs are kept");
+        cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
+        cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
+        cmd->add_option("--out", o->out, "model directory")->required();
+        cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
+        cmd->add_flag("--baselines", o->baselines, "also train MoCo on the same positives (for viz latent)");
+        cmd->add_option("--hold-out-every", o->hold_out_every,
+            "hold every N-th home (by scene id) out of training, for viz latent and viz mpm")
+            ->capture_default_str();
+        cmd->add_option("--groups", o->groups, "SMoG's K (0 = the preset's)")->capture_default_str();
+        cmd->add_option("--smog-epochs", o->smog_epochs, "SMoG epochs (0 = the preset's)")->capture_default_str();
+        cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
+        cmd->add_option("--threads", o->threads, "torch and matching threads (0 = one per core)")->capture_default_str();
+        cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
+        cmd->add_flag("--resume", o->resume, "continue: finished stages and epochs are kept");
         cmd->callback([o, provenance] {
           o->provenance = nlohmann::json::parse(provenance());
           trainHlmModel(*o);
@@ -45,23 +45,23 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
       [provenance](CLI::App& app) {
         auto o = std::make_shared<TrainFeudalNavOptions>();
         CLI::App* cmd = &app;
-  cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
-  cmd->add_option("--scenes", o->scenes, "directory of the train homes it was made in (.glb)")->required();
-  cmd->add_option("--out", o->out, "model directory")->required();
-  cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
-  cmd->add_option("--hlm", o->hlm, "a trained HLM directory to copy instead of training one (navbench train hlm)");
-  cmd->add_option("--waynets", o->waynets,
-                  "agent (H, RGBD-M), all (Table 2's nine) or a list like H-3rgbd-m,none-rgb")
-      ->capture_default_str();
-  cmd->add_option("--frame-fraction", o->frame_fraction,
-                  "WayNet: fraction of the training decisions per epoch (0 = the preset's)")
-      ->capture_default_str();
-  cmd->add_option("--episodes", o->episodes, "goal calibration: train-home episodes (0 = the preset's)")
-      ->capture_default_str();
-  cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "torch threads (0 = one per core)")->capture_default_str();
-  cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
-  cmd->add_flag("--resume", o->resume, "continue: finished stages and epochs are kept");
+        cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
+        cmd->add_option("--scenes", o->scenes, "directory of the train homes it was made in (.glb)")->required();
+        cmd->add_option("--out", o->out, "model directory")->required();
+        cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
+        cmd->add_option("--hlm", o->hlm, "a trained HLM directory to copy instead of training one (navbench train hlm)");
+        cmd->add_option("--waynets", o->waynets,
+            "agent (H, RGBD-M), all (Table 2's nine) or a list like H-3rgbd-m,none-rgb")
+            ->capture_default_str();
+        cmd->add_option("--frame-fraction", o->frame_fraction,
+            "WayNet: fraction of the training decisions per epoch (0 = the preset's)")
+            ->capture_default_str();
+        cmd->add_option("--episodes", o->episodes, "goal calibration: train-home episodes (0 = the preset's)")
+            ->capture_default_str();
+        cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
+        cmd->add_option("--threads", o->threads, "torch threads (0 = one per core)")->capture_default_str();
+        cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
+        cmd->add_flag("--resume", o->resume, "continue: finished stages and epochs are kept");
         cmd->callback([o, provenance] {
           o->provenance = nlohmann::json::parse(provenance());
           trainFeudalNavModel(*o);
@@ -71,15 +71,15 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
       "train", "clicknet", "predict the expert's click from the RGB-D frame", [provenance](CLI::App& app) {
         auto o = std::make_shared<TrainClickNetOptions>();
         CLI::App* cmd = &app;
-  cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
-  cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
-  cmd->add_option("--out", o->out, "model directory (model.json, model.pt, checkpoints/)")->required();
-  cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
-  cmd->add_option("--epochs", o->epochs, "total epochs (0 = the preset's)")->capture_default_str();
-  cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
-  cmd->add_option("--threads", o->threads, "torch intra-op threads (0 = one per core)")->capture_default_str();
-  cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
-  cmd->add_flag("--resume", o->resume, "continue from the newest checkpoint in --out");
+        cmd->add_option("--demos", o->demos, "demonstration set (navbench demos generate)")->required();
+        cmd->add_option("--scenes", o->scenes, "directory of the homes it was made in (.glb)")->required();
+        cmd->add_option("--out", o->out, "model directory (model.json, model.pt, checkpoints/)")->required();
+        cmd->add_option("--preset", o->preset, "quick, cpu or paper")->capture_default_str();
+        cmd->add_option("--epochs", o->epochs, "total epochs (0 = the preset's)")->capture_default_str();
+        cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
+        cmd->add_option("--threads", o->threads, "torch intra-op threads (0 = one per core)")->capture_default_str();
+        cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
+        cmd->add_flag("--resume", o->resume, "continue from the newest checkpoint in --out");
         cmd->callback([o, provenance] {
           o->provenance = nlohmann::json::parse(provenance());
           trainClickNetModel(*o);
