@@ -1,7 +1,9 @@
-// File helpers of the FeudalNav torch stages (TorchIo.h).
+// File helpers of the learned models' torch code (TorchIo.h).
 #include "learn/TorchIo.h"
 
+#include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "core/Json.h"
 
 #include <torch/serialize.h>
 #include <unistd.h>
@@ -14,16 +16,15 @@ namespace navbench::learn {
 namespace fs = std::filesystem;
 
 void saveModule(torch::nn::Module& m, const fs::path& path) {
-  try {
-    torch::serialize::OutputArchive archive;
-    m.save(archive);
-    archive.save_to(path.string() + ".tmp");
-  } catch (const c10::Error& e) {
-    fail("cannot write '{}': {}", path.string(), e.what_without_backtrace());
-  }
-  std::error_code ec;
-  fs::rename(path.string() + ".tmp", path, ec);
-  if (ec) fail("cannot write '{}': {}", path.string(), ec.message());
+  writeFileAtomicWith(path.string(), [&](const std::string& tmp) {
+    try {
+      torch::serialize::OutputArchive archive;
+      m.save(archive);
+      archive.save_to(tmp);
+    } catch (const c10::Error& e) {
+      fail("cannot write '{}': {}", path.string(), e.what_without_backtrace());
+    }
+  });
 }
 
 void loadModule(torch::nn::Module& m, const fs::path& path) {
@@ -37,26 +38,14 @@ void loadModule(torch::nn::Module& m, const fs::path& path) {
   }
 }
 
-nlohmann::json readJson(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) fail("cannot read '{}'", path.string());
-  try {
-    return nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    fail("'{}': malformed JSON: {}", path.string(), e.what());
-  }
-}
+nlohmann::json readJson(const fs::path& path) { return readJsonFile(path.string()).json(); }
 
 void writeFloats(const fs::path& path, const std::vector<float>& v) {
-  const std::string tmp = path.string() + ".tmp";
-  {
+  writeFileAtomicWith(path.string(), [&](const std::string& tmp) {
     std::ofstream out(tmp, std::ios::binary);
     out.write(reinterpret_cast<const char*>(v.data()), static_cast<std::streamsize>(v.size() * sizeof(float)));
     if (!out) fail("cannot write '{}'", tmp);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) fail("cannot write '{}': {}", path.string(), ec.message());
+  });
 }
 
 std::vector<float> readFloats(const fs::path& path, size_t count) {

@@ -1,7 +1,7 @@
 #pragma once
-// Small file helpers every FeudalNav torch stage shares: modules saved and
-// loaded atomically with errors naming the file, float arrays, JSON, and a
-// progress line. Internal to the feudalnav torch targets.
+// Small file helpers the learned models' torch code shares: modules saved
+// and loaded atomically with errors naming the file, float arrays, JSON (the
+// core reader: file and position in every error), and a progress line.
 #include <nlohmann/json.hpp>
 #include <torch/nn/module.h>
 
