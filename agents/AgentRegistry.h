@@ -4,10 +4,9 @@
 // A built-in agent (no heavy dependencies) is one file agents/<Name>Agent.cpp
 // defining `AgentInfo describe<Name>Agent()`, listed in agents/CMakeLists.txt
 // and in agents/BuiltinAgents.def. An agent with its own heavy dependencies
-// (libtorch) lives in its own CMake target under agents/<name>/ and exports a
-// function that adds its AgentInfo to a registry; the CLI (apps/) calls it
-// explicitly, so nothing below apps/ ever links it (see README, "How to add
-// an agent").
+// (libtorch) lives in its own CMake targets under agents/<name>/ and adds its
+// AgentInfo through the torch plugin's registration (PluginRegistry.h), so
+// nothing below apps/ ever links it (README, "Adding a learned agent").
 #include "agents/Agent.h"
 #include "agents/AgentOptions.h"
 

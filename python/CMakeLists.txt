@@ -17,8 +17,9 @@ foreach(f ${navbench_python_sources})
 endforeach()
 
 # Python agents for the CLI's evaluator (`--agent py:module:Class`): a plugin
-# that embeds the interpreter, next to the navbench executable
-# (apps/PythonEntry.h). Only its entry point is exported.
+# that embeds the interpreter, next to the navbench executable; it registers
+# the py: family (agents/PluginRegistry.h). Only its two entry functions are
+# exported.
 add_library(navbench_python_agents MODULE src/PythonAgent.cpp)
 target_link_libraries(navbench_python_agents PRIVATE navbench_warnings navbench_agents yaml-cpp pybind11::embed)
 set_target_properties(navbench_python_agents PROPERTIES
