@@ -142,7 +142,9 @@ TEST(AgentRegistry, FileWithNestedAgentOptions) {
 
 TEST(AgentRegistry, DuplicateNameRejected) {
   AgentRegistry r;
-  AgentInfo a{"x", "", false, [](AgentOptions&) { return statelessModel([] { return std::unique_ptr<Agent>(); }); }, {}};
+  AgentInfo a;
+  a.name = "x";
+  a.configure = [](AgentOptions&) { return statelessModel([] { return std::unique_ptr<Agent>(); }); };
   r.add(a);
   EXPECT_THROW(r.add(a), navbench::Error);
 }

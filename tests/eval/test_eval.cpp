@@ -276,14 +276,16 @@ TEST(EvalQuick, AgentThatThrowsIsRecordedAndTheRunGoesOn) {
   };
   static std::atomic<int> loads{0};
   agents::AgentRegistry registry;
-  registry.add({"flaky", "test agent", false,
-                [](agents::AgentOptions&) {
-                  return agents::ModelLoader([] {
-                    ++loads;
-                    return std::make_shared<const FlakyModel>();
-                  });
-                },
-                {}});
+  agents::AgentInfo flaky;
+  flaky.name = "flaky";
+  flaky.summary = "test agent";
+  flaky.configure = [](agents::AgentOptions&) {
+    return agents::ModelLoader([] {
+      ++loads;
+      return std::make_shared<const FlakyModel>();
+    });
+  };
+  registry.add(flaky);
   const agents::AgentSpec spec = registry.resolve("flaky");
   EXPECT_EQ(loads, 0);
   eval::EvalRequest req;
@@ -344,12 +346,15 @@ TEST(EvalQuick, ProvenanceHashesEveryModelFile) {
     }
   };
   agents::AgentRegistry registry;
-  registry.add({"weighted", "test agent", false,
-                [](agents::AgentOptions& o) {
-                  o.getModelFile("weights", "");
-                  return agents::ModelLoader([] { return std::make_shared<const Model>(); });
-                },
-                {false, false}});
+  agents::AgentInfo weighted;
+  weighted.name = "weighted";
+  weighted.summary = "test agent";
+  weighted.configure = [](agents::AgentOptions& o) {
+    o.getModelFile("weights", "");
+    return agents::ModelLoader([] { return std::make_shared<const Model>(); });
+  };
+  weighted.sensors = {false, false};
+  registry.add(weighted);
   auto o = baseOptions("weighted", dir / "run");
   o.registry = &registry;
   o.agent_config = (dir / "agent.yaml").string();
