@@ -14,6 +14,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <set>
+#include <utility>
 
 namespace navbench::demos {
 
@@ -42,7 +43,11 @@ void refuseTestHome(const std::string& file, const std::string& hash, const std:
     fail("'{}' is a home of the test set (same mesh as one): {} use train homes only", file, use);
 }
 
-std::vector<std::string> trainHomeFiles(const std::string& dir, int count, const std::string& use) {
+namespace {
+
+/// trainHomeFiles' files with their FNV-1a 64 hashes (each file hashed once).
+std::vector<std::pair<std::string, std::string>> hashedTrainHomes(const std::string& dir, int count,
+                                                                  const std::string& use) {
   if (!fs::is_directory(dir)) fail("--scenes '{}' is not a directory", dir);
   std::vector<std::string> files;
   for (const auto& e : fs::directory_iterator(dir))
@@ -50,16 +55,28 @@ std::vector<std::string> trainHomeFiles(const std::string& dir, int count, const
   std::sort(files.begin(), files.end());
   if (files.empty()) fail("--scenes '{}' holds no .glb homes", dir);
   if (count > 0 && static_cast<int>(files.size()) > count) files.resize(static_cast<size_t>(count));
-  for (const std::string& f : files) refuseTestHome(f, fileFnv1aHex(f), use);
+  std::vector<std::pair<std::string, std::string>> out;
+  for (const std::string& f : files) {
+    out.emplace_back(f, fileFnv1aHex(f));
+    refuseTestHome(f, out.back().second, use);
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::string> trainHomeFiles(const std::string& dir, int count, const std::string& use) {
+  std::vector<std::string> files;
+  for (const auto& [f, hash] : hashedTrainHomes(dir, count, use)) files.push_back(f);
   return files;
 }
 
 std::vector<DemoScene> loadTrainHomes(const std::string& dir, int count) {
   std::vector<DemoScene> scenes;
-  for (const std::string& f : trainHomeFiles(dir, count, "demonstrations")) {
+  for (const auto& [f, hash] : hashedTrainHomes(dir, count, "demonstrations")) {
     DemoScene s;
     s.id = fs::path(f).filename().string();
-    s.hash = fileFnv1aHex(f);
+    s.hash = hash;
     std::fprintf(stderr, "navbench: demos: preparing %s\n", s.id.c_str());
     s.scene = std::make_shared<const sim::Scene>(scenes::loadScene(f));
     s.collision = std::make_shared<const sim::CollisionWorld>(*s.scene);
@@ -93,6 +110,11 @@ std::map<std::string, FrameScene> loadFrameScenes(const std::string& dir, const 
     out[t.scene_id] = {hash, std::make_shared<const sim::Scene>(scenes::loadScene(f.string()))};
   }
   return out;
+}
+
+DemoFrames trainingFrames(std::vector<Trajectory> trajectories, const std::string& dir) {
+  std::map<std::string, FrameScene> scenes = loadFrameScenes(dir, trajectories);  // before the move
+  return DemoFrames(std::move(trajectories), std::move(scenes));
 }
 
 }  // namespace navbench::demos

@@ -33,7 +33,10 @@ std::vector<DemoScene> loadTrainHomes(const std::string& dir, int count);
 /// The meshes a demonstration set was made in, for re-rendering its frames:
 /// every scene id of `trajectories`, loaded from `dir` (no navigable space
 /// is built). Throws navbench::Error naming a missing file or a test home.
-std::map<std::string, FrameScene> loadFrameScenes(const std::string& dir,
-                                                         const std::vector<demos::Trajectory>& trajectories);
+std::map<std::string, FrameScene> loadFrameScenes(const std::string& dir, const std::vector<Trajectory>& trajectories);
+
+/// The frames a trainer reads: `trajectories` over their homes loaded from
+/// `dir` (loadFrameScenes' checks, a test home refused).
+DemoFrames trainingFrames(std::vector<Trajectory> trajectories, const std::string& dir);
 
 }  // namespace navbench::demos

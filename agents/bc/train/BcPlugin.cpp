@@ -53,8 +53,7 @@ void trainBcModel(BcKind kind, const TrainBcOptions& o) {
                  kept.size(), trajectories.size(), r.preset.name.c_str());
     trajectories = std::move(kept);
   }
-  std::map<std::string, demos::FrameScene> scenes = demos::loadFrameScenes(o.scenes, trajectories);
-  const demos::DemoFrames data(std::move(trajectories), std::move(scenes));
+  const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
   const BcTrainResult res = trainBc(data, r);
   std::printf("%s (%s): step accuracy %.1f%% on training episodes", bcKindName(kind), r.preset.name.c_str(),
               100.0 * res.train_accuracy);

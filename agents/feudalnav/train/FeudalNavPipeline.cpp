@@ -46,8 +46,7 @@ void trainHlmModel(const TrainHlmOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
   r.held_out_homes = demos::heldOutHomes(trajectories, o.hold_out_every);
-  std::map<std::string, demos::FrameScene> scenes = demos::loadFrameScenes(o.scenes, trajectories);
-  const demos::DemoFrames data(std::move(trajectories), std::move(scenes));
+  const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
 
   // Stage 1: the keypoint clusters (matcher defaults: ORB, the calibrated alpha).
   const fs::path clusters_path = fs::path(o.out) / "clusters.json";
@@ -167,8 +166,7 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
   const std::vector<std::string> held_out = hlm_manifest.at("data").at("held_out_homes").get<std::vector<std::string>>();
 
   std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
-  std::map<std::string, demos::FrameScene> scenes = demos::loadFrameScenes(o.scenes, trajectories);
-  const demos::DemoFrames data(std::move(trajectories), std::move(scenes));
+  const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
 
   // Stage 2: the WayNets.
   nlohmann::ordered_json waynets = nlohmann::ordered_json::object();
@@ -280,8 +278,7 @@ void trainClickNetModel(const TrainClickNetOptions& o) {
   r.render_workers = o.workers;
   r.provenance = o.provenance;
   std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
-  std::map<std::string, demos::FrameScene> scenes = demos::loadFrameScenes(o.scenes, trajectories);
-  const demos::DemoFrames data(std::move(trajectories), std::move(scenes));
+  const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
   const ClickTrainResult res = trainClickNet(data, r, {});
   const double final_loss = res.losses.empty() ? 0.0 : res.losses.back();
   std::printf("click net (%s): %zu epochs in %.1f s; loss %.5f vs %.5f for the mean click (%.0f%%)",
