@@ -13,6 +13,7 @@
 // in lockstep and asks the model for all B actions at once (actBatch), so a
 // learned model can run one batched forward pass.
 #include "core/FrameMemo.h"
+#include "core/Protocol.h"
 #include "sim/Observation.h"
 #include "sim/Pose.h"
 
@@ -84,6 +85,9 @@ class PoseSensor {
 /// Everything an agent learns at the start of an episode.
 struct EpisodeStart {
   GoalObservation goal;
+  /// The camera, actions and success radius this episode runs under (the
+  /// evaluator's simulator settings): agents take their geometry from here.
+  Protocol protocol;
   /// Seed for agents with randomness, derived from the episode id (so results
   /// do not depend on the order or thread episodes run in).
   uint64_t seed = 0;

@@ -5,6 +5,7 @@
 // Shared by `navbench eval`, `navbench reproduce` and `navbench bench eval`.
 #include "eval/Evaluator.h"
 #include "core/Progress.h"
+#include "core/Protocol.h"
 #include "metrics/Aggregate.h"
 
 #include <filesystem>
@@ -28,8 +29,8 @@ struct EvalRunOptions {
   const agents::AgentRegistry* registry = nullptr;
   int limit = 0;              ///< at most this many episodes per split (0 = all)
   bool resume = false;
-  int width = 640;            ///< render size (NRNS: 640x480)
-  int height = 480;
+  int width = kProtocol.width;    ///< render size (the protocol's: 640x480)
+  int height = kProtocol.height;
   std::string up = "y";       ///< scene files' up axis
   Progress::Style progress = Progress::Style::Auto;
   bool fsync_each = true;     ///< fsync every record (see metrics::RunLog)

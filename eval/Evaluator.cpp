@@ -186,6 +186,7 @@ class Worker {
       agents::EpisodeStart es;
       es.goal.rgb = goalObs.rgb;
       es.goal.depth = goalObs.depth;
+      es.protocol = sim::protocolOf(request_.sim);
       es.seed = episodeSeed(ep);
       es.privileged = slot.privileged.get();
       if (spec_.usesPose()) {

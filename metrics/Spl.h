@@ -12,6 +12,7 @@
 //  invalid  l <= 0 or non-finite (or a non-finite goal): the episode cannot be
 //           scored; it is recorded as InvalidEpisode and left out of means.
 #include "metrics/EpisodeResult.h"
+#include "core/Protocol.h"
 
 #include <array>
 #include <string>
@@ -19,7 +20,7 @@
 namespace navbench::metrics {
 
 /// Success radius in meters (NRNS: 1.0 m, inclusive).
-inline constexpr double kSuccessRadius = 1.0;
+inline constexpr double kSuccessRadius = kProtocol.success_radius_m;
 
 /// A point in meters (Habitat frame: Y up).
 using Point3 = std::array<double, 3>;

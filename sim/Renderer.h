@@ -5,6 +5,7 @@
 // must be used only from the thread that created it; many Renderers (one per
 // thread) may draw the same const Scene.
 #include "sim/Pose.h"
+#include "core/Protocol.h"
 #include "sim/Scene.h"
 
 #include <opencv2/core.hpp>
@@ -14,11 +15,12 @@
 
 namespace navbench::sim {
 
-/// Pinhole camera. Habitat/NRNS defaults: 640x480, 120 degree horizontal FOV.
+/// Pinhole camera. Defaults: the protocol's (core/Protocol.h), 640x480 with a
+/// 120 degree horizontal FOV.
 struct CameraSpec {
-  int width = 640;
-  int height = 480;
-  float hfov_deg = 120.0f;
+  int width = kProtocol.width;
+  int height = kProtocol.height;
+  float hfov_deg = kProtocol.hfov_deg;
   float near_m = 0.01f;  ///< near clip plane, meters
   float far_m = 100.0f;  ///< far clip plane, meters; beyond it depth is 0
   /// Skip triangles seen from behind (faster on llvmpipe). Turn off for

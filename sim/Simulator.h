@@ -14,13 +14,26 @@ namespace navbench::sim {
 struct SimulatorConfig {
   CameraSpec camera;                 ///< 640x480, HFOV 120 by default
   AgentShape agent;                  ///< height 1.5 m, radius 0.1 m
-  float camera_height = 1.25f;       ///< meters above the feet
-  float forward_step = 0.25f;        ///< meters per MOVE_FORWARD
-  float turn_deg = 15.0f;            ///< degrees per TURN_LEFT / TURN_RIGHT
+  float camera_height = kProtocol.camera_height_m;  ///< meters above the feet
+  float forward_step = kProtocol.forward_step_m;    ///< meters per MOVE_FORWARD
+  float turn_deg = kProtocol.turn_deg;              ///< degrees per TURN_LEFT / TURN_RIGHT
   bool render = true;                ///< false: motion only, no EGL context, empty rgb/depth
   bool rgb = true;                   ///< render the RGB sensor (when render is true)
   bool depth = true;                 ///< render the depth sensor (when render is true)
 };
+
+/// The protocol a simulator with `config` runs (the success radius is the
+/// protocol's: the simulator does not score).
+inline Protocol protocolOf(const SimulatorConfig& config) {
+  Protocol p;
+  p.width = config.camera.width;
+  p.height = config.camera.height;
+  p.hfov_deg = config.camera.hfov_deg;
+  p.camera_height_m = config.camera_height;
+  p.forward_step_m = config.forward_step;
+  p.turn_deg = config.turn_deg;
+  return p;
+}
 
 class Simulator {
  public:

@@ -176,7 +176,7 @@ void BcState::reset(const agents::EpisodeStart& start) {
   h = torch::zeros({2, 1, model.preset.hidden});
   previous = kStartToken;
   pose = start.pose;
-  if (map) map->reset();
+  if (map) map->reset(start.protocol);
 }
 
 sim::Action BcState::act(const agents::StepObservation& obs) {

@@ -18,6 +18,12 @@ void MetricMap::reset() {
   centred_ = false;
 }
 
+void MetricMap::reset(const Protocol& protocol) {
+  reset();
+  config_.camera.hfov_deg = protocol.hfov_deg;
+  config_.camera_height = protocol.camera_height_m;
+}
+
 bool MetricMap::cellOf(float x, float z, int& row, int& col) const {
   const float half = 0.5f * static_cast<float>(config_.extent_cells);
   col = static_cast<int>(std::floor((x - origin_x_) / config_.cell_m + half));

@@ -12,6 +12,7 @@
 //  - depth is read at sample_width x sample_height pixel centres of whatever
 //    size it has, so a 640x480 frame and a 160x120 render give the same map.
 // Torch-free: the agent and its trainer share it.
+#include "core/Protocol.h"
 #include "sim/Pose.h"
 #include "sim/Renderer.h"
 
@@ -33,7 +34,7 @@ struct MetricMapConfig {
   float max_height = 1.5f;  ///< meters above the feet: higher points are ignored (ceiling)
   float max_depth = 6.0f;   ///< meters: farther samples are ignored
   int sample_width = 160, sample_height = 120;
-  float camera_height = 1.25f;
+  float camera_height = kProtocol.camera_height_m;  ///< meters above the feet
   sim::CameraSpec camera;   ///< HFOV of the depth image (its size is the image's)
 };
 
@@ -42,6 +43,9 @@ class MetricMap {
   explicit MetricMap(MetricMapConfig config = {});
   /// Forgets the episode (the next add() re-centres the grid).
   void reset();
+  /// The same, and the depth camera is the episode's (its field of view and
+  /// height above the feet: geometry, whatever the model was trained with).
+  void reset(const Protocol& protocol);
   /// Adds `depth` (CV_32FC1 meters, 0 = nothing) seen from `pose`. Throws
   /// navbench::Error for a non-float image or a non-finite pose.
   void add(const cv::Mat& depth, const sim::Pose& pose);

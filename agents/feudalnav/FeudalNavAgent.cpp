@@ -11,6 +11,7 @@
 #include "learn/TorchIo.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "core/Error.h"
+#include "core/Protocol.h"
 #include "learn/TorchThreads.h"
 
 #include <opencv2/imgproc.hpp>
@@ -27,7 +28,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-constexpr double kClickWidth = 640.0, kClickHeight = 480.0;  // waypoints are in the protocol's 640x480 pixels
+// Waypoints are in pixels of the protocol's default frame (640x480), the
+// frame the demonstrations' clicks were made in.
+constexpr double kClickWidth = kProtocol.width, kClickHeight = kProtocol.height;
 constexpr int kClusterWindow = 24;  // C: an observation is matched against the newest centres only
 
 class FeudalNavModel;

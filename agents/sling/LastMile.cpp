@@ -30,6 +30,7 @@ class LastMileState final : public agents::Agent {
   int since_estimate = 0;   // steps since the target was last confirmed
   int since_candidate = 0;  // steps since the candidate was estimated
   int since_check = 0;      // steps since the last estimate was tried
+  Protocol protocol;                     // the episode's camera and steps
   bool started = false;                  // a step was taken this episode
   sim::Action last = sim::Action::Stop;  // the previous step's action, for dead reckoning
   // An estimate is acted on once a second one agrees with it (or with the
@@ -80,8 +81,8 @@ class LastMileModel final : public agents::AgentModel {
       auto& s = static_cast<LastMileState&>(*agents[i]);
       try {
         if (s.started) {
-          if (s.has_target) s.target = deadReckon(s.target, s.last, obs[i].collided, config);
-          if (s.has_candidate) s.candidate = deadReckon(s.candidate, s.last, obs[i].collided, config);
+          if (s.has_target) s.target = deadReckon(s.target, s.last, obs[i].collided, s.protocol);
+          if (s.has_candidate) s.candidate = deadReckon(s.candidate, s.last, obs[i].collided, s.protocol);
           ++s.since_estimate;
           ++s.since_candidate;
           ++s.since_check;
@@ -139,7 +140,7 @@ class LastMileModel final : public agents::AgentModel {
 
   /// This frame's goal estimate, kept when valid.
   void estimate(LastMileState& s, const agents::StepObservation& o) const {
-    const perception::PinholeCamera camera = perception::pinholeFromHfov(o.rgb.cols, o.rgb.rows, config.hfov_deg);
+    const perception::PinholeCamera camera = perception::pinholeFromHfov(o.rgb.cols, o.rgb.rows, s.protocol.hfov_deg);
     FrameMemo* memo = o.memo.get();
     const perception::GoalPose g = perception::estimateGoalPose(matcher, perception::describeShared(matcher, o.rgb, memo), o.depth, s.goal,
                                         s.goal_depth, camera, config.pose, memo);
@@ -156,6 +157,7 @@ LastMileState::LastMileState(const LastMileModel& m) : model(m), inner(m.inner->
 
 void LastMileState::reset(const agents::EpisodeStart& start) {
   inner->reset(start);
+  protocol = start.protocol;
   goal = model.matcher.describe(start.goal.rgb);
   goal_depth = start.goal.depth.clone();
   has_target = false;
@@ -179,15 +181,15 @@ sim::Action LastMileState::act(const agents::StepObservation& obs) {
 
 }  // namespace
 
-GoalTarget deadReckon(GoalTarget t, sim::Action action, bool collided, const LastMileConfig& config) {
+GoalTarget deadReckon(GoalTarget t, sim::Action action, bool collided, const Protocol& protocol) {
   switch (action) {
     case sim::Action::MoveForward:
-      if (!collided) t.forward -= config.forward_m;  // a collision may slide a little: counted as no move
+      if (!collided) t.forward -= protocol.forward_step_m;  // a collision may slide a little: counted as no move
       return t;
     case sim::Action::TurnLeft:
     case sim::Action::TurnRight: {
       // Turning left by a moves a point's bearing right by a.
-      const double a = (action == sim::Action::TurnLeft ? 1.0 : -1.0) * config.turn_deg * kDeg;
+      const double a = (action == sim::Action::TurnLeft ? 1.0 : -1.0) * protocol.turn_deg * kDeg;
       return {t.forward * std::cos(a) + t.left * std::sin(a), -t.forward * std::sin(a) + t.left * std::cos(a)};
     }
     default:
@@ -233,8 +235,7 @@ agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner) {
     c.max_dead_reckoning = static_cast<int>(o.getInt("sling_max_dead_reckoning", c.max_dead_reckoning));
     c.check_every = static_cast<int>(o.getInt("sling_check_every", c.check_every));
     c.pose.min_matches = static_cast<int>(o.getInt("sling_min_matches", c.pose.min_matches));
-    c.hfov_deg = o.getDouble("sling_hfov_deg", c.hfov_deg);
-    if (!(c.stop_radius_m > 0.0 && c.stop_radius_m < 1.0))
+    if (!(c.stop_radius_m > 0.0 && c.stop_radius_m < kProtocol.success_radius_m))
       fail("{}: option 'sling_stop_radius_m' must be in (0, 1) (inside the success radius), got {}", o.source(),
            c.stop_radius_m);
     if (!(c.aim_deg > 0.0 && c.aim_deg < 90.0))
@@ -245,8 +246,6 @@ agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner) {
       fail("{}: option 'sling_check_every' must be at least 1, got {}", o.source(), c.check_every);
     if (c.pose.min_matches < 6)
       fail("{}: option 'sling_min_matches' must be at least 6, got {}", o.source(), c.pose.min_matches);
-    if (!(c.hfov_deg > 0.0 && c.hfov_deg < 180.0))
-      fail("{}: option 'sling_hfov_deg' must be in (0, 180), got {}", o.source(), c.hfov_deg);
     const agents::ModelLoader load_inner = inner.configure(o);
     return agents::ModelLoader([load_inner, c] { return withLastMile(load_inner(), c); });
   };

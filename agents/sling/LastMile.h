@@ -21,7 +21,6 @@ namespace navbench::sling {
 struct LastMileConfig {
   perception::GoalPoseConfig pose;
   int max_features = 1024;       ///< ORB keypoints per image (matched at the observation's size)
-  double hfov_deg = 120.0;       ///< the protocol's camera
   double stop_radius_m = 0.5;    ///< stop once the goal is estimated this close (the success radius is 1 m)
   double aim_deg = 10.0;         ///< turn towards the goal while its bearing is farther off than this
   int max_dead_reckoning = 12;   ///< steps without a fresh estimate before the wrapped agent takes over again
@@ -29,8 +28,6 @@ struct LastMileConfig {
   int check_every = 2;           ///< with no estimate held: try one every k-th step, or where the wrapped agent
                                  ///< described the frame already (FeudalNav checks its goal every 2nd step)
   double confirm_m = 0.4;        ///< an estimate is used once the next one (dead-reckoned) agrees within this
-  double forward_m = 0.25;       ///< the protocol's MOVE_FORWARD, for dead reckoning
-  double turn_deg = 15.0;        ///< the protocol's turns, for dead reckoning
   double min_clearance_m = 0.4;  ///< forward only while the depth window ahead is this clear (DetWorker.h)
 };
 
@@ -39,9 +36,10 @@ struct GoalTarget {
   double forward = 0.0, left = 0.0;
 };
 
-/// The target after `action` (the previous step's) took effect: a turn
-/// rotates it, a forward step that did not collide brings it closer.
-GoalTarget deadReckon(GoalTarget target, sim::Action action, bool collided, const LastMileConfig& config);
+/// The target after `action` (the previous step's) took effect: a turn of
+/// the protocol's angle rotates it, a forward step that did not collide
+/// brings it the protocol's step closer.
+GoalTarget deadReckon(GoalTarget target, sim::Action action, bool collided, const Protocol& protocol);
 
 /// The wrapper's own action towards `target` into `action`: Stop within the
 /// radius, a turn while the bearing is off, else forward. False (no action)
@@ -54,7 +52,8 @@ std::shared_ptr<const agents::AgentModel> withLastMile(std::shared_ptr<const age
 
 /// The registry entry "<inner>+sling": the inner agent's options plus
 /// sling_stop_radius_m, sling_aim_deg, sling_max_dead_reckoning,
-/// sling_check_every, sling_min_matches and sling_hfov_deg.
+/// sling_check_every and sling_min_matches. The camera's field of view and the
+/// step sizes are the episode's protocol (EpisodeStart::protocol).
 agents::AgentInfo lastMileAgentInfo(const agents::AgentInfo& inner);
 
 }  // namespace navbench::sling

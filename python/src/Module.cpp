@@ -136,7 +136,8 @@ PYBIND11_MODULE(_core, m) {
                           "depth (H x W float32, meters, 0 = nothing) and collided. With copy=False they are "
                           "read-only views valid until the next call.")
       .def(py::init<const std::filesystem::path&, const std::string&, int, int, double, bool>(), py::arg("scene"),
-           py::arg("up") = "y", py::arg("width") = 640, py::arg("height") = 480, py::arg("hfov_deg") = 120.0,
+           py::arg("up") = "y", py::arg("width") = kProtocol.width, py::arg("height") = kProtocol.height,
+           py::arg("hfov_deg") = static_cast<double>(kProtocol.hfov_deg),
            py::arg("copy") = true)
       .def(
           "reset",

@@ -8,7 +8,9 @@
 //                              reads, goal image included (() = blind: nothing rendered)
 //   uses_pose = False          optional class attribute: True gives obs["pose"]
 //   __init__(**options)        the --agent-config mapping as keyword arguments
-//   reset(goal, seed)          goal = {"rgb": H x W x 3 uint8, "depth": H x W float32}
+//   reset(goal, seed)          goal = {"rgb": H x W x 3 uint8, "depth": H x W float32,
+//                              "protocol": {width, height, hfov_deg, camera_height_m,
+//                              forward_step_m, turn_deg, success_radius_m}}
 //   act(obs) -> action         obs = {"rgb", "depth", "collided"} (+ "pose" when uses_pose);
 //                              action = "move_forward", "turn_left", "turn_right",
 //                              "stop" (or a navbench.Action)
@@ -319,6 +321,11 @@ void PyAgentState::reset(const agents::EpisodeStart& start) {
     py::dict goal;  // the goal image of the declared sensors (Sensors covers it too)
     goal["rgb"] = image(start.goal.rgb, declared.sensors.rgb);
     goal["depth"] = image(start.goal.depth, declared.sensors.depth);
+    const Protocol& p = start.protocol;
+    goal["protocol"] = py::dict(py::arg("width") = p.width, py::arg("height") = p.height,
+                                py::arg("hfov_deg") = p.hfov_deg, py::arg("camera_height_m") = p.camera_height_m,
+                                py::arg("forward_step_m") = p.forward_step_m, py::arg("turn_deg") = p.turn_deg,
+                                py::arg("success_radius_m") = p.success_radius_m);
     self_.attr("reset")(goal, start.seed);
   } catch (const py::error_already_set& e) {
     fail("Python agent {}.reset: {}", model_.name(), pythonError(e));

@@ -93,7 +93,11 @@ def seen_by(cli, data, tmp_path, cls):
     rows = records(out)
     assert len(rows) == 12 and all(r["termination"] != "agent_error" and r["steps"] == 1 for r in rows), rows
     calls = [json.loads(line) for line in record.read_text().splitlines()]
-    resets = [{k: v for k, v in c.items() if k != "call"} for c in calls if c["call"] == "reset"]
+    resets = [{k: v for k, v in c.items() if k not in ("call", "protocol")} for c in calls if c["call"] == "reset"]
+    # Every reset names the run's protocol: this run renders 32 x 24.
+    protocol = {"width": 32, "height": 24, "hfov_deg": 120.0, "camera_height_m": 1.25, "forward_step_m": 0.25,
+                "turn_deg": 15.0, "success_radius_m": 1.0}
+    assert all(c["protocol"] == protocol for c in calls if c["call"] == "reset"), calls[0]
     acts = [{k: v for k, v in c.items() if k != "call"} for c in calls if c["call"] == "act"]
     assert len(resets) == len(acts) == 12
     return out, resets, acts

@@ -28,7 +28,7 @@ using namespace navbench::perception;
 constexpr double kDeg = M_PI / 180.0;
 
 TEST(SlingLastMile, DeadReckoningRotatesAndAdvancesTheTarget) {
-  const LastMileConfig c;
+  const Protocol c;  // 15 degree turns, 0.25 m steps
   GoalTarget t{1.0, 0.0};
   t = deadReckon(t, sim::Action::TurnLeft, false, c);  // the goal ahead is now 15 degrees to the right
   EXPECT_NEAR(t.forward, std::cos(15 * kDeg), 1e-12);
@@ -43,6 +43,14 @@ TEST(SlingLastMile, DeadReckoningRotatesAndAdvancesTheTarget) {
   for (int i = 0; i < 6; ++i) side = deadReckon(side, sim::Action::TurnLeft, false, c);
   EXPECT_NEAR(side.forward, 1.0, 1e-12);
   EXPECT_NEAR(side.left, 0.0, 1e-12);
+  // Another protocol's steps are the ones reckoned: 30 degree turns, 0.5 m.
+  Protocol coarse;
+  coarse.turn_deg = 30.0f;
+  coarse.forward_step_m = 0.5f;
+  const GoalTarget turned = deadReckon({1.0, 0.0}, sim::Action::TurnRight, false, coarse);
+  EXPECT_NEAR(turned.forward, std::cos(30 * kDeg), 1e-6);
+  EXPECT_NEAR(turned.left, std::sin(30 * kDeg), 1e-6);
+  EXPECT_NEAR(deadReckon({1.0, 0.0}, sim::Action::MoveForward, false, coarse).forward, 0.5, 1e-12);
 }
 
 TEST(SlingLastMile, DriveRule) {
@@ -190,7 +198,7 @@ TEST(SlingLastMile, RegistryEntryWrapsAnAgentAndChecksItsOptions) {
   EXPECT_NE(spec.optionsYaml().find("sling_stop_radius_m: 0.3"), std::string::npos) << spec.optionsYaml();
   EXPECT_TRUE(spec.sensors().rgb && spec.sensors().depth);
   EXPECT_NE(spec.model()->newAgent(), nullptr);
-  for (const char* bad : {"sling_stop_radius_m: 1.5", "sling_aim_deg: 0", "sling_min_matches: 3", "sling_hfov_deg: nan",
+  for (const char* bad : {"sling_stop_radius_m: 1.5", "sling_aim_deg: 0", "sling_min_matches: 3", "sling_hfov_deg: 90" /* the protocol's, not an option */,
                           "sling_check_every: 0"}) {
     const std::string msg = errorOf([&] { r.resolve("random+sling", bad, "my.yaml"); });
     EXPECT_NE(msg.find("my.yaml"), std::string::npos) << bad << ": " << msg;

@@ -10,6 +10,7 @@
 #include "learn/TorchIo.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "core/Error.h"
+#include "core/Protocol.h"
 #include "core/FileHash.h"
 #include "core/SeededRng.h"
 #include "demos/Trajectory.h"
@@ -44,7 +45,7 @@ int workerClassOf(int action) {
 
 namespace {
 
-constexpr double kClickWidth = 640.0, kClickHeight = 480.0;  // the clicks' camera (sim::CameraSpec)
+constexpr double kClickWidth = kProtocol.width, kClickHeight = kProtocol.height;  // the clicks' camera (core/Protocol.h)
 
 /// Decisions whose home is (held) or is not (!held) in `homes`.
 std::vector<size_t> decisionsIn(const demos::DemoFrames& data, const std::vector<std::string>& homes, bool held) {
