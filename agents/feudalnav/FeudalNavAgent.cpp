@@ -126,8 +126,30 @@ class FeudalNavModel final : public agents::AgentModel {
       }
     }
   }
+  /// One decision for every agent without a pending action, in phases:
+  /// frames, features, then per agent the map and the goal check, WayNet
+  /// (batched) for those the goal neither stopped nor steered, the worker.
   void decide(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
               std::vector<sim::Action>& actions, std::vector<std::string>& errors) const;
+  /// Pending (Det's second) actions into `actions`; for every other agent its
+  /// frame joins the three WayNet frames and `enc_frames`. The deciders.
+  std::vector<size_t> takeFrames(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                                 std::vector<sim::Action>& actions, std::vector<std::string>& errors,
+                                 std::vector<const float*>& enc_frames) const;
+  /// The frame's keypoint cluster among the episode's recent centres (a new one if none matches).
+  int clusterOf(FeudalNavState& s, const cv::Mat& rgb) const;
+  enum class GoalCheck { None, Stop, Override };
+  /// The goal check of every goal_every-th decision gated by latent distance:
+  /// Stop, Override (`waypoint` set to the matched keypoints' mean) or None.
+  GoalCheck checkGoal(FeudalNavState& s, const agents::StepObservation& o, const float* feature,
+                      agents::Click& waypoint) const;
+  /// WayNet's waypoints for `need_waynet`, one batch.
+  void runWayNet(const std::vector<agents::Agent*>& agents, const std::vector<size_t>& need_waynet,
+                 std::vector<agents::Click>& waypoint) const;
+  /// The worker's actions for `acting` towards their waypoints (Cl batched).
+  void runWorker(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                 const std::vector<size_t>& acting, const std::vector<agents::Click>& waypoint,
+                 std::vector<sim::Action>& actions, std::vector<std::string>& errors) const;
 
   /// The features of frames (count x 4 x H x W at the encoder's size).
   void encode(const std::vector<const float*>& frames, std::vector<float>& out) const {
@@ -208,11 +230,55 @@ sim::Action detAction(FeudalNavState& s, const agents::Click& click, const cv::M
 void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
                             std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
   c10::InferenceMode inference;  // no autograd bookkeeping per op (the same kernels: the same numbers)
+  std::vector<const float*> enc_frames;
+  const std::vector<size_t> deciders = takeFrames(agents, obs, actions, errors, enc_frames);
+  if (deciders.empty()) return;
+  std::vector<float> features, xy;
+  encode(enc_frames, features);
+  imitator->project(features.data(), deciders.size(), xy);
+  // Map and goal per decider; WayNet for those the goal did not stop or steer.
+  std::vector<size_t> need_waynet;
+  std::vector<agents::Click> waypoint(agents.size());
+  std::vector<char> decided(agents.size(), 0);
+  for (size_t k = 0; k < deciders.size(); ++k) {
+    const size_t i = deciders[k];
+    auto& s = static_cast<FeudalNavState&>(*agents[i]);
+    try {
+      const Eigen::Vector2f q(xy[2 * k], xy[2 * k + 1]);
+      if (s.map) s.map->add(q, mpm.variant == MpmVariant::Clusters ? clusterOf(s, obs[i].rgb) : -1);
+      const float* feature = features.data() + k * static_cast<size_t>(encoder->dimension());
+      switch (checkGoal(s, obs[i], feature, waypoint[i])) {
+        case GoalCheck::Stop:
+          actions[i] = sim::Action::Stop;
+          decided[i] = 1;
+          continue;
+        case GoalCheck::Override:
+          continue;
+        case GoalCheck::None:
+          break;
+      }
+      if (s.map) mapView(*s.map, q, waynet_preset, s.crop, s.view);
+      need_waynet.push_back(i);
+    } catch (const std::exception& e) {
+      errors[i] = e.what();
+      decided[i] = 1;
+    }
+  }
+  runWayNet(agents, need_waynet, waypoint);
+  std::vector<size_t> acting;
+  for (size_t i : deciders)
+    if (!decided[i]) acting.push_back(i);
+  runWorker(agents, obs, acting, waypoint, actions, errors);
+}
+
+std::vector<size_t> FeudalNavModel::takeFrames(const std::vector<agents::Agent*>& agents,
+                                               const std::vector<agents::StepObservation>& obs,
+                                               std::vector<sim::Action>& actions, std::vector<std::string>& errors,
+                                               std::vector<const float*>& enc_frames) const {
   const int W = waynet_preset.width, H = waynet_preset.height;
   const size_t frame_size = static_cast<size_t>(4 * W * H);
   const bool same_size = encoder->width() == W && encoder->height() == H;
   std::vector<size_t> deciders;
-  std::vector<const float*> enc_frames;
   for (size_t i = 0; i < agents.size(); ++i) {
     auto& s = static_cast<FeudalNavState&>(*agents[i]);
     if (!s.pending.empty()) {
@@ -238,87 +304,66 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       errors[i] = e.what();
     }
   }
-  if (deciders.empty()) return;
-  std::vector<float> features, xy;
-  encode(enc_frames, features);
-  const int dim = encoder->dimension();
-  imitator->project(features.data(), deciders.size(), xy);
+  return deciders;
+}
 
-  // Goal, map, and who needs WayNet.
-  std::vector<size_t> need_waynet;
-  std::vector<agents::Click> waypoint(agents.size());
-  std::vector<char> decided(agents.size(), 0);
-  for (size_t k = 0; k < deciders.size(); ++k) {
-    const size_t i = deciders[k];
-    auto& s = static_cast<FeudalNavState&>(*agents[i]);
-    try {
-      const Eigen::Vector2f q(xy[2 * k], xy[2 * k + 1]);
-      if (s.map) {
-        int cluster = -1;
-        if (mpm.variant == MpmVariant::Clusters) {
-          const perception::Features f = describeForClusters(obs[i].rgb);
-          double best = -1.0;
-          const size_t first = s.centres.size() > kClusterWindow ? s.centres.size() - kClusterWindow : 0;
-          for (size_t c = first; c < s.centres.size(); ++c) {
-            const double conf = cluster_matcher->match(f, s.centres[c], cluster_alpha).confidence;
-            if (conf >= cluster_alpha && conf > best) {
-              best = conf;
-              cluster = s.centre_ids[c];
-            }
-          }
-          if (cluster < 0) {
-            cluster = s.map->clusters();
-            s.centres.push_back(f);
-            s.centre_ids.push_back(cluster);
-          }
-        }
-        s.map->add(q, cluster);
-      }
-      double dot = 0.0;
-      for (int d = 0; d < dim; ++d) dot += static_cast<double>(features[k * static_cast<size_t>(dim) + static_cast<size_t>(d)]) * s.goal_feature[static_cast<size_t>(d)];
-      if (s.decisions++ % options.goal_every == 0 && 1.0 - dot <= goal.gate) {
-        FrameMemo* memo = obs[i].memo.get();
-        const GoalEvidence e = goalEvidence(*matcher, describeForGoal(obs[i].rgb, memo), obs[i].depth, s.goal, goal,
-                                            std::min(goal.alpha_k, goal.alpha_m), memo);
-        if (goalStops(e, goal)) {
-          actions[i] = sim::Action::Stop;
-          decided[i] = 1;
-          continue;
-        }
-        if (goalOverrides(e, goal)) {
-          waypoint[i] = {e.mean_point.x * kClickWidth / goal.match_width, e.mean_point.y * kClickHeight / goal.match_height};
-          continue;
-        }
-      }
-      if (s.map) mapView(*s.map, q, waynet_preset, s.crop, s.view);
-      need_waynet.push_back(i);
-    } catch (const std::exception& e) {
-      errors[i] = e.what();
-      decided[i] = 1;
+int FeudalNavModel::clusterOf(FeudalNavState& s, const cv::Mat& rgb) const {
+  const perception::Features f = describeForClusters(rgb);
+  double best = -1.0;
+  int cluster = -1;
+  const size_t first = s.centres.size() > kClusterWindow ? s.centres.size() - kClusterWindow : 0;
+  for (size_t c = first; c < s.centres.size(); ++c) {
+    const double conf = cluster_matcher->match(f, s.centres[c], cluster_alpha).confidence;
+    if (conf >= cluster_alpha && conf > best) {
+      best = conf;
+      cluster = s.centre_ids[c];
     }
   }
-
-  // WayNet, batched.
-  if (!need_waynet.empty()) {
-    const int channels = wayNetChannels(options.waynet);
-    std::vector<float> input(need_waynet.size() * static_cast<size_t>(channels * W * H));
-    for (size_t k = 0; k < need_waynet.size(); ++k) {
-      auto& s = static_cast<FeudalNavState&>(*agents[need_waynet[k]]);
-      const float* f[3] = {s.frames[0].data(), s.frames[1].data(), s.frames[2].data()};
-      packWayNetInput(options.waynet, f, s.view, W, H, input.data() + k * static_cast<size_t>(channels * W * H));
-    }
-    const torch::Tensor pred =
-        waynet->forward(torch::from_blob(input.data(), {static_cast<int64_t>(need_waynet.size()), channels, H, W}))
-            .contiguous();
-    const float* p = pred.data_ptr<float>();
-    for (size_t k = 0; k < need_waynet.size(); ++k)
-      waypoint[need_waynet[k]] = {p[2 * k] * kClickWidth, p[2 * k + 1] * kClickHeight};
+  if (cluster < 0) {
+    cluster = s.map->clusters();
+    s.centres.push_back(f);
+    s.centre_ids.push_back(cluster);
   }
+  return cluster;
+}
 
-  // The worker.
-  std::vector<size_t> acting;
-  for (size_t i : deciders)
-    if (!decided[i]) acting.push_back(i);
+FeudalNavModel::GoalCheck FeudalNavModel::checkGoal(FeudalNavState& s, const agents::StepObservation& o,
+                                                    const float* feature, agents::Click& waypoint) const {
+  double dot = 0.0;
+  for (int d = 0; d < encoder->dimension(); ++d)
+    dot += static_cast<double>(feature[d]) * s.goal_feature[static_cast<size_t>(d)];
+  if (s.decisions++ % options.goal_every != 0 || !(1.0 - dot <= goal.gate)) return GoalCheck::None;  // NaN: no check
+  FrameMemo* memo = o.memo.get();
+  const GoalEvidence e = goalEvidence(*matcher, describeForGoal(o.rgb, memo), o.depth, s.goal, goal,
+                                      std::min(goal.alpha_k, goal.alpha_m), memo);
+  if (goalStops(e, goal)) return GoalCheck::Stop;
+  if (!goalOverrides(e, goal)) return GoalCheck::None;
+  waypoint = {e.mean_point.x * kClickWidth / goal.match_width, e.mean_point.y * kClickHeight / goal.match_height};
+  return GoalCheck::Override;
+}
+
+void FeudalNavModel::runWayNet(const std::vector<agents::Agent*>& agents, const std::vector<size_t>& need_waynet,
+                               std::vector<agents::Click>& waypoint) const {
+  if (need_waynet.empty()) return;
+  const int W = waynet_preset.width, H = waynet_preset.height;
+  const int channels = wayNetChannels(options.waynet);
+  std::vector<float> input(need_waynet.size() * static_cast<size_t>(channels * W * H));
+  for (size_t k = 0; k < need_waynet.size(); ++k) {
+    auto& s = static_cast<FeudalNavState&>(*agents[need_waynet[k]]);
+    const float* f[3] = {s.frames[0].data(), s.frames[1].data(), s.frames[2].data()};
+    packWayNetInput(options.waynet, f, s.view, W, H, input.data() + k * static_cast<size_t>(channels * W * H));
+  }
+  const torch::Tensor pred =
+      waynet->forward(torch::from_blob(input.data(), {static_cast<int64_t>(need_waynet.size()), channels, H, W}))
+          .contiguous();
+  const float* p = pred.data_ptr<float>();
+  for (size_t k = 0; k < need_waynet.size(); ++k)
+    waypoint[need_waynet[k]] = {p[2 * k] * kClickWidth, p[2 * k + 1] * kClickHeight};
+}
+
+void FeudalNavModel::runWorker(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,
+                               const std::vector<size_t>& acting, const std::vector<agents::Click>& waypoint,
+                               std::vector<sim::Action>& actions, std::vector<std::string>& errors) const {
   if (options.worker == WorkerKind::Det) {
     for (size_t i : acting) {
       try {
@@ -330,6 +375,7 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
     return;
   }
   if (acting.empty()) return;
+  const int W = waynet_preset.width, H = waynet_preset.height;
   const size_t dsize = static_cast<size_t>(worker_preset.depth_width * worker_preset.depth_height);
   std::vector<float> depth(acting.size() * dsize), wp(2 * acting.size());
   for (size_t k = 0; k < acting.size(); ++k) {
