@@ -11,6 +11,7 @@
 #include <atomic>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <mutex>
 
 #include <nlohmann/json.hpp>
@@ -187,6 +188,143 @@ void takeSceneResults(const nlohmann::json& j, SceneState& st) {
   }
 }
 
+/// Each scene's random stream and its share of every split: an even spread,
+/// the scenes that get one extra rotating with the split.
+std::vector<SceneState> initialStates(int n, uint64_t seed, const SplitQuotas& quotas) {
+  std::vector<SceneState> states(static_cast<size_t>(n));
+  for (int s = 0; s < n; ++s) {
+    states[s].rng.seed(mixSeed(seed ^ mixSeed(0x6e617662656e6368ull + static_cast<uint64_t>(s))));
+    for (int k = 0; k < 6; ++k) {
+      const int q = std::max(quotas[k], 0);
+      states[s].target[k] = q / n + (((s + k) % n) < q % n ? 1 : 0);
+    }
+  }
+  return states;
+}
+
+/// Runs one scene until it meets its targets or gives up on what is left;
+/// `accepted` is called once per episode it accepts.
+void runScene(const EpisodeGenerator& gen, const GeneratorScene& scene, SceneState& st,
+              const std::function<void()>& accepted) {
+  const GeneratorConfig& config = gen.config();
+  sim::Simulator sim(scene.scene, scene.collision, config.sim);
+  st.fruitless = 0;
+  // A home without a big enough island cannot host any episode.
+  bool has_island = false;
+  for (const nav::Island& island : scene.geodesic->space().islands()) has_island |= island.radius >= config.min_island_radius;
+  if (!has_island) {
+    st.incapable.fill(true);
+    return;
+  }
+  while (true) {
+    std::array<bool, 6> wanted{};
+    bool any = false;
+    for (int k = 0; k < 6; ++k) {
+      wanted[k] = static_cast<int>(st.accepted[k].size()) < st.target[k];
+      any |= wanted[k];
+    }
+    if (!any) return;
+    if (st.fruitless >= config.max_fruitless_starts) {
+      for (int k = 0; k < 6; ++k) st.incapable[k] |= wanted[k];
+      return;
+    }
+    ++st.fruitless;
+    const auto sample = gen.samplePath(scene, sim, st.rng, &wanted);
+    if (!sample) continue;
+    for (const Episode& e : sample->episodes) {
+      const int k = e.split().index();
+      if (static_cast<int>(st.accepted[k].size()) < st.target[k]) {
+        st.accepted[k].push_back(e);
+        st.fruitless = 0;
+        accepted();
+      } else if (st.reserve[k].size() < st.accepted[k].size()) {
+        st.reserve[k].push_back(e);
+      }
+    }
+  }
+}
+
+/// Every rank takes the other ranks' results of the scenes they ran (`mine`: this rank's).
+void exchangeResults(const std::vector<int>& mine, std::vector<SceneState>& states, const GeneratorShard& shard) {
+  nlohmann::json results = nlohmann::json::array();
+  for (int s : mine) results.push_back(sceneResults(static_cast<size_t>(s), states[s]));
+  const std::vector<std::string> all = shard.all_gather(results.dump());
+  for (int r = 0; r < static_cast<int>(all.size()); ++r) {
+    if (r == shard.rank) continue;
+    for (const nlohmann::json& j : nlohmann::json::parse(all[r])) {
+      const size_t s = j.at("scene").get<size_t>();
+      NAVBENCH_ASSERT(s < states.size() && !shard.owns(s));
+      takeSceneResults(j, states[s]);
+    }
+  }
+}
+
+/// Moves spares into the splits still short, one scene at a time in scene
+/// order, round robin; the episodes still missing per split.
+std::array<int, 6> takeSpares(std::vector<SceneState>& states, const SplitQuotas& quotas, std::atomic<int>& done) {
+  std::array<int, 6> deficit{};
+  for (int k = 0; k < 6; ++k) {
+    int have = 0;
+    for (const auto& st : states) have += static_cast<int>(st.accepted[k].size());
+    deficit[k] = std::max(quotas[k], 0) - have;
+    for (bool moved = true; deficit[k] > 0 && moved;) {
+      moved = false;
+      for (auto& st : states) {
+        if (deficit[k] == 0) break;
+        if (st.reserve[k].empty()) continue;
+        st.accepted[k].push_back(st.reserve[k].front());
+        st.reserve[k].erase(st.reserve[k].begin());
+        --deficit[k];
+        moved = true;
+        done.fetch_add(1);
+      }
+    }
+  }
+  return deficit;
+}
+
+/// Spreads each split's deficit over the scenes still able to produce it
+/// (raising their targets); the scenes to run again, in order.
+std::vector<int> retarget(std::vector<SceneState>& states, const std::array<int, 6>& deficit) {
+  const int n = static_cast<int>(states.size());
+  std::vector<int> rerun;
+  for (int k = 0; k < 6; ++k) {
+    if (deficit[k] <= 0) continue;
+    std::vector<int> capable;
+    for (int s = 0; s < n; ++s)
+      if (!states[s].incapable[k]) capable.push_back(s);
+    const int m = static_cast<int>(capable.size());
+    for (int i = 0; i < m; ++i) {
+      const int s = capable[i];
+      states[s].target[k] =
+          static_cast<int>(states[s].accepted[k].size()) + deficit[k] / m + (i < deficit[k] % m ? 1 : 0);
+      if (std::find(rerun.begin(), rerun.end(), s) == rerun.end()) rerun.push_back(s);
+    }
+  }
+  std::sort(rerun.begin(), rerun.end());
+  return rerun;
+}
+
+/// The datasets in NRNS's order: per split file, scene by scene; ids number
+/// the episodes of a file from 0 as generate_test_instances.py does.
+std::vector<Episode> assemble(const std::vector<GeneratorScene>& scenes, const std::vector<SceneState>& states,
+                              const SplitQuotas& quotas, SplitQuotas& shortfall) {
+  std::vector<Episode> out;
+  for (int k = 0; k < 6; ++k) {
+    int have = 0;
+    for (size_t s = 0; s < scenes.size(); ++s) {
+      const std::string stem = std::filesystem::path(scenes[s].scene_id).stem().string();
+      for (Episode e : states[s].accepted[k]) {
+        if (have >= quotas[k]) break;
+        e.episode_id = stem + "_" + std::to_string(have++);
+        out.push_back(std::move(e));
+      }
+    }
+    shortfall[k] = std::max(quotas[k] - have, 0);
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene>& scenes,
@@ -201,16 +339,7 @@ std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene
   const SplitQuotas& quotas = config_.quotas;
   int total = 0;
   for (int q : quotas) total += std::max(q, 0);
-
-  std::vector<SceneState> states(static_cast<size_t>(n));
-  for (int s = 0; s < n; ++s) {
-    states[s].rng.seed(mixSeed(config_.seed ^ mixSeed(0x6e617662656e6368ull + static_cast<uint64_t>(s))));
-    for (int k = 0; k < 6; ++k) {
-      // Even spread; the scenes that get one extra rotate with the split.
-      const int q = std::max(quotas[k], 0);
-      states[s].target[k] = q / n + (((s + k) % n) < q % n ? 1 : 0);
-    }
-  }
+  std::vector<SceneState> states = initialStates(n, config_.seed, quotas);
 
   std::atomic<int> done{0};
   std::mutex progress_mutex;
@@ -219,139 +348,36 @@ std::vector<Episode> EpisodeGenerator::generate(const std::vector<GeneratorScene
     std::lock_guard<std::mutex> lock(progress_mutex);
     progress(done.load(), total);
   };
-
-  // Runs scene s until it meets its targets or gives up on what is left.
-  auto runScene = [&](int s) {
-    SceneState& st = states[s];
-    sim::Simulator sim(scenes[s].scene, scenes[s].collision, config_.sim);
-    st.fruitless = 0;
-    // A home without a big enough island cannot host any episode.
-    bool has_island = false;
-    for (const nav::Island& island : scenes[s].geodesic->space().islands()) {
-      has_island |= island.radius >= config_.min_island_radius;
-    }
-    if (!has_island) {
-      st.incapable.fill(true);
-      return;
-    }
-    while (true) {
-      std::array<bool, 6> wanted{};
-      bool any = false;
-      for (int k = 0; k < 6; ++k) {
-        wanted[k] = static_cast<int>(st.accepted[k].size()) < st.target[k];
-        any |= wanted[k];
-      }
-      if (!any) return;
-      if (st.fruitless >= config_.max_fruitless_starts) {
-        for (int k = 0; k < 6; ++k) st.incapable[k] |= wanted[k];
-        return;
-      }
-      ++st.fruitless;
-      const auto sample = samplePath(scenes[s], sim, st.rng, &wanted);
-      if (!sample) continue;
-      for (const Episode& e : sample->episodes) {
-        const int k = e.split().index();
-        if (static_cast<int>(st.accepted[k].size()) < st.target[k]) {
-          st.accepted[k].push_back(e);
-          st.fruitless = 0;
-          done.fetch_add(1);
-          report();
-        } else if (st.reserve[k].size() < st.accepted[k].size()) {
-          st.reserve[k].push_back(e);
-        }
-      }
-    }
-  };
-
-  // A pass over `which`: this rank runs the scenes it owns, then every
-  // rank takes the others' results.
+  // A pass over `which`: this rank runs the scenes it owns, then every rank
+  // takes the others' results.
   auto runAll = [&](const std::vector<int>& which) {
     std::vector<int> mine;
     for (int s : which)
       if (shard.owns(static_cast<size_t>(s))) mine.push_back(s);
-    parallelFor(mine.size(), config_.threads, [&](size_t i) { runScene(mine[i]); });
-    if (shard.ranks == 1) return;
-    nlohmann::json results = nlohmann::json::array();
-    for (int s : mine) results.push_back(sceneResults(static_cast<size_t>(s), states[s]));
-    const std::vector<std::string> all = shard.all_gather(results.dump());
-    for (int r = 0; r < static_cast<int>(all.size()); ++r) {
-      if (r == shard.rank) continue;
-      for (const nlohmann::json& j : nlohmann::json::parse(all[r])) {
-        const size_t s = j.at("scene").get<size_t>();
-        NAVBENCH_ASSERT(s < states.size() && !shard.owns(s));
-        takeSceneResults(j, states[s]);
-      }
-    }
+    parallelFor(mine.size(), config_.threads, [&](size_t i) {
+      runScene(*this, scenes[mine[i]], states[mine[i]], [&] {
+        done.fetch_add(1);
+        report();
+      });
+    });
+    if (shard.ranks > 1) exchangeResults(mine, states, shard);
   };
 
   std::vector<int> all(static_cast<size_t>(n));
   for (int s = 0; s < n; ++s) all[s] = s;
   runAll(all);
-
   // Fill what some scenes could not give: spares first, then more draws in
   // the scenes still able to produce the split. Every decision depends only
   // on per-scene results, so the outcome does not depend on thread timing.
   for (int round = 0; round < 8; ++round) {
-    std::array<int, 6> deficit{};
-    bool short_any = false;
-    for (int k = 0; k < 6; ++k) {
-      int have = 0;
-      for (const auto& st : states) have += static_cast<int>(st.accepted[k].size());
-      deficit[k] = std::max(quotas[k], 0) - have;
-      // Spares, one scene at a time in scene order, round robin.
-      for (bool moved = true; deficit[k] > 0 && moved;) {
-        moved = false;
-        for (auto& st : states) {
-          if (deficit[k] == 0) break;
-          if (st.reserve[k].empty()) continue;
-          st.accepted[k].push_back(st.reserve[k].front());
-          st.reserve[k].erase(st.reserve[k].begin());
-          --deficit[k];
-          moved = true;
-          done.fetch_add(1);
-        }
-      }
-      short_any |= deficit[k] > 0;
-    }
+    const std::array<int, 6> deficit = takeSpares(states, quotas, done);
     report();
-    if (!short_any) break;
-    std::vector<int> rerun;
-    for (int k = 0; k < 6; ++k) {
-      if (deficit[k] <= 0) continue;
-      std::vector<int> capable;
-      for (int s = 0; s < n; ++s) {
-        if (!states[s].incapable[k]) capable.push_back(s);
-      }
-      if (capable.empty()) continue;
-      const int m = static_cast<int>(capable.size());
-      for (int i = 0; i < m; ++i) {
-        const int s = capable[i];
-        states[s].target[k] = static_cast<int>(states[s].accepted[k].size()) + deficit[k] / m +
-                              (i < deficit[k] % m ? 1 : 0);
-        if (std::find(rerun.begin(), rerun.end(), s) == rerun.end()) rerun.push_back(s);
-      }
-    }
+    if (std::none_of(deficit.begin(), deficit.end(), [](int d) { return d > 0; })) break;
+    const std::vector<int> rerun = retarget(states, deficit);
     if (rerun.empty()) break;
-    std::sort(rerun.begin(), rerun.end());
     runAll(rerun);
   }
-
-  // Assemble in NRNS's order: per split file, scene by scene; ids number the
-  // episodes of a file from 0 as generate_test_instances.py does.
-  std::vector<Episode> out;
-  for (int k = 0; k < 6; ++k) {
-    int have = 0;
-    for (int s = 0; s < n; ++s) {
-      const std::string stem = std::filesystem::path(scenes[s].scene_id).stem().string();
-      for (Episode e : states[s].accepted[k]) {
-        if (have >= quotas[k]) break;
-        e.episode_id = stem + "_" + std::to_string(have++);
-        out.push_back(std::move(e));
-      }
-    }
-    shortfall_[k] = std::max(quotas[k] - have, 0);
-  }
-  return out;
+  return assemble(scenes, states, quotas, shortfall_);
 }
 
 std::string checkProtocol(const Episode& e, const nav::Geodesic& geodesic, const GeneratorConfig& config) {
