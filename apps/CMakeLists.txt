@@ -6,6 +6,7 @@ add_executable(navbench
   cmd_render.cpp
   cmd_bench_sim.cpp
   cmd_table.cpp
+  cmd_failures.cpp
   cmd_report.cpp
   cmd_eval.cpp
   cmd_reproduce.cpp

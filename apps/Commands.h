@@ -9,6 +9,8 @@ namespace navbench::app {
 /// `navbench table RUN_DIR...`: the paper-layout table of runs (cmd_table.cpp).
 void registerTableCommand(CLI::App& app);
 void registerReportCommand(CLI::App& app);
+/// `navbench failures RUN_DIR...`: failure classes per agent and split (cmd_failures.cpp).
+void registerFailuresCommand(CLI::App& app);
 /// `navbench eval ...`: one agent through an episode dataset (cmd_eval.cpp).
 void registerEvalCommand(CLI::App& app);
 /// `navbench reproduce --preset quick|paper ...`: the main job (cmd_reproduce.cpp).

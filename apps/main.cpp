@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   bench->require_subcommand(1);
   navbench::app::registerTableCommand(app);
   navbench::app::registerReportCommand(app);
+  navbench::app::registerFailuresCommand(app);
   navbench::app::registerEvalCommand(app);
   navbench::app::registerReproduceCommand(app);
   navbench::app::registerBenchEvalCommand(*bench);

@@ -11,6 +11,7 @@ add_library(navbench_eval STATIC
   SceneCache.cpp
   Soak.cpp
   TrajectoryPicture.cpp
+  TrajectoryLog.cpp
 )
 navbench_include_root(navbench_eval eval)
 target_link_libraries(navbench_eval

@@ -4,6 +4,10 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
 namespace navbench::eval {
 
 namespace {
@@ -32,6 +36,11 @@ sim::Observation EpisodeProtocol::start(sim::Simulator& sim, const episodes::Epi
   steps_ = collisions_ = 0;
   path_ = 0.0;
   over_ = truncated_ = false;
+  goal_yaw_ = ep.goal.toPose().yaw;
+  min_distance_ = std::numeric_limits<double>::infinity();
+  first_within_ = -1;
+  goal_in_view_ = false;
+  observePose();
   return goal;
 }
 
@@ -49,6 +58,7 @@ bool EpisodeProtocol::step(sim::Action action, const std::string* agent_error) {
     obs_ = &sim_->step(action);
     path_ += obs_->moved;
     collisions_ += obs_->collided ? 1 : 0;
+    observePose();
     over_ = truncated_ = steps_ >= max_steps_;
   }
   return over_;
@@ -59,6 +69,15 @@ void EpisodeProtocol::failAtStart(std::string message) {
   end_.agent_error = true;
   end_.agent_error_message = std::move(message);
   over_ = true;
+}
+
+void EpisodeProtocol::observePose() {
+  const double d = distanceToGoal();
+  min_distance_ = std::min(min_distance_, d);
+  if (!metrics::isSuccess(true, d)) return;  // the success rule, radius included
+  if (first_within_ < 0) first_within_ = steps_;
+  const double off = std::remainder(static_cast<double>(sim_->pose().yaw) - goal_yaw_, 2.0 * M_PI);
+  goal_in_view_ |= std::abs(off) <= metrics::kGoalViewDeg * M_PI / 180.0;
 }
 
 double EpisodeProtocol::distanceToGoal() const {

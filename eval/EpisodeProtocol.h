@@ -46,14 +46,26 @@ class EpisodeProtocol {
   /// Meters from the agent's feet to the goal as success measures it (the
   /// same function, the goal in the file's double precision).
   double distanceToGoal() const;
+  /// Failure accounting over every pose so far, the start included
+  /// (metrics::EpisodeResult's fields of the same names).
+  double minDistanceToGoal() const { return min_distance_; }
+  int firstStepWithinSuccess() const { return first_within_; }
+  bool goalInViewWithinSuccess() const { return goal_in_view_; }
 
  private:
+  /// Updates the failure accounting at the current pose.
+  void observePose();
+
   sim::Simulator* sim_ = nullptr;
   const sim::Observation* obs_ = nullptr;
   metrics::EpisodeEnd end_;
   int max_steps_ = 0, steps_ = 0, collisions_ = 0;
   double path_ = 0.0;
   bool over_ = false, truncated_ = false;
+  float goal_yaw_ = 0.0f;  // the goal pose's heading (radians)
+  double min_distance_ = 0.0;
+  int first_within_ = -1;
+  bool goal_in_view_ = false;
 };
 
 }  // namespace navbench::eval

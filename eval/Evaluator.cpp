@@ -2,6 +2,8 @@
 
 #include "eval/EpisodeProtocol.h"
 #include "eval/SceneCache.h"
+#include "core/AtomicFile.h"
+#include "eval/TrajectoryLog.h"
 #include "eval/TrajectoryPicture.h"
 #include "nav/ShortestPathFollower.h"
 #include "metrics/Spl.h"
@@ -71,7 +73,7 @@ struct Slot {
   EpisodeProtocol run;
   metrics::EpisodeResult record;
   Clock::time_point t0;
-  std::vector<Eigen::Vector3f> walked;  ///< reused between episodes (pictures only)
+  std::vector<TrajectoryStep> trace;  ///< reused between episodes (--trajectories only)
 };
 
 /// One worker thread: B slots run B episodes in lockstep, and the model is
@@ -138,8 +140,10 @@ class Worker {
           slot.agent = model_->newAgent();
         } else {
           over = slot.run.step(actions[i]);
-          if (!request_.trajectories_dir.empty() && actions[i] != sim::Action::Stop)
-            slot.walked.push_back(slot.sim->pose().position);
+          if (!request_.trajectories_dir.empty()) {
+            const bool moved = actions[i] != sim::Action::Stop;
+            slot.trace.push_back({slot.sim->pose(), true, actions[i], moved && slot.run.observation().collided});
+          }
         }
         if (over) done(finish(slot), slot.run.steps());
       }
@@ -180,7 +184,7 @@ class Worker {
       slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, slot.run, *res.geodesic, ep, request_.sim.forward_step,
                                                             request_.sim.turn_deg);
     }
-    if (!request_.trajectories_dir.empty()) slot.walked.assign(1, slot.sim->pose().position);
+    if (!request_.trajectories_dir.empty()) slot.trace.assign(1, TrajectoryStep{slot.sim->pose()});
     slot.item = &item;
     try {
       agents::EpisodeStart es;
@@ -212,10 +216,13 @@ class Worker {
     const metrics::EpisodeScore score = slot.run.score();
     metrics::applyScore(r, slot.run.end(), score);
     r.final_geodesic_to_goal = res.geodesic->distance(final_pos, ep.goal.toPose().position);
+    r.min_distance_to_goal = slot.run.minDistanceToGoal();
+    r.first_step_within_success = slot.run.firstStepWithinSuccess();
+    r.goal_in_view_within_success = slot.run.goalInViewWithinSuccess();
     r.steps = slot.run.steps();
     r.collisions = slot.run.collisions();
     r.wall_seconds = std::chrono::duration<double>(Clock::now() - slot.t0).count();
-    if (!request_.trajectories_dir.empty()) writeTrajectory(ep, res, slot.walked, r);
+    if (!request_.trajectories_dir.empty()) writeTrajectory(ep, res, slot.trace, r);
     slot.item = nullptr;
     slot.privileged.reset();
     return r;
@@ -226,10 +233,13 @@ class Worker {
                                          ep.scene_id, ep.episode_id, ep.length_shortest, std::move(why));
   }
 
-  /// The episode's picture (outside its wall time); throws navbench::Error
-  /// when it cannot be written.
+  /// The episode's picture and its steps as JSON (outside its wall time);
+  /// throws navbench::Error when they cannot be written.
   void writeTrajectory(const episodes::Episode& ep, const SceneResources& res,
-                       const std::vector<Eigen::Vector3f>& walked, const metrics::EpisodeResult& r) {
+                       const std::vector<TrajectoryStep>& trace, const metrics::EpisodeResult& r) {
+    std::vector<Eigen::Vector3f> walked;  // the feet wherever they went: STOP adds no point
+    for (const TrajectoryStep& t : trace)
+      if (!t.has_action || t.action != sim::Action::Stop) walked.push_back(t.pose.position);
     const std::shared_ptr<const scenes::TopDownMap> base = maps_.get(res);
     const sim::Pose start = ep.start.toPose();
     const std::vector<Eigen::Vector3f> shortest =
@@ -239,6 +249,7 @@ class Worker {
     std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);
     if (ec) fail("cannot create '{}': {}", std::filesystem::path(file).parent_path().string(), ec.message());
     sim::writePng(file, drawTrajectoryPicture(*base, ep, walked, shortest, r));
+    writeFileAtomic(trajectoryDataPath(request_.trajectories_dir, ep), trajectoryJson(ep, r.agent, trace));
   }
 
   void switchScene(Slot& slot, const std::string& path) {

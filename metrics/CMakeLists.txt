@@ -15,6 +15,7 @@ add_library(navbench_metrics
   Table.cpp
   PaperResults.cpp
   Summary.cpp
+  Failures.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/PaperResultsData.cpp
 )
 navbench_include_root(navbench_metrics metrics)

@@ -93,6 +93,10 @@ std::string toJsonLine(const EpisodeResult& r) {
   j["path_length"] = number(r.path_length);
   j["final_distance_to_goal"] = number(r.final_distance_to_goal);
   j["final_geodesic_to_goal"] = number(r.final_geodesic_to_goal);
+  j["min_distance_to_goal"] = number(r.min_distance_to_goal);
+  if (r.first_step_within_success >= 0) j["first_step_within_success"] = r.first_step_within_success;
+  else j["first_step_within_success"] = nullptr;
+  j["goal_in_view_within_success"] = r.goal_in_view_within_success;
   j["stop_called"] = r.stop_called;
   j["steps"] = r.steps;
   j["collisions"] = r.collisions;
@@ -120,6 +124,10 @@ EpisodeResult parseEpisodeResult(const std::string& line) {
   r.path_length = doubleField(j, "path_length");
   r.final_distance_to_goal = doubleField(j, "final_distance_to_goal");
   r.final_geodesic_to_goal = doubleField(j, "final_geodesic_to_goal");
+  if (j.has("min_distance_to_goal")) r.min_distance_to_goal = doubleField(j, "min_distance_to_goal");
+  if (j.has("first_step_within_success") && !j.at("first_step_within_success").isNull())
+    r.first_step_within_success = countField(j, "first_step_within_success");
+  if (j.has("goal_in_view_within_success")) r.goal_in_view_within_success = boolField(j, "goal_in_view_within_success");
   r.stop_called = boolField(j, "stop_called");
   r.steps = countField(j, "steps");
   r.collisions = countField(j, "collisions");
@@ -132,6 +140,11 @@ EpisodeResult parseEpisodeResult(const std::string& line) {
   }
   if (!r.success && r.spl != 0.0) fail("field 'spl' is {} for a failed episode (must be 0)", r.spl);
   if (r.success && !r.stop_called) fail("field 'success' is true but 'stop_called' is false");
+  if (r.min_distance_to_goal < 0.0) fail("field 'min_distance_to_goal' must not be negative, got {}", r.min_distance_to_goal);
+  if (r.first_step_within_success > r.steps)
+    fail("field 'first_step_within_success' is {} but the episode took {} steps", r.first_step_within_success, r.steps);
+  if (r.goal_in_view_within_success && r.first_step_within_success < 0)
+    fail("field 'goal_in_view_within_success' is true but 'first_step_within_success' is null");
   return r;
 }
 
@@ -143,6 +156,9 @@ bool sameRecord(const EpisodeResult& a, const EpisodeResult& b) {
          sameDouble(a.path_length, b.path_length) &&
          sameDouble(a.final_distance_to_goal, b.final_distance_to_goal) &&
          sameDouble(a.final_geodesic_to_goal, b.final_geodesic_to_goal) &&
+         sameDouble(a.min_distance_to_goal, b.min_distance_to_goal) &&
+         a.first_step_within_success == b.first_step_within_success &&
+         a.goal_in_view_within_success == b.goal_in_view_within_success &&
          a.stop_called == b.stop_called && a.steps == b.steps && a.collisions == b.collisions &&
          sameDouble(a.wall_seconds, b.wall_seconds);
 }

@@ -34,6 +34,10 @@ Termination parseTermination(std::string_view name);
 std::string episodeKey(std::string_view agent, PathType path_type, Difficulty difficulty,
                        std::string_view scene_id, std::string_view episode_id);
 
+/// Within the success radius, the agent faces the goal view when its heading
+/// is within this many degrees of the goal pose's heading.
+inline constexpr double kGoalViewDeg = 45.0;
+
 /// One finished episode. Distances in meters, times in seconds.
 /// Non-finite doubles are written to JSON as null (NaN: "not measured") or
 /// the strings "inf"/"-inf", and read back the same way.
@@ -59,6 +63,17 @@ struct EpisodeResult {
   /// Geodesic distance from the final position to the goal; +inf when
   /// unreachable, NaN when not computed.
   double final_geodesic_to_goal = std::numeric_limits<double>::quiet_NaN();
+  // Failure accounting (metrics/Failures.h). Records written before these
+  // fields existed read as "not measured": NaN, -1 and false.
+  /// The smallest distance to the goal as success measures it (3-D
+  /// Euclidean) over every pose of the episode, the start included; NaN if unknown.
+  double min_distance_to_goal = std::numeric_limits<double>::quiet_NaN();
+  /// The first step (0 = the start) at which that distance was within the
+  /// success radius; -1 (JSON null) if never.
+  int first_step_within_success = -1;
+  /// At some step the agent was within the success radius and facing within
+  /// kGoalViewDeg of the goal's heading: the goal view was in front of it.
+  bool goal_in_view_within_success = false;
   bool stop_called = false;
   int steps = 0;       ///< actions taken, STOP included
   int collisions = 0;  ///< steps whose forward motion collided
@@ -76,7 +91,9 @@ std::string toJsonLine(const EpisodeResult& result);
 
 /// Parses and validates one JSON record: every field present with the right
 /// type, known enum names, spl in [0, 1], spl == 0 unless success, success iff
-/// termination == success, non-negative counts. Unknown extra fields are
+/// termination == success, non-negative counts; the failure-accounting
+/// fields are optional (older logs) but consistent with each other when
+/// present. Unknown extra fields are
 /// ignored (forward compatibility). Throws navbench::Error for text that is
 /// not JSON, or naming the field.
 EpisodeResult parseEpisodeResult(const std::string& line);

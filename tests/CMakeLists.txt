@@ -99,7 +99,7 @@ if(NAVBENCH_TORCH)
   target_compile_definitions(test_bc_train PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
-  metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp
+  metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp metrics/test_failures.cpp
   LIBS navbench_metrics nlohmann_json::nlohmann_json)
 navbench_add_test(test_cmd_table CLI metrics/test_cmd_table.cpp
   LIBS navbench_metrics nlohmann_json::nlohmann_json)
@@ -127,11 +127,13 @@ add_dependencies(test_eval navbench)
 gtest_discover_tests(test_eval DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
 add_executable(test_trajectories eval/test_trajectories.cpp)
 target_include_directories(test_trajectories PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(test_trajectories PRIVATE navbench_warnings navbench_eval GTest::gtest_main Threads::Threads)
+target_link_libraries(test_trajectories PRIVATE navbench_warnings navbench_eval nlohmann_json::nlohmann_json
+  GTest::gtest_main Threads::Threads)
 target_compile_definitions(test_trajectories PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbench>"
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_trajectories navbench)
 gtest_discover_tests(test_trajectories DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
+navbench_add_test(test_episode_protocol eval/test_episode_protocol.cpp LIBS navbench_eval navbench_scenes)
 # The HTML report, rendered by headless Chromium where it is installed, and
 # evaluation across MPI ranks (skipped where mpirun is missing).
 navbench_add_test(test_report CLI FIXTURE eval_quick eval/test_report.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)

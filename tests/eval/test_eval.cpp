@@ -159,6 +159,10 @@ TEST(EvalQuick, OracleIsTheUpperBound) {
       // shorter than start -> goal (5 cm for the geodesic's snapping).
       EXPECT_GE(rec.path_length + rec.final_geodesic_to_goal, rec.length_shortest - 0.05)
           << rec.episode_id;
+      // It was within the radius by its last step, no farther than where it stopped.
+      EXPECT_GE(rec.first_step_within_success, 0) << rec.episode_id;
+      EXPECT_LT(rec.first_step_within_success, rec.steps) << rec.episode_id;
+      EXPECT_LE(rec.min_distance_to_goal, rec.final_distance_to_goal) << rec.episode_id;
     }
   }
   ASSERT_GE(counted, 30);  // quick: 10 per split (generator may fall short on 3 homes)

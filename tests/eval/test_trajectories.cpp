@@ -2,6 +2,7 @@
 // (eval_quick_data fixture): one PNG per episode run, the size of the scene's
 // top-down map, with the start and goal markers where the episode says.
 #include "eval/EvalRun.h"
+#include "eval/TrajectoryLog.h"
 #include "eval/TrajectoryPicture.h"
 #include "metrics/RunLog.h"
 #include "scenes/MeshLoader.h"
@@ -12,6 +13,10 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <fstream>
 
 #include <cmath>
 #include <cstdlib>
@@ -64,7 +69,7 @@ TEST(Trajectories, EvalFlagWritesOnePicturePerEpisodeWithMarkers) {
 
   size_t files = 0;
   for (const auto& e : fs::recursive_directory_iterator(out / "trajectories")) files += e.is_regular_file() ? 1 : 0;
-  EXPECT_EQ(files, episodes.size());
+  EXPECT_EQ(files, 2 * episodes.size());  // a picture and its steps' JSON
 
   std::map<std::string, scenes::TopDownTransform> transforms;  // by scene path
   for (const eval::EvalEpisode& item : episodes) {
@@ -86,6 +91,34 @@ TEST(Trajectories, EvalFlagWritesOnePicturePerEpisodeWithMarkers) {
     // The oracle walks beside the geodesic: both lines show.
     EXPECT_GT(countColour(image, eval::kTrajectoryWalkedColor), 0) << png;
     EXPECT_GT(countColour(image, eval::kTrajectoryShortestColor), 0) << png;
+
+    // The steps' JSON agrees with the record: as many steps, the start where
+    // the episode says, the collisions counted, and the walked length summed
+    // from the positions equals the record's path length.
+    const auto rec = std::find_if(records.begin(), records.end(), [&](const metrics::EpisodeResult& r) {
+      return r.episode_id == ep.episode_id && r.path_type == ep.path_type && r.difficulty == ep.difficulty;
+    });
+    ASSERT_NE(rec, records.end());
+    std::ifstream in(eval::trajectoryDataPath((out / "trajectories").string(), ep));
+    const nlohmann::json j = nlohmann::json::parse(in);
+    const nlohmann::json& steps = j.at("steps");
+    ASSERT_EQ(steps.size(), static_cast<size_t>(rec->steps) + 1);
+    EXPECT_TRUE(steps[0]["action"].is_null());
+    for (int k = 0; k < 3; ++k) EXPECT_NEAR(steps[0]["position"][k].get<double>(), ep.start.position[k], 1e-5);
+    if (rec->stop_called) EXPECT_EQ(steps.back()["action"], "stop");
+    double walked = 0.0;
+    int collisions = 0;
+    for (size_t k = 1; k < steps.size(); ++k) {
+      double d2 = 0.0;
+      for (int c = 0; c < 3; ++c) {
+        const double d = steps[k]["position"][c].get<double>() - steps[k - 1]["position"][c].get<double>();
+        d2 += d * d;
+      }
+      walked += std::sqrt(d2);
+      collisions += steps[k]["collided"].get<bool>() ? 1 : 0;
+    }
+    EXPECT_NEAR(walked, rec->path_length, 1e-3) << ep.episode_id;
+    EXPECT_EQ(collisions, rec->collisions) << ep.episode_id;
   }
 }
 

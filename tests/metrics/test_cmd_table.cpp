@@ -323,3 +323,38 @@ TEST(CmdTable, Table2BadConfigExitsNonZeroNamingTheFile) {
   EXPECT_NE(runCli("table --table 3 '" + (dir.path() / "fine").string() + "'", dir).exit_code, 0);
   EXPECT_EQ(table2(dir.path() / "fine").exit_code, 0);
 }
+
+// `navbench failures`: the classes of a hand-built run through the CLI, and a
+// log written before failure accounting named as such.
+TEST(CmdFailures, PrintsEachAgentsClassesAndRefusesUnmeasuredRecords) {
+  const ScratchDir scratch("cmd_failures");
+  const auto dir = scratch.path() / "run";
+  {
+    EpisodeResult ok = record("fn", PathType::Straight, Difficulty::Easy, "1", true, 0.9);
+    ok.min_distance_to_goal = 0.5;
+    ok.first_step_within_success = 9;
+    EpisodeResult missed = record("fn", PathType::Straight, Difficulty::Easy, "2", false, 0.0);
+    missed.steps = 500;
+    missed.min_distance_to_goal = 0.6;
+    missed.first_step_within_success = 40;
+    missed.goal_in_view_within_success = true;
+    RunLog log(dir, RunLog::Mode::Create, RunLog::Options{false});
+    log.append(ok);
+    log.append(missed);
+  }
+  const CliResult r = runCli("failures '" + dir.string() + "' --json", scratch);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["agents"][0]["agent"], "fn");
+  EXPECT_DOUBLE_EQ(j["agents"][0]["splits"]["straight/easy"]["success"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["agents"][0]["splits"]["straight/easy"]["recognition_miss"].get<double>(), 0.5);
+  const CliResult text = runCli("failures '" + dir.string() + "'", scratch);
+  EXPECT_NE(text.out.find("recognition_miss"), std::string::npos) << text.out;
+
+  const auto old = scratch.path() / "old";
+  writeRun(old, "random");  // records without min_distance_to_goal
+  const CliResult bad = runCli("failures '" + old.string() + "'", scratch);
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("episodes.jsonl"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("predates failure accounting"), std::string::npos) << bad.err;
+}

@@ -48,7 +48,8 @@ TEST(EpisodeResult, FieldOrderAndNamesAreStable) {
   const std::vector<std::string> expected{
       "episode_id", "scene_id", "path_type", "difficulty", "agent", "success", "spl",
       "termination", "message", "length_shortest", "path_length", "final_distance_to_goal",
-      "final_geodesic_to_goal", "stop_called", "steps", "collisions", "wall_seconds"};
+      "final_geodesic_to_goal", "min_distance_to_goal", "first_step_within_success",
+      "goal_in_view_within_success", "stop_called", "steps", "collisions", "wall_seconds"};
   EXPECT_EQ(keys, expected);
   EXPECT_EQ(j["termination"], "timeout");
   EXPECT_EQ(j["path_type"], "straight");
@@ -107,4 +108,37 @@ TEST(EpisodeResult, ValidationNamesTheField) {
   EXPECT_NE(errorOf(j).find("failed episode"), std::string::npos) << errorOf(j);
   EXPECT_NE(errorOf(nlohmann::json::array()).find("JSON object"), std::string::npos);
   EXPECT_EQ(errorOf(good), "");
+}
+
+TEST(EpisodeResult, FailureAccountingFieldsRoundTripAndOlderRecordsReadAsUnmeasured) {
+  EpisodeResult r = record("a", PathType::Curved, Difficulty::Hard, "7", false, 0.0);
+  r.steps = 40;
+  r.min_distance_to_goal = 0.8;
+  r.first_step_within_success = 12;
+  r.goal_in_view_within_success = true;
+  const EpisodeResult back = parseEpisodeResult(toJsonLine(r));
+  EXPECT_TRUE(sameRecord(back, r));
+  EXPECT_EQ(back.first_step_within_success, 12);
+  r.first_step_within_success = -1;
+  r.goal_in_view_within_success = false;
+  const nlohmann::json never = nlohmann::json::parse(toJsonLine(r));
+  EXPECT_TRUE(never["first_step_within_success"].is_null());
+  EXPECT_EQ(parseEpisodeResult(never.dump()).first_step_within_success, -1);
+  // A record written before the fields existed: not measured.
+  auto old = never;
+  for (const char* k : {"min_distance_to_goal", "first_step_within_success", "goal_in_view_within_success"}) old.erase(k);
+  const EpisodeResult o = parseEpisodeResult(old.dump());
+  EXPECT_TRUE(std::isnan(o.min_distance_to_goal));
+  EXPECT_EQ(o.first_step_within_success, -1);
+  EXPECT_FALSE(o.goal_in_view_within_success);
+  // Inconsistent ones are named.
+  auto j = never;
+  j["goal_in_view_within_success"] = true;  // in view, yet never within the radius
+  EXPECT_NE(errorOf(j).find("'goal_in_view_within_success'"), std::string::npos) << errorOf(j);
+  j = never;
+  j["first_step_within_success"] = 41;  // after the last step
+  EXPECT_NE(errorOf(j).find("'first_step_within_success'"), std::string::npos) << errorOf(j);
+  j = never;
+  j["min_distance_to_goal"] = -0.5;
+  EXPECT_NE(errorOf(j).find("'min_distance_to_goal'"), std::string::npos) << errorOf(j);
 }
