@@ -5,6 +5,7 @@
 #include "core/Hash.h"
 #include "metrics/Aggregate.h"
 #include "metrics/PaperResults.h"
+#include "metrics/Failures.h"
 #include "metrics/RunLog.h"
 #include "metrics/Table.h"
 
@@ -172,6 +173,66 @@ std::string histogramSvg(const Agent& a, int index) {
                        kH + 24, tick);
   return out + fmt::format("</svg><figcaption>{}: path / shortest over {} episodes</figcaption></figure>\n",
                            htmlEscape(a.label), total);
+}
+
+// Failure classes (metrics/Failures.h), ColorBrewer's Set2: none is a chart colour.
+constexpr std::array<std::array<int, 3>, metrics::kFailureClassCount> kFailureColours = {
+    {{102, 194, 165}, {252, 141, 98}, {141, 160, 203}, {231, 138, 195}, {166, 216, 84}, {255, 217, 47}}};
+constexpr int kFailureBarWidth = 400;  // px for 100%
+
+/// One agent's failure classes: a stacked bar per split and the mean of the
+/// splits, each segment lround(fraction * kFailureBarWidth) px wide; a note
+/// instead for records that predate failure accounting.
+std::string failureBars(const Agent& a) {
+  std::vector<metrics::FailureBreakdown> b;
+  try {
+    b = metrics::failureBreakdowns(a.records);
+  } catch (const Error& e) {
+    return fmt::format("<p>{}: not classed ({})</p>\n", htmlEscape(a.label), htmlEscape(e.what()));
+  }
+  struct Bar {
+    std::string label;
+    std::array<double, metrics::kFailureClassCount> f{};
+  };
+  std::vector<Bar> bars;
+  for (size_t s = 0; s < b[0].splits.size(); ++s) {
+    const metrics::FailureCounts& c = b[0].splits[s];
+    if (c.total == 0) continue;
+    Bar bar{fmt::format("{} {} ({})", pathTypeName(kPathTypes[s / 3]), difficultyName(kDifficulties[s % 3]), c.total), {}};
+    for (size_t k = 0; k < bar.f.size(); ++k) bar.f[k] = c.fraction(metrics::kFailureClasses[k]);
+    bars.push_back(bar);
+  }
+  Bar mean{"mean of splits", {}};
+  for (size_t k = 0; k < mean.f.size(); ++k) mean.f[k] = b[0].meanFraction(metrics::kFailureClasses[k], PathType::Straight, true);
+  bars.push_back(mean);
+  constexpr int kRow = 18, kLabel = 150;
+  std::string out = fmt::format("<figure class=\"failures\"><svg width=\"{}\" height=\"{}\" shape-rendering=\"crispEdges\" "
+                                "font-family=\"sans-serif\" font-size=\"11\">",
+                                kLabel + kFailureBarWidth + 10, static_cast<int>(bars.size()) * kRow + 4);
+  for (size_t i = 0; i < bars.size(); ++i) {
+    const int y = 2 + static_cast<int>(i) * kRow;
+    out += fmt::format("<text x=\"0\" y=\"{}\">{}</text>", y + 12, htmlEscape(bars[i].label));
+    double at = 0.0;
+    for (size_t k = 0; k < bars[i].f.size(); ++k) {
+      const int x0 = static_cast<int>(std::lround(at * kFailureBarWidth));
+      at += bars[i].f[k];
+      const int w = static_cast<int>(std::lround(at * kFailureBarWidth)) - x0;
+      if (w <= 0) continue;
+      out += fmt::format("<rect class=\"fail\" x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"{}\"><title>{}: {} {:.1f}%</title></rect>",
+                         kLabel + x0, y, w, kRow - 4, rgb(kFailureColours[k]), htmlEscape(bars[i].label),
+                         metrics::failureClassName(metrics::kFailureClasses[k]), 100.0 * bars[i].f[k]);
+    }
+  }
+  return out + fmt::format("</svg><figcaption>{}</figcaption></figure>\n", htmlEscape(a.label));
+}
+
+/// The classes' colours, once above the bars.
+std::string failureLegend() {
+  std::string out = "<p class=\"legend\">";
+  for (size_t k = 0; k < metrics::kFailureClassCount; ++k)
+    out += fmt::format("<span style=\"background:{};padding:0 6px;margin-right:8px\">{}</span>", rgb(kFailureColours[k]),
+                       metrics::failureClassName(metrics::kFailureClasses[k]));
+  return out + "</p>\n";
 }
 
 std::string recordTable(const metrics::EpisodeResult& r) {
@@ -388,6 +449,12 @@ std::string htmlReport(const ReportRequest& request) {
   out += "<h2>Path length over shortest length</h2>\n<p>Every episode run; below 1: the agent stopped inside the "
          "success radius before walking the whole shortest path.</p>\n";
   for (size_t k = 0; k < agents.size(); ++k) out += histogramSvg(agents[k], static_cast<int>(k));
+
+  out += "<h2>Where episodes failed</h2>\n<p>Per split: success; stopped away (STOP beyond 1 m, never within it); "
+         "recognition miss (within 1 m facing the goal view, no stop there); near but not facing; exploration miss "
+         "(never within 1 m); agent or episode error. <code>navbench failures RUN_DIR</code> prints the same.</p>\n";
+  out += failureLegend();
+  for (const Agent& a : agents) out += failureBars(a);
 
   out += "<h2>Episodes: best, worst and one at random per split</h2>\n";
   for (const Agent& a : agents) out += gallery(a);

@@ -105,8 +105,44 @@ TEST(Report, IsOneSelfContainedPage) {
     EXPECT_EQ((*it)[1].str().rfind("data:image/png", 0), 0u) << (*it)[1];
   EXPECT_GE(pictures, 12);  // best and worst (or random) of 6 splits, 2 runs, each with its picture
   for (const char* part : {"Table 1", "FeudalNav (paper)", "Path length over shortest length", "best", "Provenance",
-                           "revision", "config.yaml"})
+                           "revision", "config.yaml", "Where episodes failed", "recognition_miss"})
     EXPECT_NE(html.find(part), std::string::npos) << part;
+}
+
+TEST(Report, EachFailureBarFillsItsWidthAndTheSuccessSegmentIsTheSuccessRate) {
+  // One figure per agent (random, then oracle), a bar per split: its
+  // segments add up to 400 px, and the first, success, is the split's
+  // success rate counted from the records here, times 400.
+  const std::string html = navbench::testing::fileBytes(fixture().report / "index.html");
+  const std::string marker = "<figure class=\"failures\">";
+  const std::regex rect(R"re(<rect class="fail" x="(\d+)" y="(\d+)" width="(\d+)"[^>]*><title>([^:<]+): (\w+) )re");
+  size_t at = 0;
+  for (const fs::path& run : {fixture().random, fixture().oracle}) {
+    at = html.find(marker, at);
+    ASSERT_NE(at, std::string::npos) << run;
+    const size_t end = html.find("</figure>", at);
+    const std::string figure = html.substr(at, end - at);
+    at = end;
+    std::map<std::string, int> width, success_px;  // by the bar's label
+    for (auto it = std::sregex_iterator(figure.begin(), figure.end(), rect); it != std::sregex_iterator(); ++it) {
+      width[(*it)[4].str()] += std::stoi((*it)[3].str());
+      if ((*it)[5].str() == "success") success_px[(*it)[4].str()] = std::stoi((*it)[3].str());
+    }
+    EXPECT_EQ(width.size(), 7u) << run;  // six splits and their mean
+    for (const auto& [bar, w] : width) EXPECT_NEAR(w, 400, 1) << bar;
+    std::map<std::string, std::pair<int, int>> counted;  // "straight easy" -> (successes, episodes)
+    for (const auto& r : metrics::readRunDir(run).records) {
+      auto& c = counted[fmt::format("{} {}", pathTypeName(r.path_type), difficultyName(r.difficulty))];
+      c.first += r.success ? 1 : 0;
+      ++c.second;
+    }
+    for (const auto& [split, c] : counted) {
+      const std::string label = fmt::format("{} ({})", split, c.second);
+      EXPECT_TRUE(width.count(label)) << label;
+      const int expected = static_cast<int>(std::lround(400.0 * c.first / c.second));
+      EXPECT_EQ(success_px.count(label) ? success_px.at(label) : 0, expected) << run << " " << label;
+    }
+  }
 }
 
 TEST(Report, ChromiumRendersEveryTableCellWithTheRecordsValues) {
