@@ -17,7 +17,6 @@ add_executable(navbench
   cmd_demos.cpp
   cmd_hlm.cpp
   cmd_plugin.cpp
-  DemoSheet.cpp
   Plugin.cpp
   Mpi.cpp
 )

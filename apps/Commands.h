@@ -36,7 +36,8 @@ void registerDemosCommand(CLI::App& app);
 /// `navbench bench demos ...`: generation and frame-serving speed (cmd_demos.cpp).
 void registerBenchDemosCommand(CLI::App& bench);
 /// `navbench train|viz ...` and plugin `bench` commands (cmd_plugin.cpp): the
-/// groups the plugins' commands live in, listed in --help.
+/// groups the plugins' commands live in, listed in --help (call it after the
+/// `bench` group is made: its help lists the plugins' bench commands too).
 void registerPluginGroups(CLI::App& app);
 /// Runs argv when it names a plugin command (`navbench train NAME ...`, `viz
 /// NAME ...`, or a `bench NAME` that `bench` lacks); sets `handled`. Returns

@@ -19,6 +19,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <random>
@@ -120,82 +121,85 @@ double peakRssMb() {
   return static_cast<double>(usage.ru_maxrss) / 1024.0;  // ru_maxrss is in KiB on Linux
 }
 
-void runBenchSim(const BenchSimOptions& o) {
-  if (o.width <= 0 || o.height <= 0) fail("--width/--height {}x{} must be positive", o.width, o.height);
-  if (o.steps <= 0) fail("--steps {} must be positive", o.steps);
-  if (o.threads <= 0 || o.threads > 256) fail("--threads {} must be in 1..256", o.threads);
-
-  auto scene = std::make_shared<const sim::Scene>(scenes::loadScene(o.scene, scenes::parseUpAxis(o.up)));
-  auto world = std::make_shared<const sim::CollisionWorld>(*scene);
-  const sim::Pose start = findStart(*scene, *world);
-
-  sim::SimulatorConfig config;
-  config.camera.width = o.width;
-  config.camera.height = o.height;
-  sim::Renderer::planThreads(planThreadBudget(o.threads, 0).per_worker, config.camera);
-
-  const int k = o.threads;
-  std::vector<WorkerResult> results(static_cast<size_t>(k));
-  std::atomic<long> done{0};
-  std::mutex mutex;
-  std::condition_variable cv;
-  int ready = 0;
-  bool go = false;
-
-  auto worker = [&](int t) {
-    WorkerResult& r = results[static_cast<size_t>(t)];
-    r.moves.reserve(static_cast<size_t>(o.steps));
-    std::unique_ptr<sim::Simulator> simulator;
-    try {
-      simulator = std::make_unique<sim::Simulator>(scene, world, config);
-      r.backend = simulator->renderer()->backendInfo();
-    } catch (const std::exception& e) {
-      r.error = e.what();
-    }
-    RandomWalk walk(o.seed + static_cast<uint64_t>(t));
-    bool collided = false;
-    if (simulator) {
-      simulator->reset(start);
-      for (int i = 0; i < kWarmupSteps; ++i) collided = simulator->step(walk.next(collided)).collided;
-    }
-    {
-      std::unique_lock<std::mutex> lock(mutex);
-      ++ready;
-      cv.notify_all();
-      cv.wait(lock, [&] { return go; });
-    }
-    if (!simulator) return;
-    for (int i = 0; i < o.steps; ++i) {
-      const sim::Action a = walk.next(collided);
-      if (a == sim::Action::MoveForward) {
-        const sim::Pose& p = simulator->pose();
-        r.moves.emplace_back(p.position, p.forward() * config.forward_step);
-      }
-      const sim::Observation& obs = simulator->step(a);
-      collided = obs.collided;
-      r.collisions += collided ? 1 : 0;
-      const sim::RenderStats& stats = simulator->renderer()->lastStats();
-      r.render_ms_sum += stats.render_ms;
-      r.triangles_sum += static_cast<double>(stats.triangles_drawn);
-      done.fetch_add(1, std::memory_order_relaxed);
-    }
-  };
-
-  // Not parallelFor: the start barrier needs all K simulators running at
-  // once, one per thread, which a shared work queue does not promise.
-  std::vector<std::thread> threads;
-  for (int t = 0; t < k; ++t) threads.emplace_back(worker, t);
-  {
-    std::unique_lock<std::mutex> lock(mutex);
-    cv.wait(lock, [&] { return ready == k; });
-    go = true;
+/// Holds every walker at the start until all K simulators exist and are
+/// warm, so the timed steps of all threads overlap.
+class StartBarrier {
+ public:
+  void arriveAndWait() {
+    std::unique_lock<std::mutex> lock(mutex_);
+    ++ready_;
+    cv_.notify_all();
+    cv_.wait(lock, [&] { return go_; });
   }
-  cv.notify_all();
-  const auto t0 = Clock::now();
-  const long total = static_cast<long>(o.steps) * k;
-  // Progress on stderr for runs longer than a second or so.
+  void releaseWhenAllArrived(int k) {
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      cv_.wait(lock, [&] { return ready_ == k; });
+      go_ = true;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable cv_;
+  int ready_ = 0;
+  bool go_ = false;
+};
+
+/// What the K walkers share: one scene, one collision world, the start.
+struct SimBench {
+  const BenchSimOptions& o;
+  std::shared_ptr<const sim::Scene> scene;
+  std::shared_ptr<const sim::CollisionWorld> world;
+  sim::Pose start;
+  sim::SimulatorConfig config;
+  StartBarrier barrier;
+  std::atomic<long> done{0};  ///< timed steps so far, all threads
+};
+
+/// Thread t's walk: its own simulator, warm-up steps, the barrier, then
+/// o.steps timed steps. A simulator that cannot be made still reaches the
+/// barrier (with r.error set) so the others are not left waiting.
+void walkOnThread(SimBench& b, int t, WorkerResult& r) {
+  r.moves.reserve(static_cast<size_t>(b.o.steps));
+  std::unique_ptr<sim::Simulator> simulator;
+  try {
+    simulator = std::make_unique<sim::Simulator>(b.scene, b.world, b.config);
+    r.backend = simulator->renderer()->backendInfo();
+  } catch (const std::exception& e) {
+    r.error = e.what();
+  }
+  RandomWalk walk(b.o.seed + static_cast<uint64_t>(t));
+  bool collided = false;
+  if (simulator) {
+    simulator->reset(b.start);
+    for (int i = 0; i < kWarmupSteps; ++i) collided = simulator->step(walk.next(collided)).collided;
+  }
+  b.barrier.arriveAndWait();
+  if (!simulator) return;
+  for (int i = 0; i < b.o.steps; ++i) {
+    const sim::Action a = walk.next(collided);
+    if (a == sim::Action::MoveForward) {
+      // Kept for the collision replay, which times collision on its own.
+      const sim::Pose& p = simulator->pose();
+      r.moves.emplace_back(p.position, p.forward() * b.config.forward_step);
+    }
+    const sim::Observation& obs = simulator->step(a);
+    collided = obs.collided;
+    r.collisions += collided ? 1 : 0;
+    const sim::RenderStats& stats = simulator->renderer()->lastStats();
+    r.render_ms_sum += stats.render_ms;
+    r.triangles_sum += static_cast<double>(stats.triangles_drawn);
+    b.done.fetch_add(1, std::memory_order_relaxed);
+  }
+}
+
+/// Waits for the walk to finish (or a thread to fail), with progress on
+/// stderr for runs longer than a second or so.
+void reportUntilDone(const SimBench& b, const std::vector<WorkerResult>& results, long total, Clock::time_point t0) {
   auto last_report = t0;
-  while (done.load() < total) {
+  while (b.done.load() < total) {
     bool failed = false;
     for (const auto& r : results) failed = failed || !r.error.empty();
     if (failed) break;
@@ -204,30 +208,34 @@ void runBenchSim(const BenchSimOptions& o) {
     if (now - last_report > std::chrono::seconds(1)) {
       last_report = now;
       const double s = std::chrono::duration<double>(now - t0).count();
-      const double rate = static_cast<double>(done.load()) / s;
-      std::fprintf(stderr, "bench sim: %ld/%ld steps, %.0f steps/s, ETA %.0f s\n", done.load(), total,
-                   rate, static_cast<double>(total - done.load()) / std::max(rate, 1e-9));
+      const double rate = static_cast<double>(b.done.load()) / s;
+      std::fprintf(stderr, "bench sim: %ld/%ld steps, %.0f steps/s, ETA %.0f s\n", b.done.load(), total, rate,
+                   static_cast<double>(total - b.done.load()) / std::max(rate, 1e-9));
     }
   }
-  for (auto& th : threads) th.join();
-  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  for (const auto& r : results) {
-    if (!r.error.empty()) fail("bench sim: cannot create a simulator: {}", r.error);
-  }
+}
 
-  // Collision cost, timed apart from the walk by replaying its forward moves.
+/// Collision cost per move, microseconds, timed apart from the walk by
+/// replaying its forward moves.
+double replayCollisionUs(const sim::CollisionWorld& world, const std::vector<WorkerResult>& results) {
   size_t move_count = 0;
   const auto c0 = Clock::now();
   for (const auto& r : results) {
     for (const auto& [feet, displacement] : r.moves) {
-      world->move(feet, displacement);
+      world.move(feet, displacement);
       ++move_count;
     }
   }
-  const double collision_us =
-      move_count == 0 ? 0.0
-                      : std::chrono::duration<double, std::micro>(Clock::now() - c0).count() / move_count;
+  return move_count == 0 ? 0.0
+                         : std::chrono::duration<double, std::micro>(Clock::now() - c0).count() / move_count;
+}
 
+/// The printed figures: rates of the timed walk, per-step means over all threads.
+nlohmann::json simFigures(const SimBench& b, const std::vector<WorkerResult>& results, double seconds,
+                          double collision_us) {
+  const BenchSimOptions& o = b.o;
+  const int k = o.threads;
+  const long total = static_cast<long>(o.steps) * k;
   double render_ms = 0.0, triangles_drawn = 0.0;
   size_t collisions = 0;
   for (const auto& r : results) {
@@ -238,24 +246,55 @@ void runBenchSim(const BenchSimOptions& o) {
   render_ms /= static_cast<double>(total);
   triangles_drawn /= static_cast<double>(total);
   const char* lp = std::getenv("LP_NUM_THREADS");
+  return {{"scene", o.scene},
+          {"steps", total},
+          {"threads", k},
+          {"width", o.width},
+          {"height", o.height},
+          {"seconds", seconds},
+          {"steps_per_second", static_cast<double>(total) / seconds},
+          {"steps_per_second_per_thread", static_cast<double>(total) / seconds / k},
+          {"render_ms", render_ms},
+          {"collision_us", collision_us},
+          {"collisions", collisions},
+          {"triangles", b.scene->triangleCount()},
+          {"triangles_drawn", triangles_drawn},
+          {"peak_rss_mb", peakRssMb()},
+          {"backend", results[0].backend},
+          {"lp_num_threads", lp ? lp : ""},
+          {"seed", o.seed}};
+}
 
-  nlohmann::json j = {{"scene", o.scene},
-                      {"steps", total},
-                      {"threads", k},
-                      {"width", o.width},
-                      {"height", o.height},
-                      {"seconds", seconds},
-                      {"steps_per_second", static_cast<double>(total) / seconds},
-                      {"steps_per_second_per_thread", static_cast<double>(total) / seconds / k},
-                      {"render_ms", render_ms},
-                      {"collision_us", collision_us},
-                      {"collisions", collisions},
-                      {"triangles", scene->triangleCount()},
-                      {"triangles_drawn", triangles_drawn},
-                      {"peak_rss_mb", peakRssMb()},
-                      {"backend", results[0].backend},
-                      {"lp_num_threads", lp ? lp : ""},
-                      {"seed", o.seed}};
+void runBenchSim(const BenchSimOptions& o) {
+  if (o.width <= 0 || o.height <= 0) fail("--width/--height {}x{} must be positive", o.width, o.height);
+  if (o.steps <= 0) fail("--steps {} must be positive", o.steps);
+  if (o.threads <= 0 || o.threads > 256) fail("--threads {} must be in 1..256", o.threads);
+
+  SimBench b{o};
+  b.scene = std::make_shared<const sim::Scene>(scenes::loadScene(o.scene, scenes::parseUpAxis(o.up)));
+  b.world = std::make_shared<const sim::CollisionWorld>(*b.scene);
+  b.start = findStart(*b.scene, *b.world);
+  b.config.camera.width = o.width;
+  b.config.camera.height = o.height;
+  sim::Renderer::planThreads(planThreadBudget(o.threads, 0).per_worker, b.config.camera);
+
+  const int k = o.threads;
+  std::vector<WorkerResult> results(static_cast<size_t>(k));
+  // Not parallelFor: the start barrier needs all K simulators running at
+  // once, one per thread, which a shared work queue does not promise.
+  std::vector<std::thread> threads;
+  for (int t = 0; t < k; ++t)
+    threads.emplace_back(walkOnThread, std::ref(b), t, std::ref(results[static_cast<size_t>(t)]));
+  b.barrier.releaseWhenAllArrived(k);
+  const auto t0 = Clock::now();
+  reportUntilDone(b, results, static_cast<long>(o.steps) * k, t0);
+  for (auto& th : threads) th.join();
+  const double seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  for (const auto& r : results) {
+    if (!r.error.empty()) fail("bench sim: cannot create a simulator: {}", r.error);
+  }
+
+  const nlohmann::json j = simFigures(b, results, seconds, replayCollisionUs(*b.world, results));
   if (o.json) {
     std::printf("%s\n", j.dump().c_str());
   } else {

@@ -4,17 +4,17 @@
 // (demos/), optionally with LAVN-layout image folders, or shortest-path
 // walks of image-goal episodes made there (ShortestPathDemos.h). `navbench demos stats DIR [--json] [--heatmap PNG]`: what a set
 // holds and where its clicks fall. `navbench demos show DIR --trajectory N
-// --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (DemoSheet.h).
+// --scenes SDIR --out SHEET.png [--every K]`: a contact sheet (demos/DemoSheet.h).
 #include "apps/Commands.h"
 
 #include "core/AtomicFile.h"
-#include "apps/DemoSheet.h"
 #include "demos/TrainHomes.h"
 #include "core/Error.h"
 #include "core/SeededRng.h"
 #include "core/ThreadBudget.h"
 #include "demos/ClickHeatmap.h"
 #include "demos/DemoGenerator.h"
+#include "demos/DemoSheet.h"
 #include "demos/FrameLoader.h"
 #include "demos/LavnExport.h"
 #include "demos/ShortestPathDemos.h"
@@ -241,7 +241,7 @@ void registerDemosCommand(CLI::App& app) {
   st->add_option("--heatmap", so->heatmap, "click heat map PNG (default DIR/click_heatmap.png)");
   st->add_flag("--json", so->json, "one JSON line");
   st->callback([so] { stats(*so); });
-  auto sh = std::make_shared<DemoSheetRequest>();
+  auto sh = std::make_shared<demos::DemoSheetRequest>();
   CLI::App* show = demos->add_subcommand(
       "show", "contact sheet of every k-th frame of a trajectory with its click, next to the top-down path");
   show->add_option("DIR", sh->set_dir, "demonstration set")->required();
@@ -252,7 +252,7 @@ void registerDemosCommand(CLI::App& app) {
   show->add_option("--out", sh->out, "sheet PNG")->required();
   show->add_option("--every", sh->every, "show every k-th decision (default: about 24 frames)");
   show->callback([sh] {
-    const int n = writeDemoSheet(*sh);
+    const int n = demos::writeDemoSheet(*sh);
     std::printf("wrote %s (%d frames)\n", sh->out.c_str(), n);
   });
 }

@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 
 namespace navbench::app {
 
@@ -65,21 +66,19 @@ struct GenerateOptions {
   bool mpi = false;
 };
 
-void runGenerate(const GenerateOptions& o) {
-  const auto t0 = Clock::now();
-  episodes::GeneratorConfig config;
-  config.quotas = episodes::presetQuotas(o.preset);  // validates the name first
-  config.seed = o.seed;
-  config.threads = o.threads;
-  const scenes::UpAxis up = scenes::parseUpAxis(o.up);
-  const auto files = sceneFiles(o.scenes_dir);
-  const episodes::GeneratorShard shard = o.mpi ? mpiGeneratorShard() : episodes::GeneratorShard{};
-  const std::string who = shard.ranks > 1 ? fmt::format("rank {}/{}: ", shard.rank, shard.ranks) : "";
+/// "rank R/N: " in front of a rank's own lines under MPI, "" alone.
+std::string rankPrefix(const episodes::GeneratorShard& shard) {
+  return shard.ranks > 1 ? fmt::format("rank {}/{}: ", shard.rank, shard.ranks) : "";
+}
 
-  SceneCache cache(up, config.sim.agent);
+/// The generator's scenes, in file order; only this rank's are loaded (the
+/// cache owns them for the whole run), the others keep just their names.
+std::vector<episodes::GeneratorScene> prepareScenes(const std::vector<fs::path>& files,
+                                                    const episodes::GeneratorShard& shard, SceneCache& cache) {
+  const std::string who = rankPrefix(shard);
   std::vector<episodes::GeneratorScene> scenes;
   for (size_t i = 0; i < files.size(); ++i) {
-    if (!shard.owns(i)) {  // another rank's: only its name is needed here
+    if (!shard.owns(i)) {
       scenes.push_back({files[i].filename().string(), nullptr, nullptr, nullptr});
       continue;
     }
@@ -89,36 +88,37 @@ void runGenerate(const GenerateOptions& o) {
                  who.c_str(), i + 1, files.size(), files[i].filename().c_str(), res->load_seconds,
                  res->space->navigableArea(), res->space->islands().size());
   }
-  const double prepare_seconds = secondsSince(t0);
+  return scenes;
+}
 
-  const auto t1 = Clock::now();
-  auto last = Clock::now() - std::chrono::seconds(10);
-  episodes::EpisodeGenerator generator(config);
-  const auto eps = generator.generate(
-      scenes,
-      [&](int done, int total) {
-        const auto now = Clock::now();
-        if (done < total && now - last < std::chrono::seconds(2)) return;
-        last = now;
-        const double elapsed = secondsSince(t1);
-        const double rate = elapsed > 0 ? done / elapsed : 0.0;
-        const double eta = rate > 0 ? (total - done) / rate : -1.0;
-        if (shard.ranks > 1) {  // this rank's own scenes' share of the total
-          std::fprintf(stderr, "navbench: %sepisodes %d of ~%d, %.2f episodes/s, elapsed %s\n", who.c_str(), done,
-                       total / shard.ranks, rate, formatDuration(elapsed).c_str());
-          return;
-        }
-        std::fprintf(stderr, "navbench: episodes %d/%d (%.1f%%), %.2f episodes/s, elapsed %s, ETA %s\n", done,
-                     total, total > 0 ? 100.0 * done / total : 100.0, rate, formatDuration(elapsed).c_str(),
-                     formatDuration(eta).c_str());
-      },
-      shard);
-  const double generate_seconds = secondsSince(t1);
-  if (shard.rank != 0) return;  // every rank holds the same episodes; rank 0 writes them
-  episodes::writeDataset(o.out_dir, eps);
+/// Progress on stderr every 2 s and at the end. Under MPI a rank only sees
+/// its own scenes, so it reports its share of the total and no ETA.
+episodes::GeneratorProgress generationProgress(const episodes::GeneratorShard& shard, Clock::time_point t1) {
+  auto last = std::make_shared<Clock::time_point>(Clock::now() - std::chrono::seconds(10));
+  return [ranks = shard.ranks, t1, last, who = rankPrefix(shard)](int done, int total) {
+    const auto now = Clock::now();
+    if (done < total && now - *last < std::chrono::seconds(2)) return;
+    *last = now;
+    const double elapsed = secondsSince(t1);
+    const double rate = elapsed > 0 ? done / elapsed : 0.0;
+    const double eta = rate > 0 ? (total - done) / rate : -1.0;
+    if (ranks > 1) {
+      std::fprintf(stderr, "navbench: %sepisodes %d of ~%d, %.2f episodes/s, elapsed %s\n", who.c_str(), done,
+                   total / ranks, rate, formatDuration(elapsed).c_str());
+      return;
+    }
+    std::fprintf(stderr, "navbench: episodes %d/%d (%.1f%%), %.2f episodes/s, elapsed %s, ETA %s\n", done, total,
+                 total > 0 ? 100.0 * done / total : 100.0, rate, formatDuration(elapsed).c_str(),
+                 formatDuration(eta).c_str());
+  };
+}
 
-  // Provenance beside the split files; no clock values, so the same seed and
-  // scenes give a byte-identical directory.
+/// generation.json: provenance beside the split files. No clock values, so
+/// the same seed and scenes give a byte-identical directory.
+nlohmann::ordered_json generationManifest(const GenerateOptions& o, const episodes::GeneratorConfig& config,
+                                          const std::vector<episodes::GeneratorScene>& scenes,
+                                          const std::vector<episodes::Episode>& eps,
+                                          const episodes::SplitQuotas& shortfall) {
   nlohmann::ordered_json manifest;
   manifest["generator"] = "navbench episodes generate";
   manifest["protocol"] = "NRNS generate_test_instances.py";
@@ -129,23 +129,46 @@ void runGenerate(const GenerateOptions& o) {
   for (const auto& s : scenes) scene_list.push_back(s.scene_id);
   manifest["scenes"] = scene_list;
   nlohmann::ordered_json splits = nlohmann::ordered_json::array();
-  int missing = 0;
   for (const auto& split : episodes::kAllSplits) {
     int n = 0;
     for (const auto& e : eps) n += e.split() == split ? 1 : 0;
     const int k = split.index();
-    missing += generator.shortfall()[k];
     splits.push_back({{"path_type", pathTypeName(split.path_type)},
                       {"difficulty", difficultyName(split.difficulty)},
                       {"file", fs::relative(episodes::splitPath(o.out_dir, split), o.out_dir).string()},
                       {"wanted", config.quotas[k]},
                       {"episodes", n},
-                      {"shortfall", generator.shortfall()[k]}});
+                      {"shortfall", shortfall[k]}});
   }
   manifest["splits"] = splits;
   manifest["episodes"] = eps.size();
+  return manifest;
+}
+
+void runGenerate(const GenerateOptions& o) {
+  const auto t0 = Clock::now();
+  episodes::GeneratorConfig config;
+  config.quotas = episodes::presetQuotas(o.preset);  // validates the name first
+  config.seed = o.seed;
+  config.threads = o.threads;
+  const scenes::UpAxis up = scenes::parseUpAxis(o.up);
+  const auto files = sceneFiles(o.scenes_dir);
+  const episodes::GeneratorShard shard = o.mpi ? mpiGeneratorShard() : episodes::GeneratorShard{};
+  SceneCache cache(up, config.sim.agent);
+  const std::vector<episodes::GeneratorScene> scenes = prepareScenes(files, shard, cache);
+  const double prepare_seconds = secondsSince(t0);
+
+  const auto t1 = Clock::now();
+  episodes::EpisodeGenerator generator(config);
+  const auto eps = generator.generate(scenes, generationProgress(shard, t1), shard);
+  const double generate_seconds = secondsSince(t1);
+  if (shard.rank != 0) return;  // every rank holds the same episodes; rank 0 writes them
+  episodes::writeDataset(o.out_dir, eps);
+  const nlohmann::ordered_json manifest = generationManifest(o, config, scenes, eps, generator.shortfall());
   std::ofstream(fs::path(o.out_dir) / "generation.json") << manifest.dump(2) << "\n";
 
+  int missing = 0;
+  for (const auto& split : episodes::kAllSplits) missing += generator.shortfall()[split.index()];
   if (missing > 0) {
     std::fprintf(stderr, "navbench: warning: %d episodes of the %s preset could not be placed in these scenes\n",
                  missing, o.preset.c_str());

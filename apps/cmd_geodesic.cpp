@@ -24,6 +24,7 @@
 #include <cstdlib>
 #include <iostream>
 #include <memory>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -148,38 +149,44 @@ double quantile(const std::vector<double>& sorted, double q) {
   return sorted[static_cast<size_t>(std::round(q * static_cast<double>(sorted.size() - 1)))];
 }
 
-void runBenchGeodesic(const BenchOptions& o) {
-  if (o.queries < 1) fail("--queries: must be at least 1, got {}", o.queries);
-  const Prepared p = prepare(o.scene);
-  const double prepare_seconds = p.navigable_seconds + p.geodesic->prepareSeconds();
-  std::fprintf(stderr, "bench geodesic: %s prepared in %.2f s (navigable %.2f s, roadmap %.2f s, %zu milestones)\n",
-               o.scene.scene.c_str(), prepare_seconds, p.navigable_seconds, p.geodesic->prepareSeconds(),
-               p.geodesic->roadmapVertices());
+using Pairs = std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>>;
 
-  // Query pairs on one island each (both ends reachable), islands of radius
-  // >= min_island_radius as episode generation uses.
-  std::mt19937_64 rng(o.seed);
-  std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> pairs;
-  std::vector<float> stored;  // length_shortest of the dataset's episodes (--episodes)
+/// The query pairs, and with --episodes each pair's stored length_shortest.
+struct QueryPairs {
+  Pairs pairs;
+  std::vector<float> stored;
+};
+
+/// With --episodes, the dataset's episodes in this scene (so their stored
+/// lengths can be compared); otherwise random pairs on one island each (both
+/// ends reachable), islands of radius >= min_island_radius as episode
+/// generation uses.
+QueryPairs queryPairs(const BenchOptions& o, const Prepared& p) {
+  QueryPairs q;
   if (!o.episodes.empty()) {
-    // The dataset's episodes in this scene (scene ids end in the file name).
+    // Scene ids end in the file name.
     const std::string file = std::filesystem::path(o.scene.scene).filename().string();
     for (const episodes::Episode& e : episodes::readDataset(o.episodes)) {
       const std::string id = e.scene_id;
       if (id.size() < file.size() || id.compare(id.size() - file.size(), file.size(), file) != 0) continue;
-      if (static_cast<int>(pairs.size()) >= o.queries) break;
-      pairs.push_back({e.start.toPose().position, e.goal.toPose().position});
-      stored.push_back(static_cast<float>(e.length_shortest));
+      if (static_cast<int>(q.pairs.size()) >= o.queries) break;
+      q.pairs.push_back({e.start.toPose().position, e.goal.toPose().position});
+      q.stored.push_back(static_cast<float>(e.length_shortest));
     }
-    if (pairs.empty()) fail("--episodes {}: no episode in scene '{}'", o.episodes, file);
-  } else {
-    for (int i = 0; i < o.queries; ++i) {
-      const Eigen::Vector3f a = p.space->sample(rng, o.min_island_radius);
-      pairs.push_back({a, p.space->sampleOnIsland(rng, p.space->islandOf(a))});
-    }
+    if (q.pairs.empty()) fail("--episodes {}: no episode in scene '{}'", o.episodes, file);
+    return q;
   }
+  std::mt19937_64 rng(o.seed);
+  for (int i = 0; i < o.queries; ++i) {
+    const Eigen::Vector3f a = p.space->sample(rng, o.min_island_radius);
+    q.pairs.push_back({a, p.space->sampleOnIsland(rng, p.space->islandOf(a))});
+  }
+  return q;
+}
 
-  std::vector<float> geo(pairs.size()), ref(pairs.size());
+/// The timed geodesic queries, with progress on stderr for long runs.
+std::vector<float> timedQueries(const Prepared& p, const Pairs& pairs, double& seconds) {
+  std::vector<float> geo(pairs.size());
   const auto tq = Clock::now();
   auto last_report = tq;
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -191,29 +198,68 @@ void runBenchGeodesic(const BenchOptions& o) {
                    static_cast<double>(pairs.size() - i - 1) / rate);
     }
   }
-  const double query_seconds = secondsSince(tq);
+  seconds = secondsSince(tq);
+  return geo;
+}
 
+/// Geodesic against the exact visibility-graph reference on every pair.
+struct ExactComparison {
+  std::vector<double> errors;  ///< geodesic / exact - 1, sorted
+  int below_straight = 0, below_exact = 0, unreachable = 0, over_1pct = 0;
+  double sum = 0.0;
+  double reference_seconds = 0.0;
+};
+
+ExactComparison compareWithExact(const Prepared& p, const Pairs& pairs, const std::vector<float>& geo) {
+  ExactComparison c;
+  std::vector<float> ref(pairs.size());
   const auto tr = Clock::now();
   nav::VisibilityGraph exact(p.space, p.geodesic->config().max_snap_distance);
   for (size_t i = 0; i < pairs.size(); ++i) ref[i] = exact.distance(pairs[i].first, pairs[i].second);
-  const double reference_seconds = secondsSince(tr);
+  c.reference_seconds = secondsSince(tr);
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    if (!std::isfinite(geo[i]) || !std::isfinite(ref[i])) {
+      ++c.unreachable;
+      continue;
+    }
+    const float straight = (pairs[i].first - pairs[i].second).norm();
+    if (geo[i] < straight - 1e-4f) ++c.below_straight;
+    if (geo[i] < ref[i] - 1e-4f) ++c.below_exact;
+    const double e = ref[i] > 1e-6f ? static_cast<double>(geo[i]) / ref[i] - 1.0 : 0.0;
+    if (e > 0.01) ++c.over_1pct;
+    c.sum += e;
+    c.errors.push_back(e);
+  }
+  std::sort(c.errors.begin(), c.errors.end());
+  return c;
+}
 
-  // The independent reference (1 cm raster of the mesh slice, see
-  // nav/RasterReference.h) on the first --reference-queries pairs.
+/// Geodesic against the independent reference (a raster of the mesh slice,
+/// nav/RasterReference.h) on the first --reference-queries pairs.
+struct IndependentComparison {
+  std::vector<double> signed_errors;          ///< geodesic / independent - 1, sorted
+  std::vector<double> abs_errors;             ///< their magnitudes, sorted
+  std::vector<double> stored_vs_independent;  ///< with --episodes, unsorted
+  nlohmann::json worst = nlohmann::json::array();  ///< the largest |error| pairs, for a look
+  int shorter = 0, disagree = 0, not_flat = 0;
+  double seconds = 0.0;
+};
+
+IndependentComparison compareWithIndependent(const BenchOptions& o, const Prepared& p, const QueryPairs& q,
+                                             const std::vector<float>& geo) {
+  IndependentComparison c;
+  const Pairs& pairs = q.pairs;
   const auto ti = Clock::now();
+  // One raster per floor height (in mm), built on first use.
   std::map<long, std::unique_ptr<nav::RasterReference>> rasters;
-  std::vector<double> independent, stored_vs_independent;
-  nlohmann::json worst = nlohmann::json::array();  // the largest |error| pairs, for a look
   std::vector<std::pair<double, nlohmann::json>> cases;
-  int shorter_than_independent = 0, independent_disagree = 0;
   const size_t n_ref = std::min<size_t>(pairs.size(), static_cast<size_t>(std::max(0, o.reference_queries)));
-  int independent_not_flat = 0;
   for (size_t i = 0; i < n_ref; ++i) {
     // The reference slices one flat floor: pairs on ramps, stairs or uneven
     // furniture tops (cell regions) are left out and counted.
     const int island = p.space->islandOf(pairs[i].first);
     if (island < 0 || !p.space->regions()[p.space->regionOfIsland(island)].exact) {
-      ++independent_not_flat;
+      ++c.not_flat;
       continue;
     }
     const float floor_y = p.space->floorHeight(pairs[i].first);
@@ -229,45 +275,86 @@ void runBenchGeodesic(const BenchOptions& o) {
                             {"error", e}};
     };
     if (std::isfinite(r) != std::isfinite(geo[i])) {
-      ++independent_disagree;
+      ++c.disagree;
       cases.push_back({1e9, pair_json(std::numeric_limits<double>::quiet_NaN())});
       continue;
     }
     if (!std::isfinite(r) || r < 1e-6f) continue;
     const double e = static_cast<double>(geo[i]) / r - 1.0;
     cases.push_back({std::fabs(e), pair_json(e)});
-    if (e < -0.005) ++shorter_than_independent;
-    independent.push_back(e);
-    if (!stored.empty()) stored_vs_independent.push_back(static_cast<double>(stored[i]) / r - 1.0);
+    if (e < -0.005) ++c.shorter;
+    c.signed_errors.push_back(e);
+    if (!q.stored.empty()) c.stored_vs_independent.push_back(static_cast<double>(q.stored[i]) / r - 1.0);
     std::fprintf(stderr, "bench geodesic: independent reference %zu/%zu\r", i + 1, n_ref);
   }
   if (n_ref) std::fprintf(stderr, "\n");
-  const double independent_seconds = secondsSince(ti);
+  c.seconds = secondsSince(ti);
   std::sort(cases.begin(), cases.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
-  for (size_t k = 0; k < cases.size() && k < 5; ++k) worst.push_back(cases[k].second);
-  std::vector<double> abs_independent;
-  for (double e : independent) abs_independent.push_back(std::fabs(e));
-  std::sort(independent.begin(), independent.end());
-  std::sort(abs_independent.begin(), abs_independent.end());
+  for (size_t k = 0; k < cases.size() && k < 5; ++k) c.worst.push_back(cases[k].second);
+  for (double e : c.signed_errors) c.abs_errors.push_back(std::fabs(e));
+  std::sort(c.signed_errors.begin(), c.signed_errors.end());
+  std::sort(c.abs_errors.begin(), c.abs_errors.end());
+  return c;
+}
 
-  std::vector<double> errors;
-  int below_straight = 0, below_exact = 0, unreachable = 0, over_1pct = 0;
-  double sum = 0.0;
-  for (size_t i = 0; i < pairs.size(); ++i) {
-    if (!std::isfinite(geo[i]) || !std::isfinite(ref[i])) {
-      ++unreachable;
-      continue;
-    }
-    const float straight = (pairs[i].first - pairs[i].second).norm();
-    if (geo[i] < straight - 1e-4f) ++below_straight;
-    if (geo[i] < ref[i] - 1e-4f) ++below_exact;
-    const double e = ref[i] > 1e-6f ? static_cast<double>(geo[i]) / ref[i] - 1.0 : 0.0;
-    if (e > 0.01) ++over_1pct;
-    sum += e;
-    errors.push_back(e);
-  }
-  std::sort(errors.begin(), errors.end());
+void addExactFigures(nlohmann::json& j, const ExactComparison& c) {
+  const std::vector<double>& errors = c.errors;
+  j["error_vs_exact_median"] = quantile(errors, 0.5);
+  j["error_vs_exact_p99"] = quantile(errors, 0.99);
+  j["error_vs_exact_max"] = errors.empty() ? 0.0 : errors.back();
+  j["error_vs_exact_mean"] = errors.empty() ? 0.0 : c.sum / static_cast<double>(errors.size());
+  j["fraction_over_1pct"] = errors.empty() ? 0.0 : static_cast<double>(c.over_1pct) / static_cast<double>(errors.size());
+  j["shorter_than_straight_line"] = c.below_straight;
+  j["shorter_than_exact"] = c.below_exact;
+  j["unreachable"] = c.unreachable;
+}
 
+void addIndependentFigures(nlohmann::json& j, const BenchOptions& o, const IndependentComparison& c) {
+  j["independent_queries"] = c.signed_errors.size();
+  j["independent_resolution"] = o.reference_resolution;
+  j["independent_seconds"] = c.seconds;
+  j["error_vs_independent_median"] = quantile(c.abs_errors, 0.5);
+  j["error_vs_independent_p99"] = quantile(c.abs_errors, 0.99);
+  j["error_vs_independent_signed_min"] = c.signed_errors.empty() ? 0.0 : c.signed_errors.front();
+  j["error_vs_independent_signed_max"] = c.signed_errors.empty() ? 0.0 : c.signed_errors.back();
+  j["shorter_than_independent_by_0.5pct"] = c.shorter;
+  j["reachability_disagrees_with_independent"] = c.disagree;
+  j["independent_worst"] = c.worst;
+  j["independent_skipped_not_flat"] = c.not_flat;
+}
+
+/// With --episodes: how the dataset's stored length_shortest compares (signed: + = longer).
+void addStoredFigures(nlohmann::json& j, const BenchOptions& o, const std::vector<float>& stored,
+                      const std::vector<float>& geo, std::vector<double> stored_vs_independent) {
+  std::vector<double> change;
+  for (size_t i = 0; i < stored.size(); ++i)
+    if (std::isfinite(geo[i]) && geo[i] > 0) change.push_back(static_cast<double>(stored[i]) / geo[i] - 1.0);
+  std::sort(change.begin(), change.end());
+  std::sort(stored_vs_independent.begin(), stored_vs_independent.end());
+  j["episodes"] = o.episodes;
+  j["stored_vs_geodesic_median"] = quantile(change, 0.5);
+  j["stored_vs_geodesic_p95"] = quantile(change, 0.95);
+  j["stored_vs_geodesic_max"] = change.empty() ? 0.0 : change.back();
+  j["stored_vs_independent_median"] = quantile(stored_vs_independent, 0.5);
+  j["stored_vs_independent_p95"] = quantile(stored_vs_independent, 0.95);
+  j["stored_vs_independent_p99"] = quantile(stored_vs_independent, 0.99);
+  j["stored_vs_independent_max"] = stored_vs_independent.empty() ? 0.0 : stored_vs_independent.back();
+}
+
+void runBenchGeodesic(const BenchOptions& o) {
+  if (o.queries < 1) fail("--queries: must be at least 1, got {}", o.queries);
+  const Prepared p = prepare(o.scene);
+  const double prepare_seconds = p.navigable_seconds + p.geodesic->prepareSeconds();
+  std::fprintf(stderr, "bench geodesic: %s prepared in %.2f s (navigable %.2f s, roadmap %.2f s, %zu milestones)\n",
+               o.scene.scene.c_str(), prepare_seconds, p.navigable_seconds, p.geodesic->prepareSeconds(),
+               p.geodesic->roadmapVertices());
+  const QueryPairs q = queryPairs(o, p);
+  double query_seconds = 0.0;
+  const std::vector<float> geo = timedQueries(p, q.pairs, query_seconds);
+  const ExactComparison exact = compareWithExact(p, q.pairs, geo);
+  const IndependentComparison independent = compareWithIndependent(o, p, q, geo);
+
+  const double n = static_cast<double>(q.pairs.size());
   nlohmann::json j;
   j["scene"] = o.scene.scene;
   j["triangles"] = p.scene.triangleCount();
@@ -280,45 +367,13 @@ void runBenchGeodesic(const BenchOptions& o) {
   j["prepare_seconds"] = prepare_seconds;
   j["navigable_seconds"] = p.navigable_seconds;
   j["roadmap_seconds"] = p.geodesic->prepareSeconds();
-  j["queries"] = pairs.size();
-  j["queries_per_second"] = static_cast<double>(pairs.size()) / query_seconds;
-  j["ms_per_query"] = 1e3 * query_seconds / static_cast<double>(pairs.size());
-  j["reference_ms_per_query"] = 1e3 * reference_seconds / static_cast<double>(pairs.size());
-  j["error_vs_exact_median"] = quantile(errors, 0.5);
-  j["error_vs_exact_p99"] = quantile(errors, 0.99);
-  j["error_vs_exact_max"] = errors.empty() ? 0.0 : errors.back();
-  j["error_vs_exact_mean"] = errors.empty() ? 0.0 : sum / static_cast<double>(errors.size());
-  j["fraction_over_1pct"] = errors.empty() ? 0.0 : static_cast<double>(over_1pct) / static_cast<double>(errors.size());
-  j["shorter_than_straight_line"] = below_straight;
-  j["shorter_than_exact"] = below_exact;
-  j["unreachable"] = unreachable;
-  j["independent_queries"] = independent.size();
-  j["independent_resolution"] = o.reference_resolution;
-  j["independent_seconds"] = independent_seconds;
-  j["error_vs_independent_median"] = quantile(abs_independent, 0.5);
-  j["error_vs_independent_p99"] = quantile(abs_independent, 0.99);
-  j["error_vs_independent_signed_min"] = independent.empty() ? 0.0 : independent.front();
-  j["error_vs_independent_signed_max"] = independent.empty() ? 0.0 : independent.back();
-  j["shorter_than_independent_by_0.5pct"] = shorter_than_independent;
-  j["reachability_disagrees_with_independent"] = independent_disagree;
-  j["independent_worst"] = worst;
-  j["independent_skipped_not_flat"] = independent_not_flat;
-  if (!stored.empty()) {
-    // How the dataset's stored length_shortest compares (signed: + = longer).
-    std::vector<double> change;
-    for (size_t i = 0; i < stored.size(); ++i)
-      if (std::isfinite(geo[i]) && geo[i] > 0) change.push_back(static_cast<double>(stored[i]) / geo[i] - 1.0);
-    std::sort(change.begin(), change.end());
-    std::sort(stored_vs_independent.begin(), stored_vs_independent.end());
-    j["episodes"] = o.episodes;
-    j["stored_vs_geodesic_median"] = quantile(change, 0.5);
-    j["stored_vs_geodesic_p95"] = quantile(change, 0.95);
-    j["stored_vs_geodesic_max"] = change.empty() ? 0.0 : change.back();
-    j["stored_vs_independent_median"] = quantile(stored_vs_independent, 0.5);
-    j["stored_vs_independent_p95"] = quantile(stored_vs_independent, 0.95);
-    j["stored_vs_independent_p99"] = quantile(stored_vs_independent, 0.99);
-    j["stored_vs_independent_max"] = stored_vs_independent.empty() ? 0.0 : stored_vs_independent.back();
-  }
+  j["queries"] = q.pairs.size();
+  j["queries_per_second"] = n / query_seconds;
+  j["ms_per_query"] = 1e3 * query_seconds / n;
+  j["reference_ms_per_query"] = 1e3 * exact.reference_seconds / n;
+  addExactFigures(j, exact);
+  addIndependentFigures(j, o, independent);
+  if (!q.stored.empty()) addStoredFigures(j, o, q.stored, geo, independent.stored_vs_independent);
   if (o.json) {
     std::cout << j.dump() << "\n";
   } else {

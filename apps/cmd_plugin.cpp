@@ -34,6 +34,15 @@ bool isHelp(const char* a) { return std::strcmp(a, "--help") == 0 || std::strcmp
 
 void registerPluginGroups(CLI::App& app) {
   for (const auto& [group, summary] : kGroups) app.add_subcommand(group, summary)->allow_extras();
+  // `bench --help` is CLI11's (the group has commands of its own); the
+  // plugins' bench commands follow it as a footer, built only when the help
+  // is printed, so other commands never load the plugins for it.
+  app.get_subcommand("bench")->footer([] {
+    std::string list = listing("bench");
+    if (!list.empty()) list = "Plugin subcommands (COMMAND --help for its options):\n" + list;
+    while (!list.empty() && list.back() == '\n') list.pop_back();
+    return list;
+  });
 }
 
 int runPluginCommand(int argc, char** argv, const CLI::App& app, bool& handled) {

@@ -75,8 +75,8 @@ namespace navbench {
 namespace {
 
 // The torch plugin's commands reach the CLI through its registration (no
-// list in apps/): `train` lists every learned agent's, and an unknown one is
-// an error that lists them.
+// list in apps/): `train` lists every learned agent's, `bench --help` the
+// plugins' benchmarks, and an unknown one is an error that lists them.
 TEST(PluginCommands, TrainListsThePluginsCommandsAndRefusesAnUnknownOne) {
   const testing::CliResult help = testing::runCli("train --help");
   EXPECT_EQ(help.code, 0) << help.output;
@@ -88,6 +88,11 @@ TEST(PluginCommands, TrainListsThePluginsCommandsAndRefusesAnUnknownOne) {
   EXPECT_NE(unknown.output.find("feudalnav"), std::string::npos) << unknown.output;
   const testing::CliResult viz = testing::runCli("viz --help");
   EXPECT_NE(viz.output.find("  mpm "), std::string::npos) << viz.output;
+  // `bench --help` lists the plugins' bench commands after the CLI's own.
+  const testing::CliResult bench_help = testing::runCli("bench --help");
+  EXPECT_EQ(bench_help.code, 0) << bench_help.output;
+  EXPECT_NE(bench_help.output.find("  sim "), std::string::npos) << bench_help.output;
+  EXPECT_NE(bench_help.output.find("  hlm "), std::string::npos) << bench_help.output;
   // A plugin's bench command beside the CLI's own.
   const testing::CliResult bench = testing::runCli("bench hlm --help");
   EXPECT_EQ(bench.code, 0) << bench.output;

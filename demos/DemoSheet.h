@@ -11,7 +11,7 @@
 // and that plus columns * tile width wide.
 #include <string>
 
-namespace navbench::app {
+namespace navbench::demos {
 
 inline constexpr int kSheetFrameWidth = 320, kSheetFrameHeight = 240;  ///< pixels of each frame
 inline constexpr int kSheetCaptionHeight = 22;                         ///< pixels under each frame
@@ -37,4 +37,4 @@ int defaultSheetEvery(int decisions);
 /// trajectory's scene_hash, a trajectory without decisions, or every < 0.
 int writeDemoSheet(const DemoSheetRequest& request);
 
-}  // namespace navbench::app
+}  // namespace navbench::demos

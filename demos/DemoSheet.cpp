@@ -1,10 +1,10 @@
-#include "apps/DemoSheet.h"
+#include "demos/DemoSheet.h"
 
-#include "demos/TrainHomes.h"
 #include "core/Error.h"
 #include "core/FileHash.h"
 #include "demos/DemoGenerator.h"
 #include "demos/Trajectory.h"
+#include "demos/TrainHomes.h"
 #include "scenes/MeshLoader.h"
 #include "scenes/TopDown.h"
 #include "sim/ImageIO.h"
@@ -20,7 +20,7 @@
 #include <filesystem>
 #include <memory>
 
-namespace navbench::app {
+namespace navbench::demos {
 
 namespace {
 
@@ -32,7 +32,7 @@ const cv::Scalar kInk{20, 20, 20};
 const cv::Scalar kPaper{255, 255, 255};
 const cv::Scalar kPanel{235, 235, 235};
 
-std::string actionsText(const demos::Decision& d) {
+std::string actionsText(const Decision& d) {
   if (d.actions.count == 0) return "no action";
   std::string out;
   for (int i = 0; i < d.actions.count; ++i) {
@@ -57,7 +57,7 @@ void putLabel(cv::Mat& img, const std::string& text, cv::Point org, double scale
 
 /// One tile: the frame with the click marker and the Det rule's guide ticks,
 /// and a caption "#i room: actions".
-cv::Mat drawTile(const cv::Mat& frame, const demos::Decision& d, int index, const cv::Point2d& click_scale) {
+cv::Mat drawTile(const cv::Mat& frame, const Decision& d, int index, const cv::Point2d& click_scale) {
   cv::Mat tile(kSheetTileHeight, kSheetTileWidth, CV_8UC3, kPaper);
   frame.copyTo(tile(cv::Rect(0, 0, kSheetFrameWidth, kSheetFrameHeight)));
   cv::Mat f = tile(cv::Rect(0, 0, kSheetFrameWidth, kSheetFrameHeight));
@@ -83,7 +83,7 @@ cv::Mat drawTile(const cv::Mat& frame, const demos::Decision& d, int index, cons
 
 /// The map panel: the home from above scaled into a side x side square, the
 /// path, and numbered markers at the shown decisions.
-cv::Mat drawMapPanel(const sim::Scene& scene, const demos::Trajectory& t, const std::vector<int>& shown, int side,
+cv::Mat drawMapPanel(const sim::Scene& scene, const Trajectory& t, const std::vector<int>& shown, int side,
                      const std::string& title) {
   cv::Mat panel(side, side, CV_8UC3, kPanel);
   const int title_h = 28;
@@ -99,7 +99,7 @@ cv::Mat drawMapPanel(const sim::Scene& scene, const demos::Trajectory& t, const 
   map.transform.width = scaled.cols;
   map.transform.height = scaled.rows;
   std::vector<Eigen::Vector3f> path;
-  for (const demos::Decision& d : t.decisions) path.push_back(d.pose.position);
+  for (const Decision& d : t.decisions) path.push_back(d.pose.position);
   if (path.size() >= 2) scenes::drawPolyline(map, path, kPathColor, 2);
   for (int i : shown) {
     const sim::Pose& p = t.decisions[static_cast<size_t>(i)].pose;
@@ -118,13 +118,13 @@ cv::Mat drawMapPanel(const sim::Scene& scene, const demos::Trajectory& t, const 
 int defaultSheetEvery(int decisions) { return std::max(1, (decisions + kSheetFrames - 1) / kSheetFrames); }
 
 int writeDemoSheet(const DemoSheetRequest& r) {
-  const std::vector<std::string> files = demos::demoFiles(r.set_dir);
+  const std::vector<std::string> files = demoFiles(r.set_dir);
   if (r.trajectory < 0 || r.trajectory >= static_cast<int>(files.size()))
     fail("--trajectory {}: set '{}' has {} trajectories (0-{})", r.trajectory, r.set_dir, files.size(),
          static_cast<int>(files.size()) - 1);
   if (r.every < 0) fail("--every {}: must be >= 1 (or 0 for about {} frames)", r.every, kSheetFrames);
   const std::string& file = files[static_cast<size_t>(r.trajectory)];
-  const demos::Trajectory t = demos::readTrajectory(file);
+  const Trajectory t = readTrajectory(file);
   if (t.decisions.empty()) fail("'{}' has no decisions to show", file);
   const fs::path scene_path = fs::path(r.scenes) / t.scene_id;
   if (!fs::is_regular_file(scene_path))
@@ -148,7 +148,7 @@ int writeDemoSheet(const DemoSheetRequest& r) {
   config.camera.height = kSheetFrameHeight;
   config.depth = false;
   sim::Simulator simulator(scene, collision, config);
-  const std::array<int, 2> click_size = demos::demoClickSize(r.set_dir);
+  const std::array<int, 2> click_size = demoClickSize(r.set_dir);
   const cv::Point2d click_scale(static_cast<double>(kSheetFrameWidth) / click_size[0],
                                 static_cast<double>(kSheetFrameHeight) / click_size[1]);
 
@@ -158,7 +158,7 @@ int writeDemoSheet(const DemoSheetRequest& r) {
                                         t.coverage, every);
   drawMapPanel(*scene, t, shown, height, title).copyTo(sheet(cv::Rect(0, 0, height, height)));
   for (int k = 0; k < n; ++k) {
-    const demos::Decision& d = t.decisions[static_cast<size_t>(shown[static_cast<size_t>(k)])];
+    const Decision& d = t.decisions[static_cast<size_t>(shown[static_cast<size_t>(k)])];
     const cv::Mat tile = drawTile(simulator.reset(d.pose).rgb, d, shown[static_cast<size_t>(k)], click_scale);
     tile.copyTo(sheet(cv::Rect(height + (k % cols) * kSheetTileWidth, (k / cols) * kSheetTileHeight,
                                kSheetTileWidth, kSheetTileHeight)));
@@ -169,4 +169,4 @@ int writeDemoSheet(const DemoSheetRequest& r) {
   return n;
 }
 
-}  // namespace navbench::app
+}  // namespace navbench::demos
