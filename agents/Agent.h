@@ -17,6 +17,7 @@
 #include "sim/Observation.h"
 #include "sim/Pose.h"
 
+#include <Eigen/Core>
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -70,6 +71,9 @@ class PrivilegedInfo {
   virtual sim::Action shortestPathAction() = 0;
   /// The agent's true pose (meters, radians).
   virtual sim::Pose pose() = 0;
+  /// The geodesic path from the agent's feet to the goal (meters; empty
+  /// when the goal is unreachable).
+  virtual std::vector<Eigen::Vector3f> shortestPathToGoal() = 0;
 };
 
 /// The agent's true pose, for agents whose AgentInfo says uses_pose (as

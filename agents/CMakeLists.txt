@@ -8,6 +8,7 @@ add_library(navbench_agents
   AgentOptions.cpp
   AgentRegistry.cpp
   DetWorker.cpp
+  ClickRule.cpp
   RandomAgent.cpp
   OracleAgent.cpp
 )

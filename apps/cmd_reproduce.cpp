@@ -256,8 +256,10 @@ void writeAndPrintTable(const ReproduceOptions& o, const fs::path& out, const Re
                         Clock::time_point t0) {
   auto rows = metrics::aggregate(results.all);
   for (auto& row : rows)
-    if (const agents::AgentInfo* info = agentCatalog().find(row.agent); info && info->uses_pose)
-      row.agent += metrics::kUsesPoseMark;
+    if (const agents::AgentInfo* info = agentCatalog().find(row.agent)) {
+      if (info->uses_pose) row.agent += metrics::kUsesPoseMark;
+      if (info->privileged) row.agent += metrics::kPrivilegedMark;
+    }
   writeTables(out, rows);
   auto withPaper = rows;
   for (auto& r : metrics::paperTableRows(1)) withPaper.push_back(r);

@@ -51,10 +51,11 @@ RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
                    log.file.string().c_str(), log.duplicates);
     }
     if (log.records.empty()) fail("'{}' holds no episode records", log.file.string());
-    const bool pose = std::filesystem::exists(std::filesystem::path(dir) / eval::kRunConfigFileName) &&
-                      eval::readRunConfig(dir).uses_pose;
+    eval::RunConfig config;  // none: an unmarked row
+    if (std::filesystem::exists(std::filesystem::path(dir) / eval::kRunConfigFileName)) config = eval::readRunConfig(dir);
     for (metrics::TableRow& row : metrics::aggregate(log.records)) {
-      if (pose) row.agent += metrics::kUsesPoseMark;
+      if (config.uses_pose) row.agent += metrics::kUsesPoseMark;
+      if (config.privileged) row.agent += metrics::kPrivilegedMark;
       int invalid = 0;
       for (auto p : kPathTypes) {
         for (auto d : kDifficulties) invalid += row.at(p, metrics::columnOf(d)).invalid;

@@ -2,7 +2,7 @@
 
 #include "core/Error.h"
 #include "core/SeededRng.h"
-#include "demos/CameraModel.h"
+#include "agents/CameraModel.h"
 #include "demos/SeenMap.h"
 
 #include <algorithm>
@@ -13,23 +13,6 @@ namespace navbench::demos {
 
 namespace {
 
-double uniform(std::mt19937_64& rng, double lo, double hi) { return lo + (hi - lo) * uniform01(rng); }
-
-/// Standard normal from two uniforms (Box-Muller): the same on every platform.
-double gaussian(std::mt19937_64& rng) {
-  const double u1 = std::max(uniform01(rng), 1e-300), u2 = uniform01(rng);
-  return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
-}
-
-/// The point `s` meters along `path` (its end when shorter).
-Eigen::Vector3f along(const std::vector<Eigen::Vector3f>& path, double s) {
-  for (size_t i = 1; i < path.size(); ++i) {
-    const double leg = (path[i] - path[i - 1]).norm();
-    if (s <= leg) return path[i - 1] + (path[i] - path[i - 1]) * static_cast<float>(leg > 0 ? s / leg : 0.0);
-    s -= leg;
-  }
-  return path.back();
-}
 
 /// Frontier cells grouped into 8-connected clusters.
 std::vector<std::vector<int32_t>> clusters(const std::vector<int32_t>& frontier, int cols) {
@@ -59,48 +42,6 @@ std::vector<std::vector<int32_t>> clusters(const std::vector<int32_t>& frontier,
 }
 
 }  // namespace
-
-agents::Click expertClick(const std::vector<Eigen::Vector3f>& path, const sim::Pose& pose, float camera_height,
-                          const cv::Mat& depth, const ExpertConfig& c, std::mt19937_64& rng, bool* visible_point) {
-  const sim::CameraSpec& cam = c.click_camera;
-  const double sx = static_cast<double>(depth.cols) / cam.width, sy = static_cast<double>(depth.rows) / cam.height;
-  double s = uniform(rng, c.min_ahead, c.max_ahead);
-  const double eye = uniform(rng, c.min_eye, c.max_eye);
-  // A teleoperator clicks where it can walk straight: past the path's first
-  // bend the chord cuts the corner (or runs over a low table) and the Det
-  // step towards it bumps.
-  if (c.first_leg && path.size() > 1) s = std::min(s, std::max<double>((path[1] - path[0]).norm(), c.min_leg));
-  agents::Click click{0.5 * cam.width, 0.5 * cam.height};
-  bool visible = false, side = false;
-  double side_sign = 1.0;
-  for (int attempt = 0; attempt < 8 && !path.empty(); ++attempt, s *= 0.7) {
-    const Eigen::Vector3f p = along(path, s);
-    const Eigen::Vector3f lifted(p.x(), p.y() + static_cast<float>(eye), p.z());
-    const Projection q = project(lifted, pose, camera_height, cam);
-    if (!q.inImage(cam.width, cam.height)) {
-      // Off the field of view: turn towards it (the side the point is on).
-      side_sign = rightOfHeading(pose, lifted) ? 1.0 : -1.0;
-      side = true;
-      break;
-    }
-    const int u = std::clamp(static_cast<int>(q.u * sx), 0, depth.cols - 1);
-    const int v = std::clamp(static_cast<int>(q.v * sy), 0, depth.rows - 1);
-    const float at = depth.at<float>(v, u);
-    if (at <= 0.0f || at >= q.z - c.visibility_slack) {
-      click = {q.u, q.v};
-      visible = true;
-      break;
-    }
-  }
-  if (!visible) {
-    if (!side) side_sign = 1.0;  // nothing visible ahead: turn right and look again
-    click = {side_sign > 0 ? 0.85 * cam.width : 0.15 * cam.width, 0.5 * cam.height};
-  }
-  if (visible_point) *visible_point = visible;
-  click.u = std::clamp(click.u + c.noise_px * gaussian(rng), 0.0, cam.width - 1.0);
-  click.v = std::clamp(click.v + c.noise_px * gaussian(rng), 0.0, cam.height - 1.0);
-  return click;
-}
 
 ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const nav::Geodesic& planning,
                     const sim::Pose& start, uint64_t seed, const ExpertConfig& c,
@@ -180,14 +121,14 @@ ExpertRun runExpert(sim::Simulator& sim, const nav::NavigableSpace& space, const
     Decision d;
     d.pose = sim.pose();
     if (room_of) d.room = room_of(d.pose.position);
-    d.click = expertClick(path, d.pose, cam_h, obs->depth, c, rng);
+    d.click = agents::pathClick(path, d.pose, cam_h, obs->depth, c, rng);
     const double sx = static_cast<double>(obs->depth.cols) / c.click_camera.width;
     const double sy = static_cast<double>(obs->depth.rows) / c.click_camera.height;
     auto det = [&](const agents::Click& k) { return agents::detWorkerActions({k.u * sx, k.v * sy}, obs->depth); };
     d.actions = det(d.click);
     // Which side the path goes: the turn a side-edge click should make.
     bool path_right =
-        rightOfHeading(d.pose, path.size() > 1 ? path[std::min<size_t>(2, path.size() - 1)] : here);
+        agents::rightOfHeading(d.pose, path.size() > 1 ? path[std::min<size_t>(2, path.size() - 1)] : here);
     // Turning in place for a while (cornered, every step would bump): keep
     // turning one way until a step is free, instead of swinging back and
     // forth as the path's side flips.

@@ -1,6 +1,6 @@
 #include "demos/SeenMap.h"
 
-#include "demos/CameraModel.h"
+#include "agents/CameraModel.h"
 
 #include <algorithm>
 #include <cmath>
@@ -14,7 +14,7 @@ SeenMap::SeenMap(const nav::NavigableSpace& space, int island, float max_range, 
 void SeenMap::observe(const sim::Pose& pose, const cv::Mat& depth, const sim::CameraSpec& camera) {
   if (depth.empty()) return;
   const double half_fov = 0.5 * camera.hfov_deg * M_PI / 180.0;
-  const double f = focalPixels(camera);
+  const double f = agents::focalPixels(camera);
   const int row = depth.rows / 2;
   const Eigen::Vector3f fwd = pose.forward();
   const Eigen::Vector2d ahead(fwd.x(), fwd.z()), right(-fwd.z(), fwd.x());

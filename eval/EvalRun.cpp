@@ -295,8 +295,10 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);
-  if (spec.usesPose())
-    for (auto& row : outcome.table) row.agent += metrics::kUsesPoseMark;
+  for (auto& row : outcome.table) {
+    if (spec.usesPose()) row.agent += metrics::kUsesPoseMark;
+    if (spec.privileged()) row.agent += metrics::kPrivilegedMark;
+  }
   metrics::writeSummary(dir.path(), outcome.records);
   writeTables(dir.path(), outcome.table);
   return outcome;

@@ -46,6 +46,7 @@ class EpisodePrivileged final : public agents::PrivilegedInfo {
   double euclideanToGoal() override { return run_.distanceToGoal(); }  // exactly what success measures
   sim::Action shortestPathAction() override { return follower_.nextAction(sim_.pose(), goal_); }
   sim::Pose pose() override { return sim_.pose(); }
+  std::vector<Eigen::Vector3f> shortestPathToGoal() override { return geodesic_.path(sim_.pose().position, goal_).points; }
 
  private:
   const sim::Simulator& sim_;

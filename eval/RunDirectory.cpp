@@ -276,6 +276,13 @@ RunConfig readRunConfig(const fs::path& run_dir) {
       fail("{}: 'uses_pose' must be true or false, got {}", file.string(), flowText(pose));
     }
   }
+  if (const YAML::Node privileged = root["privileged"]) {
+    try {
+      config.privileged = privileged.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail("{}: 'privileged' must be true or false, got {}", file.string(), flowText(privileged));
+    }
+  }
   for (const auto& option : options) {
     const std::string key = option.first.IsScalar() ? option.first.Scalar() : flowText(option.first);
     config.agent_options[key] = option.second.IsScalar() ? option.second.Scalar() : flowText(option.second);

@@ -105,6 +105,7 @@ struct RunConfig {
   /// sequences and mappings as one-line YAML.
   std::map<std::string, std::string> agent_options;
   bool uses_pose = false;  ///< `uses_pose: true`: the agent read the true pose (tables mark it with a dagger)
+  bool privileged = false;  ///< `privileged: true`: it read ground truth (tables mark it with a double dagger)
   /// `table_columns`: Table 2's module columns as the agent labelled them
   /// (AgentInfo::table_columns; "mpm", "waynet", "llw"); empty when it has none.
   std::map<std::string, std::string> table_columns;

@@ -32,6 +32,9 @@ enum class TableFormat { Markdown, Csv, Latex, Html };
 /// Appended to the row label of an agent that read the true pose (as
 /// NRNS's metric-map baseline did): fair, but not pose-free.
 inline constexpr const char* kUsesPoseMark = " \u2020";
+/// Appended to the row label of an agent that read privileged ground truth
+/// (the oracle, FeudalNav's component oracles): an upper bound, not an entry.
+inline constexpr const char* kPrivilegedMark = " \u2021";
 
 /// "md", "csv", "latex", "html".
 std::string_view tableFormatName(TableFormat format);

@@ -4,11 +4,11 @@
 // the MLP (bc_metric_map); the action is the argmax. Deterministic: no
 // sampling, dropout off.
 #include "agents/bc/BcConfig.h"
+#include "agents/bc/BcManifest.h"
 #include "agents/bc/BcNets.h"
 #include "learn/LatentEncoder.h"
 #include "learn/TorchIo.h"
 #include "core/Error.h"
-#include "core/Json.h"
 #include "core/FileHash.h"
 #include "learn/TorchThreads.h"
 
@@ -45,26 +45,20 @@ class BcModel final : public agents::AgentModel {
   explicit BcModel(const BcOptions& o) : kind(o.kind) {
     learn::configureTorchThreads(o.torch_threads);
     const fs::path dir = fs::path(o.model).parent_path();
-    const nlohmann::json m = learn::readJson(o.model);
-    try {
-      if (m.at("kind").get<std::string>() != bcKindName(kind))
-        fail("'{}' is a {} model, not {}", o.model, m.at("kind").get<std::string>(), bcKindName(kind));
-      preset = bcPresetFromJson(m.at("config"));
-      if (kind == BcKind::MetricMap) map_config = metricMapConfigFromJson(m.at("config").at("map"));
-      const nlohmann::json& e = m.at("encoder");
-      const fs::path hlm = dir / e.at("hlm").get<std::string>();
-      const fs::path weights = hlm / "smog" / "encoder.pt";
-      if (!fs::exists(weights)) fail("'{}': its encoder '{}' is missing", o.model, weights.string());
-      const std::string hash = fileFnv1aHex(weights.string());
-      if (hash != e.at("weights_fnv1a64").get<std::string>())
-        fail("'{}': encoder '{}' has hash {}, the model was trained with {}", o.model, weights.string(), hash,
-             e.at("weights_fnv1a64").get<std::string>());
-      encoder = learn::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
-      const int dim = JsonField(m, o.model).at("config").at("feature_dim").asInt(1, 1 << 16);
-      if (dim != encoder->dimension()) fail("'{}': feature_dim {} but the encoder gives {}", o.model, dim, encoder->dimension());
-    } catch (const nlohmann::json::exception& e) {
-      fail("'{}': malformed BC manifest: {}", o.model, e.what());
-    }
+    const BcManifest m = readBcManifest(o.model);
+    if (m.kind != kind) fail("'{}' is a {} model, not {}", o.model, bcKindName(m.kind), bcKindName(kind));
+    preset = m.preset;
+    if (m.map) map_config = *m.map;
+    const fs::path hlm = dir / m.encoder_hlm;
+    const fs::path weights = hlm / "smog" / "encoder.pt";
+    if (!fs::exists(weights)) fail("'{}': its encoder '{}' is missing", o.model, weights.string());
+    const std::string hash = fileFnv1aHex(weights.string());
+    if (hash != m.encoder_weights_fnv1a64)
+      fail("'{}': encoder '{}' has hash {}, the model was trained with {}", o.model, weights.string(), hash,
+           m.encoder_weights_fnv1a64);
+    encoder = learn::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
+    if (m.feature_dim != encoder->dimension())
+      fail("'{}': feature_dim {} but the encoder gives {}", o.model, m.feature_dim, encoder->dimension());
     if (kind == BcKind::Gru) {
       gru = BcGruNet(encoder->dimension(), preset.hidden);
       learn::loadModule(*gru, dir / "net.pt");

@@ -5,6 +5,7 @@
 # LatentEncoder, the one FeudalNav's high-level manager trains.
 add_library(navbench_bc
   BcConfig.cpp
+  BcManifest.cpp
   MetricMap.cpp
 )
 target_link_libraries(navbench_bc

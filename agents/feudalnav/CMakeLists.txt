@@ -1,6 +1,7 @@
 # FeudalNav, in four targets:
 #  - navbench_feudalnav: its torch-free runtime (the goal check on perception/'s
-#    keypoint matches, the high-level manager's clusters and model interfaces);
+#    keypoint matches, the high-level manager's clusters and model interfaces,
+#    the model directories' manifests);
 #  - navbench_feudalnav_maps (maps.cmake): the landmark Isomap, the memory
 #    proxy map and the lower tiers' configuration and inputs;
 #  - navbench_feudalnav_tiers (tiers.cmake, torch): the networks and the agent's
@@ -15,6 +16,8 @@ add_library(navbench_feudalnav
   GoalThresholds.cpp
   FeudalNavAgentInfo.cpp
   FeudalNavManifest.cpp
+  HlmManifest.cpp
+  WayNetManifest.cpp
 )
 target_link_libraries(navbench_feudalnav
   PUBLIC navbench_agents navbench_sim navbench_perception navbench_feudalnav_maps navbench_learn_headers

@@ -1,14 +1,17 @@
 // The `feudalnav` agent's model and per-episode state (FeudalNavAgent.h).
 #include "agents/feudalnav/FeudalNavAgent.h"
 
+#include "agents/ClickRule.h"
 #include "agents/DetWorker.h"
 #include "agents/feudalnav/FeudalNavManifest.h"
 #include "agents/feudalnav/FeudalNavNets.h"
 #include "agents/feudalnav/GoalMatch.h"
+#include "agents/feudalnav/HlmManifest.h"
 #include "agents/feudalnav/HlmModel.h"
 #include "learn/LatentEncoder.h"
 #include "agents/feudalnav/KeypointClusters.h"
 #include "learn/TorchIo.h"
+#include "agents/feudalnav/WayNetManifest.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "core/Error.h"
 #include "core/Protocol.h"
@@ -20,6 +23,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <deque>
+#include <random>
 #include <filesystem>
 
 namespace navbench::feudalnav {
@@ -56,6 +60,10 @@ class FeudalNavState final : public agents::Agent {
   std::vector<perception::Features> centres;
   std::vector<int> centre_ids;
   cv::Mat crop, view;                     // map view scratch
+  // The component oracles' ground truth (null for FeudalNav itself).
+  agents::PrivilegedInfo* privileged = nullptr;
+  Protocol protocol;
+  std::mt19937_64 rng;                    // the oracle click rule's draws, seeded per episode
 };
 
 class FeudalNavModel final : public agents::AgentModel {
@@ -67,26 +75,26 @@ class FeudalNavModel final : public agents::AgentModel {
     try {
       goal = m.goal;
       const fs::path hlm = dir / m.hlm;
-      const nlohmann::json hm = learn::readJson(hlm / "model.json");
+      const std::string hlm_json = (hlm / "model.json").string();
+      const HlmManifest hm = readHlmManifest(hlm_json);
       encoder = learn::loadLatentEncoder(hlm.string(), "smog", o.torch_threads);
       imitator = loadIsomapImitator(hlm.string(), o.torch_threads);
-      mpm = mpmConfigFromJson(hm.at("config").at("mpm"));
+      if (!hm.mpm) fail("{}: missing field 'config.mpm' (WayNet learned on its map)", hlm_json);
+      mpm = *hm.mpm;
       if (o.map) mpm.variant = *o.map;
-      if (hm.contains("clusters")) cluster_alpha = hm["clusters"].value("alpha", cluster_alpha);
+      cluster_alpha = hm.cluster_alpha.value_or(cluster_alpha);
       const std::string name = wayNetDirName(o.map, o.waynet);
       const fs::path wdir = dir / name;
       if (!fs::exists(wdir / "model.json"))
         fail("FeudalNav model '{}' has no {}: train it with `navbench train feudalnav --waynets {} --resume`",
              dir.string(), name, name.substr(7));
-      const nlohmann::json wm = learn::readJson(wdir / "model.json");
-      waynet_preset = wayNetPresetFromJson(wm.at("config").at("preset"));
+      waynet_preset = readWayNetManifest((wdir / "model.json").string()).preset;
       waynet = WayNet(o.waynet, waynet_preset);
       learn::loadModule(*waynet, wdir / "waynet.pt");
       waynet->eval();
       if (o.worker == WorkerKind::Cl) {
         const fs::path kdir = dir / m.worker;
-        const nlohmann::json km = learn::readJson(kdir / "model.json");
-        worker_preset = workerPresetFromJson(km.at("config").at("preset"));
+        worker_preset = readWorkerManifest((kdir / "model.json").string()).preset;
         worker = WorkerNet(worker_preset);
         learn::loadModule(*worker, kdir / "worker.pt");
         worker->eval();
@@ -125,6 +133,27 @@ class FeudalNavModel final : public agents::AgentModel {
         s.turns = 0;
       }
     }
+    if (options.oracle_stop) oracleStops(agents, actions, errors);
+  }
+  /// The oracle stop: STOP at the first step within the success radius.
+  void oracleStops(const std::vector<agents::Agent*>& agents, std::vector<sim::Action>& actions,
+                   std::vector<std::string>& errors) const {
+    for (size_t i = 0; i < agents.size(); ++i) {
+      auto& s = static_cast<FeudalNavState&>(*agents[i]);
+      if (!errors[i].empty() || !(s.privileged->euclideanToGoal() <= s.protocol.success_radius_m)) continue;
+      actions[i] = sim::Action::Stop;
+      s.last = actions[i];
+      s.pending.clear();
+    }
+  }
+  /// The oracle waypoint's rule: the demonstrations' clicks without their noise.
+  static const agents::ClickRuleConfig& oracleClickRule() {
+    static const agents::ClickRuleConfig rule = [] {
+      agents::ClickRuleConfig c;
+      c.noise_px = 0.0;
+      return c;
+    }();
+    return rule;
   }
   /// One decision for every agent without a pending action, in phases:
   /// frames, features, then per agent the map and the goal check, WayNet
@@ -193,6 +222,11 @@ FeudalNavState::FeudalNavState(const FeudalNavModel& m) : model(m) {
 }
 
 void FeudalNavState::reset(const agents::EpisodeStart& start) {
+  const bool oracle = model.options.oracle_stop || model.options.oracle_waypoint;
+  if (oracle && !start.privileged) fail("FeudalNav's component oracles need privileged information; none was given");
+  privileged = oracle ? start.privileged : nullptr;
+  protocol = start.protocol;
+  rng.seed(start.seed);
   if (map) map->reset();
   frames.clear();
   pending.clear();
@@ -264,7 +298,20 @@ void FeudalNavModel::decide(const std::vector<agents::Agent*>& agents, const std
       decided[i] = 1;
     }
   }
-  runWayNet(agents, need_waynet, waypoint);
+  if (options.oracle_waypoint) {
+    for (size_t i : need_waynet) {
+      auto& s = static_cast<FeudalNavState&>(*agents[i]);
+      try {
+        waypoint[i] = agents::pathClick(s.privileged->shortestPathToGoal(), s.privileged->pose(),
+                                        s.protocol.camera_height_m, obs[i].depth, oracleClickRule(), s.rng);
+      } catch (const std::exception& e) {
+        errors[i] = e.what();
+        decided[i] = 1;
+      }
+    }
+  } else {
+    runWayNet(agents, need_waynet, waypoint);
+  }
   std::vector<size_t> acting;
   for (size_t i : deciders)
     if (!decided[i]) acting.push_back(i);
@@ -336,7 +383,7 @@ FeudalNavModel::GoalCheck FeudalNavModel::checkGoal(FeudalNavState& s, const age
   FrameMemo* memo = o.memo.get();
   const GoalEvidence e = goalEvidence(*matcher, describeForGoal(o.rgb, memo), o.depth, s.goal, goal,
                                       std::min(goal.alpha_k, goal.alpha_m), memo);
-  if (goalStops(e, goal)) return GoalCheck::Stop;
+  if (!options.oracle_stop && goalStops(e, goal)) return GoalCheck::Stop;  // the oracle stops instead
   if (!goalOverrides(e, goal)) return GoalCheck::None;
   waypoint = {e.mean_point.x * kClickWidth / goal.match_width, e.mean_point.y * kClickHeight / goal.match_height};
   return GoalCheck::Override;

@@ -57,16 +57,22 @@ std::map<std::string, std::string> feudalNavTableColumns(const std::map<std::str
 }
 
 agents::AgentInfo describeFeudalNavAgent(
-    std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load, std::string default_model) {
+    std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load, std::string default_model,
+    bool oracle_stop, bool oracle_waypoint) {
   agents::AgentInfo info;
-  info.name = "feudalnav";
+  info.name = std::string("feudalnav") + (oracle_stop ? "+oracle_stop" : "") + (oracle_waypoint ? "+oracle_waypoint" : "");
   info.summary = "FeudalNav: memory proxy map, WayNet, Det/Cl worker, keypoint goal stop (trained, no pose)";
+  info.privileged = oracle_stop || oracle_waypoint;
+  if (oracle_stop) info.summary += "; oracle stop (privileged)";
+  if (oracle_waypoint) info.summary += "; oracle waypoints on the geodesic (privileged)";
   info.sensors = {true, true};
   info.default_model = default_model;
   info.model_kind = "feudalnav";
   info.table_columns = feudalNavTableColumns;
-  info.configure = [load, default_model](agents::AgentOptions& o) {
+  info.configure = [load, default_model, oracle_stop, oracle_waypoint](agents::AgentOptions& o) {
     FeudalNavOptions f;
+    f.oracle_stop = oracle_stop;
+    f.oracle_waypoint = oracle_waypoint;
     f.model = o.getModelFile("model", default_model);
     f.map = parseMapChoice(o.getChoice("mpm", "H", {"none", "H", "C", "A"}));
     f.waynet = parseWayNetInput(o.getChoice("waynet", "rgbd-m", {"rgb", "rgbd", "3rgbd", "rgbd-m", "3rgbd-m"}));

@@ -113,6 +113,13 @@ struct FeudalNavOptions {
   /// click regressor falls into) becomes MOVE_FORWARD where the depth window
   /// is clear, else repeats the previous turn: not in the paper.
   bool no_reversal = true;
+  /// Component oracles (privileged, ‡: upper bounds of a tier, never
+  /// FeudalNav's row). oracle_stop: STOP at the first step within the success
+  /// radius, and never the goal check's own STOP. oracle_waypoint: the
+  /// demonstrations' click rule (agents/ClickRule.h, no noise) on the
+  /// geodesic path replaces WayNet, feeding the same worker.
+  bool oracle_stop = false;
+  bool oracle_waypoint = false;
 };
 
 /// Table 2's 11 rows in the paper's order, as (map, input, worker).

@@ -49,6 +49,7 @@ class ScriptedInfo : public PrivilegedInfo {
   double euclideanToGoal() override { return euclid; }
   sim::Action shortestPathAction() override { return sim::Action::MoveForward; }
   sim::Pose pose() override { return {}; }
+  std::vector<Eigen::Vector3f> shortestPathToGoal() override { return {}; }
 };
 
 }  // namespace

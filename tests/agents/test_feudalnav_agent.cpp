@@ -56,6 +56,33 @@ TEST(FeudalNavShipped, TwoWorkersInBatchesGiveTheSameRecords) {
   EXPECT_EQ(differ, 0);
 }
 
+// The component oracles: privileged runs, marked in the table. With the
+// oracle stop every episode that came within the success radius succeeds
+// (it stops there), and one that never did is not a success; the waypoint
+// oracle walks the geodesic's clicks and with both every episode succeeds
+// on these short quick episodes.
+TEST(FeudalNavOracles, TheOracleStopSucceedsExactlyWhereTheAgentCameWithinTheRadius) {
+  for (const std::string agent : {"feudalnav+oracle_stop", "feudalnav+oracle_stop+oracle_waypoint"}) {
+    const fs::path out = fs::path(::testing::TempDir()) / ("feudalnav_" + agent);
+    fs::remove_all(out);
+    const testing::CliResult r = testing::runCli("eval --agent " + agent + " --episodes " + kData +
+                                                 "/episodes/quick-s0-n3 --scenes " + kData +
+                                                 "/scenes --limit 1 --threads 2 --out " + out.string() +
+                                                 " --progress quiet");
+    ASSERT_EQ(r.code, 0) << r.output;
+    EXPECT_NE(testing::fileBytes(out / "config.yaml").find("privileged: true"), std::string::npos);
+    EXPECT_NE(testing::fileBytes(out / "table.md").find(agent + " \u2021"), std::string::npos);
+    int within = 0;
+    for (const auto& [key, rec] : testing::episodeRecords(out / "episodes.jsonl")) {
+      const bool came = !rec.at("first_step_within_success").is_null();
+      within += came ? 1 : 0;
+      EXPECT_EQ(rec.at("success").get<bool>(), came) << agent << " " << key;
+      if (came) EXPECT_EQ(rec.at("steps").get<int>(), rec.at("first_step_within_success").get<int>() + 1) << key;
+    }
+    EXPECT_GT(within, 0) << agent;
+  }
+}
+
 TEST(FeudalNavShipped, AMissingWayNetIsAClearError) {
   const fs::path cfg = fs::path(::testing::TempDir()) / "feudalnav_c.yaml";
   std::ofstream(cfg) << "mpm: C\nwaynet: rgbd-m\nworker: det\n";

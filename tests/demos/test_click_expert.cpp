@@ -1,6 +1,7 @@
 // The click expert: clicks against hand-checked geometry, and its
 // exploration quality in a generated train home.
-#include "demos/CameraModel.h"
+#include "agents/CameraModel.h"
+#include "agents/ClickRule.h"
 #include "demos/ClickExpert.h"
 
 #include "nav/Geodesic.h"
@@ -25,14 +26,14 @@ TEST(CameraModel, PointAheadAtEyeLevelProjectsToTheCentre) {
   sim::Pose pose;
   pose.position = V(1, 0, 1);
   pose.yaw = 0;  // looking along -z
-  const Projection p = project(V(1, 1.25f, -1), pose, 1.25f, cam);
+  const agents::Projection p = agents::project(V(1, 1.25f, -1), pose, 1.25f, cam);
   EXPECT_NEAR(p.u, 320, 1e-6);
   EXPECT_NEAR(p.v, 240, 1e-6);
   EXPECT_NEAR(p.z, 2, 1e-6);
   // 1 m to the right at 2 m: u = 320 + f / 2 with f = 320 / tan(60 deg).
-  EXPECT_NEAR(project(V(2, 1.25f, -1), pose, 1.25f, cam).u, 320 + 0.5 * 320 / std::tan(M_PI / 3), 1e-4);
+  EXPECT_NEAR(agents::project(V(2, 1.25f, -1), pose, 1.25f, cam).u, 320 + 0.5 * 320 / std::tan(M_PI / 3), 1e-4);
   // A floor point 2 m ahead lands below 0.6 H: Det would not move on it.
-  EXPECT_GT(project(V(1, 0, -1), pose, 1.25f, cam).v, 288);
+  EXPECT_GT(agents::project(V(1, 0, -1), pose, 1.25f, cam).v, 288);
 }
 
 struct Room {
@@ -65,13 +66,13 @@ TEST(ClickExpert, ClicksAreVisibleEyeLevelPointsOrSideEdges) {
   std::mt19937_64 rng(1);
   bool visible = false;
   // Straight ahead 3.5 m: clicked at eye level, near the centre column, above 0.6 H.
-  const agents::Click ahead = expertClick({V(3, 0, 5), V(3, 0, 1.5f)}, sim.pose(), 1.25f, depth, c, rng, &visible);
+  const agents::Click ahead = agents::pathClick({V(3, 0, 5), V(3, 0, 1.5f)}, sim.pose(), 1.25f, depth, c, rng, &visible);
   EXPECT_TRUE(visible);
   EXPECT_NEAR(ahead.u, 320, 2);
   EXPECT_GT(ahead.v, 0.45 * 480 - 1);
   EXPECT_LE(ahead.v, 0.6 * 480);
   // The path goes behind, to the left: a side click at 0.15 W, mid height.
-  const agents::Click behind = expertClick({V(3, 0, 5), V(1, 0, 5.8f)}, sim.pose(), 1.25f, depth, c, rng, &visible);
+  const agents::Click behind = agents::pathClick({V(3, 0, 5), V(1, 0, 5.8f)}, sim.pose(), 1.25f, depth, c, rng, &visible);
   EXPECT_FALSE(visible);
   EXPECT_DOUBLE_EQ(behind.u, 0.15 * 640);
   EXPECT_DOUBLE_EQ(behind.v, 240);

@@ -150,7 +150,8 @@ TEST(Report, ChromiumRendersEveryTableCellWithTheRecordsValues) {
   const std::string dom = runChromium("--dump-dom 'file://" + (fixture().report / "index.html").string() + "'");
   ASSERT_NE(dom.find("<table class=\"results\">"), std::string::npos) << dom.substr(0, 400);
   int checked = 0;
-  for (const auto& [agent, dir] : {std::pair{"random", fixture().random}, std::pair{"oracle", fixture().oracle}}) {
+  // The oracle reads ground truth: its row is marked with a double dagger.
+  for (const auto& [agent, dir] : {std::pair{"random", fixture().random}, std::pair{"oracle \u2021", fixture().oracle}}) {
     for (const auto& [key, value] : cellsOf(dir)) {
       const auto a = key.find('/'), b = key.rfind('/');
       const std::string cell = fmt::format(

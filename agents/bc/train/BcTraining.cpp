@@ -3,9 +3,9 @@
 // each trajectory for bc_metric_map, then learn::Trainer over precomputed
 // inputs (no frames rendered per epoch).
 #include "agents/bc/BcConfig.h"
+#include "agents/bc/BcManifest.h"
 
 #include "core/PortablePath.h"
-#include "core/AtomicFile.h"
 #include "agents/bc/BcNets.h"
 #include "learn/LatentEncoder.h"
 #include "learn/TorchIo.h"
@@ -324,44 +324,37 @@ BcTrainResult trainBc(const demos::DemoFrames& data, const BcTrainRequest& r) {
   result.held_out_accuracy = held_batches.empty() ? std::nan("") : L.score(held_batches).second;
   learn::saveModule(L.module(), out / "net.pt");
 
-  nlohmann::ordered_json m;
-  m["kind"] = bcKindName(r.kind);
-  m["format"] = 1;
-  m["config"] = bcPresetJson(r.preset);
-  m["config"]["seed"] = r.seed;
-  if (r.kind == BcKind::MetricMap) m["config"]["map"] = metricMapConfigJson(r.map);
-  m["config"]["feature_dim"] = encoder->dimension();
-  m["config"]["inflection_coefficient"] = steps.coefficient;
-  m["encoder"] = {{"hlm", fs::relative(encoder_dir, fs::absolute(out)).string()},
-                  {"name", "smog"},
-                  {"frozen", true},
-                  {"weights_fnv1a64", encoder_hash},
-                  {"note", "FeudalNav's SMoG encoder trained in navbench's train homes (no ImageNet weights offline)"}};
-  m["weights_fnv1a64"] = fileFnv1aHex((out / "net.pt").string());
-  m["deviations_from_paper"] =
-      learn::deviationsFromPaper(bcPresetJson(bcPreset("paper", r.kind)), bcPresetJson(r.preset), "preset");
+  BcManifest m;
+  m.kind = r.kind;
+  m.preset = r.preset;
+  m.seed = r.seed;
+  if (r.kind == BcKind::MetricMap) m.map = r.map;
+  m.feature_dim = encoder->dimension();
+  m.inflection_coefficient = steps.coefficient;
+  m.encoder_hlm = fs::relative(encoder_dir, fs::absolute(out)).string();
+  m.encoder_weights_fnv1a64 = encoder_hash;
+  m.weights_fnv1a64 = fileFnv1aHex((out / "net.pt").string());
+  m.deviations_from_paper =
+      learn::deviationsFromPaper(bcPresetJson(bcPreset("paper", r.kind)), bcPresetJson(r.preset), "preset").dump();
   const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
-  m["data"] = {{"demos", pathName(r.demos_dir)},
-               {"manifest_fnv1a64", fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none")},
-               {"trajectories", steps.first.size()},
-               {"steps", data.size()},
-               {"train_trajectories", steps.train.size()},
-               {"held_out_trajectories", steps.held.size()}};
-  nlohmann::json history = nlohmann::json::array();
-  for (const learn::EpochRecord& e : trainer.history())
-    history.push_back({{"epoch", e.epoch}, {"loss", e.loss}, {"val_loss", std::isnan(e.val_loss) ? nlohmann::json() : nlohmann::json(e.val_loss)}, {"seconds", e.seconds}});
-  m["history"] = history;
-  m["train_accuracy"] = result.train_accuracy;
-  m["held_out_accuracy"] = std::isnan(result.held_out_accuracy) ? nlohmann::json() : nlohmann::json(result.held_out_accuracy);
-  m["train_seconds"] = trainer.wallSeconds();
-  m["resumed"] = r.resume;
-  m["resumed_from_epoch"] = trainer.resumedFromEpoch();  // 0: no checkpoint was resumed
-  m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
-  m["provenance"] = r.provenance;
+  m.demos = pathName(r.demos_dir);
+  m.demos_manifest_fnv1a64 = fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none");
+  m.trajectories = steps.first.size();
+  m.steps = data.size();
+  m.train_trajectories = steps.train.size();
+  m.held_out_trajectories = steps.held.size();
+  for (const learn::EpochRecord& e : trainer.history()) m.history.push_back({e.epoch, e.loss, e.seconds, e.val_loss});
+  m.train_accuracy = result.train_accuracy;
+  m.held_out_accuracy = result.held_out_accuracy;
+  m.train_seconds = trainer.wallSeconds();
+  m.resumed = r.resume;
+  m.resumed_from_epoch = trainer.resumedFromEpoch();  // 0: no checkpoint was resumed
+  m.git_revision = r.provenance.value("git_revision", std::string("unknown"));
+  m.provenance = r.provenance.dump();
   result.seconds = learn::secondsSince(t0);
-  m["seconds_this_session"] = result.seconds;
+  m.seconds_this_session = result.seconds;
   result.model_json = (out / "model.json").string();
-  writeFileAtomic(result.model_json, m.dump(2) + "\n");
+  writeBcManifest(result.model_json, m);
   return result;
 }
 

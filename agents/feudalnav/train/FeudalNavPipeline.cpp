@@ -3,7 +3,9 @@
 
 #include "agents/feudalnav/FeudalNavConfig.h"
 #include "agents/feudalnav/FeudalNavManifest.h"
+#include "agents/feudalnav/HlmManifest.h"
 #include "agents/feudalnav/HlmModel.h"
+#include "agents/feudalnav/WayNetManifest.h"
 #include "agents/feudalnav/train/ClickTraining.h"
 #include "agents/feudalnav/train/ClusterDemos.h"
 #include "agents/feudalnav/train/FeudalNavTraining.h"
@@ -19,7 +21,6 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <optional>
 #include <sstream>
@@ -121,7 +122,7 @@ std::vector<std::pair<std::optional<MpmVariant>, WayNetInput>> wayNetsAsked(cons
 void copyHlm(const fs::path& from, const fs::path& to) {
   if (!fs::exists(from / "model.json")) fail("--hlm '{}' holds no trained HLM (no model.json)", from.string());
   fs::create_directories(to / "smog");
-  for (const char* f : {"smog/encoder.pt", "imitator.pt", "features.f32", "clusters.json", "isomap.f32"})
+  for (const char* f : {"smog/encoder.pt", "smog/model.json", "imitator.pt", "features.f32", "clusters.json", "isomap.f32"})
     if (fs::exists(from / f)) fs::copy_file(from / f, to / f, fs::copy_options::overwrite_existing);
   fs::copy_file(from / "model.json", to / "model.json", fs::copy_options::overwrite_existing);  // last: it means done
 }
@@ -159,11 +160,8 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
       trainHlmModel(h);
     }
   }
-  const nlohmann::json hlm_manifest = [&] {
-    std::ifstream in(hlm / "model.json");
-    return nlohmann::json::parse(in);
-  }();
-  const std::vector<std::string> held_out = hlm_manifest.at("data").at("held_out_homes").get<std::vector<std::string>>();
+  const HlmManifest hlm_manifest = readHlmManifest((hlm / "model.json").string());
+  const std::vector<std::string> held_out = hlm_manifest.held_out_homes;
 
   std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
   const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
@@ -200,8 +198,7 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
       dirs.push_back(e.path());
   std::sort(dirs.begin(), dirs.end());
   for (const fs::path& d : dirs) {
-    std::ifstream in(d / "model.json");
-    const nlohmann::json f = nlohmann::json::parse(in).value("figures", nlohmann::json::object());
+    const nlohmann::json f = nlohmann::json::parse(readWayNetManifest((d / "model.json").string()).figures);
     waynets[d.filename().string()] = {{"pixel_error_640x480", f.value("pixel_error_640x480", 0.0)},
                                       {"centre_click_pixel_error", f.value("centre_click_pixel_error", 0.0)}};
   }
@@ -241,14 +238,12 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
   m.preset = o.preset;
   m.waynets = waynets;
   m.goal = goal.config;
-  auto component = [&](const fs::path& dir) {
-    std::ifstream in(dir / "model.json");
-    const nlohmann::json c = nlohmann::json::parse(in);
-    return c.value("deviations_from_paper", nlohmann::json::object());
-  };
-  m.deviations_from_paper["hlm"] = component(hlm);
-  for (const auto& [name, _] : waynets.items()) m.deviations_from_paper[name] = component(out / name);
-  m.deviations_from_paper["worker-cl"] = component(out / "worker-cl");
+  auto deviations = [](const std::string& text) { return nlohmann::json::parse(text); };
+  m.deviations_from_paper["hlm"] = deviations(hlm_manifest.deviations_from_paper);
+  for (const auto& [name, _] : waynets.items())
+    m.deviations_from_paper[name] = deviations(readWayNetManifest((out / name / "model.json").string()).deviations_from_paper);
+  m.deviations_from_paper["worker-cl"] =
+      deviations(readWorkerManifest((out / "worker-cl" / "model.json").string()).deviations_from_paper);
   m.deviations_from_paper["goal"] =
       "alpha_k, alpha_m and psi calibrated on train-home episodes (ORB confidence, not SuperGlue's score; the "
       "paper: 0.7, 0.7, 0.85)";

@@ -11,11 +11,16 @@
 #include <nlohmann/json.hpp>
 
 #include <memory>
+#include <utility>
 
 namespace navbench::feudalnav {
 
 void registerFeudalNavPlugin(agents::PluginRegistry& r) {
-  r.agents.add(describeFeudalNavAgent(&loadFeudalNavModel, NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json"));
+  // FeudalNav, then its component oracles (privileged: the bounds of its stop and waypoint tiers).
+  constexpr std::pair<bool, bool> kVariants[] = {{false, false}, {true, false}, {false, true}, {true, true}};
+  for (const auto& [stop, waypoint] : kVariants)
+    r.agents.add(describeFeudalNavAgent(&loadFeudalNavModel, NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json",
+                                        stop, waypoint));
   const auto provenance = r.provenance_json;
   r.commands.push_back(agents::cliCommand(
       "train", "hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator", [provenance](CLI::App& app) {

@@ -2,10 +2,11 @@
 #include "agents/feudalnav/train/FeudalNavTraining.h"
 
 #include "core/PortablePath.h"
-#include "core/AtomicFile.h"
 
 #include "agents/DetWorker.h"
 #include "agents/feudalnav/FeudalNavNets.h"
+#include "agents/feudalnav/HlmManifest.h"
+#include "agents/feudalnav/WayNetManifest.h"
 #include "agents/feudalnav/train/HlmTraining.h"
 #include "learn/TorchIo.h"
 #include "agents/feudalnav/WayNetView.h"
@@ -80,8 +81,10 @@ std::vector<size_t> withHistory(const std::vector<size_t>& batch, int frames, co
 /// trajectory built along it from the HLM's features through its imitator.
 std::vector<uint8_t> mapViews(const demos::DemoFrames& data, const WayNetTrainRequest& r) {
   const fs::path hlm(r.hlm_dir);
-  const nlohmann::json m = learn::readJson(hlm / "model.json");
-  MemoryProxyMapConfig mc = mpmConfigFromJson(m.at("config").at("mpm"));
+  const std::string hlm_json = (hlm / "model.json").string();
+  const std::optional<MemoryProxyMapConfig> hlm_mpm = readHlmManifest(hlm_json).mpm;
+  if (!hlm_mpm) fail("{}: missing field 'config.mpm' (the map WayNet learns on)", hlm_json);
+  MemoryProxyMapConfig mc = *hlm_mpm;
   mc.variant = *r.map;
   const std::vector<float> features = learn::readFloats(hlm / "features.f32", data.size() * 128);
   std::vector<float> xy;
@@ -190,10 +193,6 @@ void drawFigure4(const demos::DemoFrames& data, const std::vector<size_t>& sampl
   cv::imwrite(path.string(), sheet);
 }
 
-void writeManifest(const fs::path& path, const nlohmann::ordered_json& m) {
-  writeFileAtomic(path.string(), m.dump(2) + "\n");
-}
-
 }  // namespace
 
 WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRequest& r) {
@@ -207,7 +206,7 @@ WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRe
   WayNetTrainResult result;
   result.model_json = (out / "model.json").string();
   if (r.resume && fs::exists(result.model_json)) {
-    result.figures = learn::readJson(result.model_json).value("figures", nlohmann::json::object());
+    result.figures = nlohmann::json::parse(readWayNetManifest(result.model_json).figures);
     return result;
   }
   fs::create_directories(out);
@@ -334,22 +333,25 @@ WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRe
     drawFigure4(data, sample, picked, out / "figure4.png");
   }
 
-  nlohmann::ordered_json m;
-  m["kind"] = "feudalnav_waynet";
-  m["format"] = 1;
-  m["weights"] = "waynet.pt";
-  m["weights_fnv1a64"] = fileFnv1aHex((out / "waynet.pt").string());
-  m["config"] = {{"preset", wayNetPresetJson(p)}, {"input", wayNetInputName(r.input)}, {"mpm", mapChoiceName(r.map)},
-                 {"channels", wayNetChannels(r.input)}, {"output", "sigmoid (u / 640, v / 480)"}, {"loss", "mse"},
-                 {"seed", r.seed}};
-  m["deviations_from_paper"] = learn::deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name");
-  m["data"] = {{"demos", pathName(r.demos_dir)}, {"manifest_fnv1a64", dataManifestHash(r.demos_dir)},
-               {"hlm", fs::absolute(r.hlm_dir).string()},    {"train_decisions", train.size()},
-               {"decisions_per_epoch", per_epoch},            {"held_out_homes", r.held_out_homes}};
-  m["figures"] = figures;
-  m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
-  m["provenance"] = r.provenance;
-  writeManifest(out / "model.json", m);
+  WayNetManifest m;
+  m.weights_fnv1a64 = fileFnv1aHex((out / m.weights).string());
+  m.preset = p;
+  m.input = r.input;
+  m.map = r.map;
+  m.channels = wayNetChannels(r.input);
+  m.seed = r.seed;
+  m.deviations_from_paper =
+      learn::deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name").dump();
+  m.demos = pathName(r.demos_dir);
+  m.demos_manifest_fnv1a64 = dataManifestHash(r.demos_dir);
+  m.hlm = fs::absolute(r.hlm_dir).string();
+  m.train_decisions = train.size();
+  m.decisions_per_epoch = per_epoch;
+  m.held_out_homes = r.held_out_homes;
+  m.figures = figures.dump();
+  m.git_revision = r.provenance.value("git_revision", std::string("unknown"));
+  m.provenance = r.provenance.dump();
+  writeWayNetManifest((out / "model.json").string(), m);
   result.figures = figures;
   return result;
 }
@@ -360,7 +362,7 @@ WorkerTrainResult trainWorker(const demos::DemoFrames& data, const WorkerTrainRe
   WorkerTrainResult result;
   result.model_json = (out / "model.json").string();
   if (r.resume && fs::exists(result.model_json)) {
-    result.figures = learn::readJson(result.model_json).value("figures", nlohmann::json::object());
+    result.figures = nlohmann::json::parse(readWorkerManifest(result.model_json).figures);
     return result;
   }
   fs::create_directories(out);
@@ -487,24 +489,22 @@ WorkerTrainResult trainWorker(const demos::DemoFrames& data, const WorkerTrainRe
   figures["held_out_accuracy_per_epoch"] = val;
   figures["training_seconds"] = trainer.wallSeconds();
 
-  nlohmann::ordered_json m;
-  m["kind"] = "feudalnav_worker_cl";
-  m["format"] = 1;
-  m["weights"] = "worker.pt";
-  m["weights_fnv1a64"] = fileFnv1aHex((out / "worker.pt").string());
-  m["config"] = {{"preset", workerPresetJson(p)},
-                 {"frame", {r.frame_width, r.frame_height}},
-                 {"layers", "depth head d->256, waypoint head 2->32, trunk 288->128->3, PReLU"},
-                 {"loss", "class-weighted cross-entropy"},
-                 {"label", "the decision's first action (forward, left, right)"},
-                 {"seed", r.seed}};
-  m["deviations_from_paper"] = learn::deviationsFromPaper(workerPresetJson(workerPreset("paper")), workerPresetJson(p), "name");
-  m["data"] = {{"demos", pathName(r.demos_dir)}, {"manifest_fnv1a64", dataManifestHash(r.demos_dir)},
-               {"train_decisions", train.size()}, {"held_out_homes", r.held_out_homes}};
-  m["figures"] = figures;
-  m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
-  m["provenance"] = r.provenance;
-  writeManifest(out / "model.json", m);
+  WorkerManifest m;
+  m.weights_fnv1a64 = fileFnv1aHex((out / m.weights).string());
+  m.preset = p;
+  m.frame_width = r.frame_width;
+  m.frame_height = r.frame_height;
+  m.seed = r.seed;
+  m.deviations_from_paper =
+      learn::deviationsFromPaper(workerPresetJson(workerPreset("paper")), workerPresetJson(p), "name").dump();
+  m.demos = pathName(r.demos_dir);
+  m.demos_manifest_fnv1a64 = dataManifestHash(r.demos_dir);
+  m.train_decisions = train.size();
+  m.held_out_homes = r.held_out_homes;
+  m.figures = figures.dump();
+  m.git_revision = r.provenance.value("git_revision", std::string("unknown"));
+  m.provenance = r.provenance.dump();
+  writeWorkerManifest((out / "model.json").string(), m);
   result.figures = figures;
   return result;
 }

@@ -6,6 +6,7 @@
 #include "agents/feudalnav/WayNetView.h"
 #include "learn/LatentEncoder.h"
 #include "core/Error.h"
+#include "core/Json.h"
 #include "demos/TrainHomes.h"
 #include "demos/Trajectory.h"
 #include "episodes/EpisodeGenerator.h"
@@ -22,7 +23,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <limits>
 #include <map>
 
@@ -72,14 +72,13 @@ double cosineDistance(const float* a, const float* b, int n) {
 
 GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
   if (r.resume && fs::exists(r.out)) {
-    std::ifstream in(r.out);
-    nlohmann::json j;
+    const JsonDoc doc = readJsonFile(r.out);
+    const JsonField thresholds = doc.root().at("thresholds");
     try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      fail("'{}': malformed JSON: {}", r.out, e.what());
+      return {goalConfigFromJson(thresholds.raw()), doc.json().dump(2) + "\n"};
+    } catch (const Error& e) {
+      thresholds.fail(std::string("is malformed: ") + e.what());
     }
-    return {goalConfigFromJson(j.at("thresholds")), j.dump(2) + "\n"};
   }
   const auto t0 = std::chrono::steady_clock::now();
   // Train homes only: a test home is refused by its mesh hash.

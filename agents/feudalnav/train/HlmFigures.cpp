@@ -10,6 +10,7 @@
 //    trajectories.
 //  `navbench bench hlm --models MODEL_DIR [--json]`: ms_per_step (encode +
 //    imitator + MPM update + crop) and match_ms.
+#include "agents/feudalnav/HlmManifest.h"
 #include "agents/feudalnav/HlmModel.h"
 
 #include "core/AtomicFile.h"
@@ -38,7 +39,6 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <set>
@@ -50,20 +50,11 @@ namespace {
 namespace fs = std::filesystem;
 using learn::LatentEncoder;
 
-/// model.json of an HLM model directory.
-nlohmann::json readModel(const std::string& dir) {
+/// The manifest of an HLM model directory.
+HlmManifest readModel(const std::string& dir) {
   const fs::path path = fs::path(dir) / "model.json";
-  std::ifstream in(path);
-  if (!in) fail("'{}' is missing: train the model with `navbench train hlm`", path.string());
-  nlohmann::json m;
-  try {
-    m = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    fail("'{}': malformed JSON: {}", path.string(), e.what());
-  }
-  if (m.value("kind", std::string()) != "feudalnav_hlm")
-    fail("'{}' is not an HLM model (kind '{}')", path.string(), m.value("kind", std::string()));
-  return m;
+  if (!fs::exists(path)) fail("'{}' is missing: train the model with `navbench train hlm`", path.string());
+  return readHlmManifest(path.string());
 }
 
 /// The held-out homes' trajectories of a set, with their scenes: frames
@@ -73,8 +64,8 @@ struct HeldOut {
   std::unique_ptr<demos::DemoFrames> frames;
 };
 
-HeldOut loadHeldOut(const std::string& demos_dir, const std::string& scenes_dir, const nlohmann::json& model) {
-  const auto homes = model.at("data").at("held_out_homes").get<std::vector<std::string>>();
+HeldOut loadHeldOut(const std::string& demos_dir, const std::string& scenes_dir, const HlmManifest& model) {
+  const std::vector<std::string>& homes = model.held_out_homes;
   if (homes.empty())
     fail("the model holds no home out of training (train it with --hold-out-every on a set of enough homes)");
   const std::set<std::string> held(homes.begin(), homes.end());
@@ -134,7 +125,7 @@ struct LatentOptions {
 };
 
 void vizLatent(const LatentOptions& o) {
-  const nlohmann::json model = readModel(o.models);
+  const HlmManifest model = readModel(o.models);
   const HeldOut held = loadHeldOut(o.demos, o.scenes, model);
   const demos::DemoFrames& data = *held.frames;
   // Per home: its navigable space and geodesic, and pairs of its decisions.
@@ -219,7 +210,7 @@ void vizLatent(const LatentOptions& o) {
   nlohmann::ordered_json j;
   j["spearman"] = rho;
   j["pairs"] = pairs.size();
-  j["held_out_homes"] = model["data"]["held_out_homes"];
+  j["held_out_homes"] = model.held_out_homes;
   j["frames"] = data.size();
   j["distance"] = {{"latent", "Euclidean between L2-normalised features"},
                    {"truth", "geodesic between the frames' positions (nav::Geodesic)"}};
@@ -261,10 +252,10 @@ struct MpmOptions {
 };
 
 void vizMpm(const MpmOptions& o) {
-  const nlohmann::json model = readModel(o.models);
+  const HlmManifest model = readModel(o.models);
   const HeldOut held = loadHeldOut(o.demos, o.scenes, model);
   const demos::DemoFrames& data = *held.frames;
-  MemoryProxyMapConfig cfg = mpmConfigFromJson(model.at("config").value("mpm", nlohmann::json::object()));
+  MemoryProxyMapConfig cfg = model.mpm.value_or(MemoryProxyMapConfig{});
   std::unique_ptr<LatentEncoder> enc = learn::loadLatentEncoder(o.models, "smog", o.threads);
   std::unique_ptr<IsomapImitator> imitator = loadIsomapImitator(o.models, o.threads);
 
@@ -431,8 +422,8 @@ std::pair<cv::Mat, cv::Mat> matchFrames() {
 
 void benchHlm(const BenchOptions& o) {
   if (o.steps < 1) fail("--steps must be at least 1, got {}", o.steps);
-  const nlohmann::json model = readModel(o.models);
-  const MemoryProxyMapConfig cfg = mpmConfigFromJson(model.at("config").value("mpm", nlohmann::json::object()));
+  const HlmManifest model = readModel(o.models);
+  const MemoryProxyMapConfig cfg = model.mpm.value_or(MemoryProxyMapConfig{});
   std::unique_ptr<LatentEncoder> enc = learn::loadLatentEncoder(o.models, "smog", o.threads);
   std::unique_ptr<IsomapImitator> imitator = loadIsomapImitator(o.models, o.threads);
   ImageBatch frame;

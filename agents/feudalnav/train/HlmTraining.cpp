@@ -5,6 +5,7 @@
 #include "core/PortablePath.h"
 #include "core/AtomicFile.h"
 
+#include "agents/feudalnav/HlmManifest.h"
 #include "agents/feudalnav/ImitatorNet.h"
 #include "agents/feudalnav/LandmarkIsomap.h"
 #include "learn/Contrastive.h"
@@ -511,33 +512,33 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r)
   }
 
   // The manifest, last.
-  nlohmann::ordered_json m;
-  m["kind"] = "feudalnav_hlm";
-  m["format"] = 1;
-  m["config"] = hlmPresetJson(p);
-  m["config"]["seed"] = r.seed;
-  m["config"]["encoder"] = {{"arch", "resnet18"}, {"input", "rgb [0,1]"}, {"feature", "L2-normalised projector output"},
-                            {"dimension", kDimension}};
-  m["config"]["smog"] = {{"momentum", kMomentum}, {"beta", kGroupBeta}, {"tau", kSmogTau}, {"optimizer", "adam"}};
-  m["config"]["moco"] = {{"momentum", kMomentum}, {"tau", kMocoTau}, {"trained", r.baselines}};
-  m["config"]["imitator"] = {{"layers", {kDimension, 256, 2}}, {"activation", "relu"}, {"loss", "mse"},
-                             {"output", "standardised isomap coordinates (1 unit = 1 SD)"}};
+  HlmManifest m;
+  m.preset = p;
+  m.seed = r.seed;
+  m.feature_dimension = kDimension;
+  m.smog_momentum = m.moco_momentum = kMomentum;
+  m.smog_beta = kGroupBeta;
+  m.smog_tau = kSmogTau;
+  m.moco_tau = kMocoTau;
+  m.moco_trained = r.baselines;
+  m.imitator_layers = {kDimension, 256, 2};
   // The map's pixels per imitator unit and sizes: WayNet learns on maps drawn with them.
-  m["config"]["mpm"] = mpmConfigJson(mpm);
-  m["deviations_from_paper"] = learn::deviationsFromPaper(hlmPresetJson(hlmPreset("paper")), hlmPresetJson(p), "preset");
+  m.mpm = mpm;
+  m.deviations_from_paper =
+      learn::deviationsFromPaper(hlmPresetJson(hlmPreset("paper")), hlmPresetJson(p), "preset").dump();
   const fs::path manifest = fs::path(r.demos_dir) / "manifest.json";
-  m["data"] = {{"demos", pathName(r.demos_dir)},
-               {"manifest_fnv1a64", fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none")},
-               {"decisions", data.size()},
-               {"train_decisions", rows.size()},
-               {"held_out_homes", r.held_out_homes}};
-  m["clusters"] = r.clusters_summary;
-  m["stages"] = result.stages;
-  m["imitator_r2"] = result.imitator_r2;
-  m["git_revision"] = r.provenance.value("git_revision", std::string("unknown"));
-  m["provenance"] = r.provenance;
+  m.demos = pathName(r.demos_dir);
+  m.demos_manifest_fnv1a64 = fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none");
+  m.decisions = data.size();
+  m.train_decisions = rows.size();
+  m.held_out_homes = r.held_out_homes;
+  m.clusters = r.clusters_summary.dump();
+  m.stages = result.stages.dump();
+  m.imitator_r2 = result.imitator_r2;
+  m.git_revision = r.provenance.value("git_revision", std::string("unknown"));
+  m.provenance = r.provenance.dump();
   result.model_json = (out / "model.json").string();
-  writeFileAtomic(result.model_json, m.dump(2) + "\n");
+  writeHlmManifest(result.model_json, m);
   return result;
 }
 

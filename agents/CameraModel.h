@@ -1,5 +1,5 @@
 #pragma once
-// The simulator camera as a pinhole (internal to demos/ and its users): square
+// The simulator camera as a pinhole (the click rule, demos/ and their users): square
 // pixels, f = (W/2) / tan(HFOV/2), principal point at the image centre, row 0
 // at the top; the camera sits camera_height above the feet and looks along
 // the pose's forward direction.
@@ -10,7 +10,7 @@
 
 #include <cmath>
 
-namespace navbench::demos {
+namespace navbench::agents {
 
 /// Where a world point lands in the image.
 struct Projection {
@@ -46,4 +46,4 @@ inline bool rightOfHeading(const sim::Pose& pose, const Eigen::Vector3f& p) {
   return -f.z() * d.x() + f.x() * d.z() >= 0.0f;  // d . right, right = (-f.z, f.x) in (x, z)
 }
 
-}  // namespace navbench::demos
+}  // namespace navbench::agents
