@@ -121,7 +121,9 @@ std::string AgentOptions::getModelFile(const std::string& key, const std::string
   std::error_code ec;
   const fs::path abs = fs::weakly_canonical(fs::absolute(p), ec);
   const std::string path = ec ? fs::absolute(p).string() : abs.string();
-  if (!fs::is_regular_file(path)) fail("{}: option '{}': model file '{}' does not exist", source_, key, path);
+  // The non-throwing form: a name too long for the file system is a missing file, not a crash.
+  std::error_code missing;
+  if (!fs::is_regular_file(path, missing)) fail("{}: option '{}': model file '{}' does not exist", source_, key, path);
   impl_->resolved[key] = path;
   model_files_.push_back(path);
   return path;
