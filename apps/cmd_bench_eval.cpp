@@ -151,6 +151,7 @@ struct SoakOptions : BenchOptions {
   size_t sample_every = 50;
   size_t warmup = 0;
   std::string progress = "auto";
+  bool trim = false;
 };
 
 void benchSoak(const SoakOptions& o) {
@@ -161,6 +162,7 @@ void benchSoak(const SoakOptions& o) {
   req.episodes = o.episodes;
   req.sample_every = o.sample_every;
   req.warmup = o.warmup;
+  req.trim_between_passes = o.trim;
   req.progress = o.json && o.progress == "auto" ? Progress::Style::Quiet : parseProgressStyle(o.progress);
   const SoakResult r = runSoak(b.spec, std::move(req));
   nlohmann::ordered_json j = benchJson(o, b, r.stats, r.successes);
@@ -170,6 +172,8 @@ void benchSoak(const SoakOptions& o) {
   j["rss_end_mb"] = r.rss_end_mb;
   j["rss_peak_mb"] = r.rss_peak_mb;
   j["rss_slope_mb_per_1000_episodes"] = r.slope_mb_per_1000;
+  j["rss_slope_stderr_mb_per_1000_episodes"] = r.slope_stderr_mb_per_1000;
+  j["malloc_trim_between_passes"] = o.trim;
   nlohmann::ordered_json samples = nlohmann::ordered_json::array();
   for (const RssSample& s : r.samples) samples.push_back({s.episodes, s.rss_mb});
   j["rss_samples"] = samples;  // [episodes, MiB]
@@ -181,9 +185,10 @@ void benchSoak(const SoakOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
   } else {
     std::printf("bench soak %s: %zu episodes (%zu unique), %lld steps in %.0f s; RSS %.1f MiB after %zu warm-up "
-                "episodes, %.1f MiB at the end, peak %.1f MiB; slope %.3f MiB per 1,000 episodes\n",
+                "episodes, %.1f MiB at the end, peak %.1f MiB; slope %.3f +- %.3f MiB per 1,000 episodes\n",
                 b.spec.name().c_str(), r.stats.episodes, unique, r.stats.steps,
-                r.stats.wall_seconds, r.rss_start_mb, r.warmup, r.rss_end_mb, r.rss_peak_mb, r.slope_mb_per_1000);
+                r.stats.wall_seconds, r.rss_start_mb, r.warmup, r.rss_end_mb, r.rss_peak_mb, r.slope_mb_per_1000,
+                r.slope_stderr_mb_per_1000);
   }
   std::fflush(stdout);
 }
@@ -208,6 +213,7 @@ void registerBenchSoakCommand(CLI::App& bench) {
       ->capture_default_str();
   cmd->add_option("--progress", o->progress, "auto, live, log or quiet (auto is quiet with --json)")
       ->capture_default_str();
+  cmd->add_flag("--trim", o->trim, "malloc_trim(0) before each between-pass sample (what the allocator keeps, given back)");
   cmd->callback([o] { benchSoak(*o); });
 }
 

@@ -4,7 +4,11 @@
 #include "core/ProcessMemory.h"
 #include "eval/SceneCache.h"
 
+#include <malloc.h>
+
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <memory>
 #include <mutex>
 
@@ -16,7 +20,14 @@ double residentMb() { return static_cast<double>(residentBytes()) / (1024.0 * 10
 
 }  // namespace
 
-double rssSlopePer1000(const std::vector<RssSample>& samples, size_t from) {
+namespace {
+
+/// The least-squares line through the samples from `from` on, per episode.
+struct Fit {
+  double slope = 0.0, stderr_slope = 0.0;
+};
+
+Fit fitSamples(const std::vector<RssSample>& samples, size_t from) {
   double n = 0, sx = 0, sy = 0;
   for (const RssSample& s : samples) {
     if (s.episodes < from) continue;
@@ -34,7 +45,26 @@ double rssSlopePer1000(const std::vector<RssSample>& samples, size_t from) {
     sxy += dx * (s.rss_mb - my);
   }
   if (sxx == 0) fail("a memory slope needs samples at more than one episode count");
-  return 1000.0 * sxy / sxx;
+  Fit f;
+  f.slope = sxy / sxx;
+  double ssr = 0;
+  for (const RssSample& s : samples) {
+    if (s.episodes < from) continue;
+    const double r = s.rss_mb - (my + f.slope * (static_cast<double>(s.episodes) - mx));
+    ssr += r * r;
+  }
+  f.stderr_slope = n > 2 ? std::sqrt(ssr / (n - 2) / sxx) : std::numeric_limits<double>::quiet_NaN();
+  return f;
+}
+
+}  // namespace
+
+double rssSlopePer1000(const std::vector<RssSample>& samples, size_t from) {
+  return 1000.0 * fitSamples(samples, from).slope;
+}
+
+double rssSlopeStdErrPer1000(const std::vector<RssSample>& samples, size_t from) {
+  return 1000.0 * fitSamples(samples, from).stderr_slope;
 }
 
 SoakResult runSoak(const agents::AgentSpec& agent, SoakRequest request) {
@@ -76,6 +106,9 @@ SoakResult runSoak(const agents::AgentSpec& agent, SoakRequest request) {
     result.stats.renderer = s.renderer;
     result.stats.workers = s.workers;
     result.stats.compute_threads_per_worker = s.compute_threads_per_worker;
+    // Freed memory the allocator still holds is given back first when asked:
+    // what stays resident is then what the process keeps.
+    if (request.trim_between_passes) malloc_trim(0);
     result.between_passes.push_back({first + n, residentMb()});
   }
   progress.finish();
@@ -85,6 +118,7 @@ SoakResult runSoak(const agents::AgentSpec& agent, SoakRequest request) {
   result.slope_from_passes = after_warmup >= 2;
   const std::vector<RssSample>& fitted = result.slope_from_passes ? result.between_passes : result.samples;
   result.slope_mb_per_1000 = rssSlopePer1000(fitted, result.warmup);
+  result.slope_stderr_mb_per_1000 = rssSlopeStdErrPer1000(fitted, result.warmup);
   for (const RssSample& s : fitted)
     if (s.episodes >= result.warmup && result.rss_start_mb == 0.0) result.rss_start_mb = s.rss_mb;
   for (const auto* series : {&result.samples, &result.between_passes})

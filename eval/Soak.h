@@ -22,6 +22,8 @@ struct RssSample {
 /// pools, and is left out). Throws navbench::Error for fewer than 2 such
 /// samples or when they all sit at one episode count.
 double rssSlopePer1000(const std::vector<RssSample>& samples, size_t from);
+/// The same slope's standard error (ordinary least squares); NaN for 2 samples.
+double rssSlopeStdErrPer1000(const std::vector<RssSample>& samples, size_t from);
 
 struct SoakRequest {
   EvalRequest eval;          ///< its episodes are cycled until `episodes` have run
@@ -29,6 +31,9 @@ struct SoakRequest {
   size_t sample_every = 50;  ///< episodes between RSS samples
   size_t warmup = 0;         ///< episodes before the slope's first sample (0: a tenth of `episodes`)
   Progress::Style progress = Progress::Style::Auto;
+  /// malloc_trim(0) before each between-pass sample: glibc hands freed pages
+  /// back, so the samples wander less with what the allocator keeps.
+  bool trim_between_passes = false;
 };
 
 struct SoakResult {
@@ -42,6 +47,7 @@ struct SoakResult {
   bool slope_from_passes = false;
   size_t warmup = 0;
   double slope_mb_per_1000 = 0.0;
+  double slope_stderr_mb_per_1000 = 0.0;  ///< its standard error (NaN with 2 samples)
   double rss_start_mb = 0.0;  ///< the fitted series' first sample at or after the warm-up
   double rss_end_mb = 0.0;    ///< after the last episode
   double rss_peak_mb = 0.0;

@@ -15,6 +15,7 @@
 
 using navbench::eval::RssSample;
 using navbench::eval::rssSlopePer1000;
+using navbench::eval::rssSlopeStdErrPer1000;
 
 TEST(Soak, SlopeIsTheLeastSquaresFitPerThousandEpisodes) {
   // From episode 100 on: x = 100..400, y = 100..103 MiB. mean x 250, mean y
@@ -28,6 +29,13 @@ TEST(Soak, SlopeIsTheLeastSquaresFitPerThousandEpisodes) {
   // 2 (1500^2 + 500^2) = 5e6 -> -2e-4 MiB an episode = -0.2 per 1,000.
   const std::vector<RssSample> flat = {{0, 200}, {1000, 201}, {2000, 199}, {3000, 200}};
   EXPECT_NEAR(rssSlopePer1000(flat, 0), -0.2, 1e-12);
+  // Its standard error: y = (0, 1, 3) at x = 0, 1000, 2000 fits slope 1.5
+  // per 1,000 with residuals (1/6, -1/3, 1/6): SSR 1/6, s^2 = SSR / (3 - 2),
+  // Sxx 2e6, SE = sqrt(s^2 / Sxx) = 2.8868e-4 an episode = 0.28868 per 1,000.
+  const std::vector<RssSample> three = {{0, 0}, {1000, 1}, {2000, 3}};
+  EXPECT_NEAR(rssSlopePer1000(three, 0), 1.5, 1e-12);
+  EXPECT_NEAR(rssSlopeStdErrPer1000(three, 0), 1000.0 * std::sqrt((1.0 / 6.0) / 2e6), 1e-9);
+  EXPECT_TRUE(std::isnan(rssSlopeStdErrPer1000({{0, 0}, {1000, 1}}, 0)));  // two points: no residual left
 }
 
 TEST(Soak, SlopeNeedsTwoSamplesAtTwoEpisodeCounts) {
