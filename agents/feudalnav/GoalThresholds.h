@@ -27,6 +27,8 @@ struct GoalSample {
   double latent = 0.0;    ///< cosine distance of the HLM features, frame to goal
   GoalEvidence own;       ///< against this episode's goal
   std::optional<GoalEvidence> foreign;  ///< against another goal more than 3 m away; empty: none
+  bool foreign_same_home = false;       ///< that goal is in this frame's home
+  double heading_deg = 0.0;             ///< |heading - the goal view's heading|, degrees in [0, 180]
 };
 
 struct GoalThresholds {

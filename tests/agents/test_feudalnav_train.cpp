@@ -3,6 +3,7 @@
 // a test home.
 #include "agents/feudalnav/train/ClusterDemos.h"
 #include "agents/feudalnav/train/GoalCalibration.h"
+#include "agents/feudalnav/train/RecognitionBench.h"
 #include "core/Error.h"
 #include "scenes/HomeGenerator.h"
 #include "scenes/MeshExporter.h"
@@ -62,3 +63,58 @@ TEST(GoalCalibration, RefusesATestHomeWhateverItsName) {
 
 }  // namespace
 }  // namespace navbench::feudalnav
+
+// The recognition bench's figures on four hand-built frames (alpha_m 0.7,
+// psi 0.85, stop depth 1 m, no gate):
+//   A 0.3 m, heading 10: conf 0.9 at 0.5 m depth      -> stops (true)
+//   B 0.8 m, heading 100: conf 0.2                    -> no stop (missed)
+//   C 1.5 m: conf 0.9 at 0.8 m                        -> stops (false, own)
+//   D 2.5 m: conf 0.1; its foreign goal conf 0.95 at 0.5 m -> stops (false, foreign)
+// precision 1 / 3, recall 1 / 2; stop rates by band 1, 0, 1, 0 and 1 on foreign
+// goals; recall 1 facing within 45 degrees, 0 beyond 90.
+TEST(RecognitionBench, FiguresOfHandBuiltFrames) {
+  using namespace navbench::feudalnav;
+  const auto evidence = [](double conf, double depth, int inliers) {
+    GoalEvidence e;
+    e.confidence = conf;
+    e.median_depth = depth;
+    e.area_ratio = 0.1;
+    e.inliers = inliers;
+    return e;
+  };
+  std::vector<GoalSample> s(4);
+  s[0].distance = 0.3, s[0].heading_deg = 10, s[0].own = evidence(0.9, 0.5, 40);
+  s[1].distance = 0.8, s[1].heading_deg = 100, s[1].own = evidence(0.2, 3.0, 14);
+  s[2].distance = 1.5, s[2].own = evidence(0.9, 0.8, 30);
+  s[3].distance = 2.5, s[3].own = evidence(0.1, 4.0, 5);
+  s[3].foreign = evidence(0.95, 0.5, 25);
+  s[3].foreign_same_home = true;
+  GoalConfig g;
+  g.alpha_m = 0.7;
+  g.psi = 0.85;
+  g.stop_depth_m = 1.0;
+  g.gate = 2.0;
+  const nlohmann::ordered_json f = recognitionFigures(s, g);
+  EXPECT_EQ(f["positives"], 2);
+  EXPECT_EQ(f["true_stops"], 1);
+  EXPECT_EQ(f["false_stops_own"], 1);
+  EXPECT_EQ(f["false_stops_foreign"], 1);
+  EXPECT_DOUBLE_EQ(f["precision"].get<double>(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f["recall"].get<double>(), 0.5);
+  const std::vector<double> rates{1.0, 0.0, 1.0, 0.0};
+  for (size_t b = 0; b < rates.size(); ++b) EXPECT_DOUBLE_EQ(f["by_distance"][b]["stop_rate"].get<double>(), rates[b]) << b;
+  EXPECT_TRUE(f["by_distance"][4]["stop_rate"].is_null());  // nothing beyond 3 m
+  EXPECT_EQ(f["by_distance"][5]["band"], "foreign goal");
+  EXPECT_DOUBLE_EQ(f["by_distance"][5]["stop_rate"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(f["by_heading_within_radius"][0]["recall"].get<double>(), 1.0);
+  EXPECT_TRUE(f["by_heading_within_radius"][1]["recall"].is_null());
+  EXPECT_DOUBLE_EQ(f["by_heading_within_radius"][2]["recall"].get<double>(), 0.0);
+  EXPECT_EQ(f["aliasing_inliers"]["same_place_0-0.5m"]["max"], 40);
+  EXPECT_EQ(f["aliasing_inliers"]["other_place_same_home"]["p50"], 25);
+  EXPECT_EQ(f["aliasing_inliers"]["other_home"]["frames"], 0);
+  // The curve: at alpha_m 0 frame B still does not stop (depth 3 m, area 0.1),
+  // nor D's own view; at 1.0 nothing stops (no precision, recall 0).
+  EXPECT_DOUBLE_EQ(f["pr_curve"][0][2].get<double>(), 0.5);
+  EXPECT_TRUE(f["pr_curve"][50][1].is_null());
+  EXPECT_DOUBLE_EQ(f["pr_curve"][50][2].get<double>(), 0.0);
+}

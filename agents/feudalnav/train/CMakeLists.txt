@@ -16,6 +16,7 @@ add_library(navbench_feudalnav_train
   FeudalNavTraining.cpp
   ClickTraining.cpp
   GoalCalibration.cpp
+  RecognitionBench.cpp
   FeudalNavPipeline.cpp
   HlmFigures.cpp
   FeudalNavPlugin.cpp

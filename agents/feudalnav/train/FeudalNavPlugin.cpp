@@ -6,6 +6,7 @@
 #include "agents/PluginCli.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
 #include "agents/feudalnav/train/FeudalNavPipeline.h"
+#include "agents/feudalnav/train/RecognitionBench.h"
 #include "agents/feudalnav/train/HlmFigures.h"
 
 #include <nlohmann/json.hpp>
@@ -89,6 +90,22 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
           o->provenance = nlohmann::json::parse(provenance());
           trainClickNetModel(*o);
         });
+      }));
+  r.commands.push_back(agents::cliCommand(
+      "bench", "recognition", "the goal recogniser as a classifier on train-home validation frames: precision, recall, bands, aliasing",
+      [](CLI::App& app) {
+        auto o = std::make_shared<RecognitionBenchOptions>();
+        CLI::App* cmd = &app;
+        cmd->add_option("--scenes", o->scenes, "train homes (.glb; test homes are refused)")->required();
+        cmd->add_option("--model", o->model, "a FeudalNav model.json (its goal thresholds and HLM)")
+            ->default_val(NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json");
+        cmd->add_option("--out", o->out, "directory for recognition.json and recognition_pr.png")->required();
+        cmd->add_option("--episodes", o->episodes, "validation episodes")->capture_default_str();
+        cmd->add_option("--homes", o->homes, "train homes they are made in")->capture_default_str();
+        cmd->add_option("--seed", o->seed, "their generator seed (goal calibration uses 101)")->capture_default_str();
+        cmd->add_option("--threads", o->threads, "threads (0 = one per core)")->capture_default_str();
+        cmd->add_flag("--json", o->json, "print the figures as JSON");
+        cmd->callback([o] { benchRecognition(*o); });
       }));
   registerHlmFigureCommands(r);
 }

@@ -70,20 +70,10 @@ double cosineDistance(const float* a, const float* b, int n) {
 
 }  // namespace
 
-GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
-  if (r.resume && fs::exists(r.out)) {
-    const JsonDoc doc = readJsonFile(r.out);
-    const JsonField thresholds = doc.root().at("thresholds");
-    try {
-      return {goalConfigFromJson(thresholds.raw()), doc.json().dump(2) + "\n"};
-    } catch (const Error& e) {
-      thresholds.fail(std::string("is malformed: ") + e.what());
-    }
-  }
-  const auto t0 = std::chrono::steady_clock::now();
+GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
   // Train homes only: a test home is refused by its mesh hash.
   std::vector<fs::path> files;
-  for (const std::string& f : demos::trainHomeFiles(r.scenes, r.homes, "goal calibration")) files.push_back(f);
+  for (const std::string& f : demos::trainHomeFiles(r.scenes, r.homes, r.who)) files.push_back(f);
 
   Homes cache;
   std::vector<episodes::GeneratorScene> gen;
@@ -94,16 +84,15 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
   episodes::GeneratorConfig config;
   const int per_split = std::max(1, (r.episodes + 5) / 6);
   config.quotas = {per_split, per_split, per_split, per_split, per_split, per_split};
-  config.seed = r.seed + 101;
+  config.seed = r.generator_seed;
   config.threads = r.threads;
-  std::fprintf(stderr, "goal calibration: %d episodes in %zu train homes ...\n", 6 * per_split, files.size());
+  std::fprintf(stderr, "%s: %d episodes in %zu train homes ...\n", r.who.c_str(), 6 * per_split, files.size());
   const std::vector<episodes::Episode> eps = episodes::EpisodeGenerator(config).generate(gen);
-  if (eps.size() < 2) fail("goal calibration: the train homes in '{}' gave {} episodes", r.scenes, eps.size());
+  if (eps.size() < 2) fail("{}: the train homes in '{}' gave {} episodes", r.who, r.scenes, eps.size());
 
   std::unique_ptr<learn::LatentEncoder> encoder = learn::loadLatentEncoder(r.hlm_dir, "smog", r.threads);
-  const GoalConfig defaults;
-  const perception::KeypointMatcher matcher(goalMatcherConfig(defaults));
-  const cv::Size match_size(defaults.match_width, defaults.match_height);
+  const perception::KeypointMatcher matcher(goalMatcherConfig(r.match));
+  const cv::Size match_size(r.match.match_width, r.match.match_height);
   ImageBatch batch;
   batch.width = encoder->width();
   batch.height = encoder->height();
@@ -121,7 +110,9 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
     return matcher.describe(resized);
   };
 
-  std::vector<GoalSample> samples;
+  GoalSampleSet out;
+  out.episodes = eps.size();
+  out.homes = files.size();
   std::vector<perception::Features> goals(eps.size());
   std::vector<std::vector<float>> goal_features(eps.size());
   std::map<std::string, std::unique_ptr<sim::Simulator>> sims;
@@ -139,6 +130,7 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
     goals[e] = describe(g.rgb);
     goal_features[e] = encode(g);
   }
+  double check_seconds = 0.0;
   for (size_t e = 0; e < eps.size(); ++e) {
     const episodes::Episode& ep = eps[e];
     const size_t other = (e + eps.size() / 2) % eps.size();  // another episode's goal: a negative
@@ -153,26 +145,53 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
       const auto& p = s.pose().position;
       const metrics::Point3 here{static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
       smp.distance = metrics::euclideanDistance(here, goal_point);
+      smp.heading_deg = std::abs(std::remainder(static_cast<double>(s.pose().yaw) - goal_pose.yaw, 2.0 * M_PI)) * 180.0 / M_PI;
       const std::vector<float> f = encode(*o);
       smp.latent = cosineDistance(f.data(), goal_features[e].data(), encoder->dimension());
+      const auto c0 = std::chrono::steady_clock::now();
       const perception::Features cur = describe(o->rgb);
-      smp.own = goalEvidence(matcher, cur, o->depth, goals[e], defaults);
-      if (eps[other].scene_id != ep.scene_id || metrics::euclideanDistance(here, eps[other].goal.position) > 3.0)
-        smp.foreign = goalEvidence(matcher, cur, o->depth, goals[other], defaults);
-      samples.push_back(smp);
+      smp.own = goalEvidence(matcher, cur, o->depth, goals[e], r.match);
+      check_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
+      smp.foreign_same_home = eps[other].scene_id == ep.scene_id;
+      if (!smp.foreign_same_home || metrics::euclideanDistance(here, eps[other].goal.position) > 3.0)
+        smp.foreign = goalEvidence(matcher, cur, o->depth, goals[other], r.match);
+      out.samples.push_back(smp);
       const sim::Action a = follower.nextAction(s.pose(), goal_pose.position);
       if (a == sim::Action::Stop) break;
       o = &s.step(a);
     }
-    std::fprintf(stderr, "\rgoal calibration: episode %zu/%zu, %zu frames", e + 1, eps.size(), samples.size());
+    std::fprintf(stderr, "\r%s: episode %zu/%zu, %zu frames", r.who.c_str(), e + 1, eps.size(), out.samples.size());
   }
   std::fprintf(stderr, "\n");
-  const GoalThresholds chosen = chooseGoalThresholds(samples);
+  out.check_ms = out.samples.empty() ? 0.0 : 1000.0 * check_seconds / static_cast<double>(out.samples.size());
+  return out;
+}
+
+GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
+  if (r.resume && fs::exists(r.out)) {
+    const JsonDoc doc = readJsonFile(r.out);
+    const JsonField thresholds = doc.root().at("thresholds");
+    try {
+      return {goalConfigFromJson(thresholds.raw()), doc.json().dump(2) + "\n"};
+    } catch (const Error& e) {
+      thresholds.fail(std::string("is malformed: ") + e.what());
+    }
+  }
+  const auto t0 = std::chrono::steady_clock::now();
+  GoalSampleRequest q;
+  q.scenes = r.scenes;
+  q.hlm_dir = r.hlm_dir;
+  q.episodes = r.episodes;
+  q.homes = r.homes;
+  q.generator_seed = r.seed + 101;
+  q.threads = r.threads;
+  const GoalSampleSet set = collectGoalSamples(q);
+  const GoalThresholds chosen = chooseGoalThresholds(set.samples);
   GoalCalibration out;
   out.config = chosen.config;
   nlohmann::ordered_json j = chosen.report;
-  j["episodes"] = eps.size();
-  j["homes"] = files.size();
+  j["episodes"] = set.episodes;
+  j["homes"] = set.homes;
   j["scenes"] = fs::path(r.scenes).filename().string();  // by name: no machine path in the model
   j["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   out.json = j.dump(2) + "\n";

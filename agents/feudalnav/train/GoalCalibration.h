@@ -5,9 +5,11 @@
 // its goal image (and, as negatives, against another episode's goal), and
 // agents/feudalnav/GoalThresholds.h chooses the thresholds from those frames.
 #include "agents/feudalnav/FeudalNavConfig.h"
+#include "agents/feudalnav/GoalThresholds.h"
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 namespace navbench::feudalnav {
 
@@ -21,6 +23,28 @@ struct GoalCalibrationRequest {
   int threads = 0;
   bool resume = false;  ///< an existing `out` is read back
 };
+
+/// Frames of shortest-path walks of episodes generated in train homes, each
+/// matched against its goal and another episode's (GoalThresholds.h).
+struct GoalSampleRequest {
+  std::string scenes;   ///< train homes (a test home is refused by its mesh hash)
+  std::string hlm_dir;  ///< its SMoG encoder gives each frame's latent distance
+  int episodes = 60;    ///< over the first `homes` homes, spread over the six splits
+  int homes = 10;
+  uint64_t generator_seed = 101;
+  int threads = 0;
+  GoalConfig match;     ///< the matcher and match size the frames are described with
+  std::string who = "goal calibration";  ///< names the caller in messages
+};
+
+struct GoalSampleSet {
+  std::vector<GoalSample> samples;
+  size_t episodes = 0, homes = 0;
+  double check_ms = 0.0;  ///< mean ms per frame to describe it and match it against its goal
+};
+
+/// Throws navbench::Error for missing homes or too few episodes.
+GoalSampleSet collectGoalSamples(const GoalSampleRequest& request);
 
 struct GoalCalibration {
   GoalConfig config;

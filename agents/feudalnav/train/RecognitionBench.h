@@ -1,0 +1,48 @@
+#pragma once
+// `navbench bench recognition`: FeudalNav's goal recogniser measured as a
+// classifier of "stop here" against "within the success radius", on frames
+// of shortest-path walks of validation episodes made in train homes (never
+// test homes; another seed than the calibration's), each matched against its
+// goal and, as negatives, against another episode's goal (GoalThresholds.h's
+// rule). It reports precision and recall, the stop rate by distance band and
+// recall by heading band, the cost of a check, the matcher's inliers between
+// views of different places (the homes' perceptual aliasing) against views
+// of the same place, and a precision-recall curve over alpha_m, drawn.
+#include "agents/feudalnav/GoalThresholds.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace navbench::feudalnav {
+
+/// The figures of `samples` for the stop rule of `goal` (its alpha_m, psi,
+/// stop depth and latent gate). Foreign goals' frames count as negatives
+/// with the gate passed (their latent distance is not measured): at worst
+/// they overcount false stops. Keys: frames, positives, negatives_own,
+/// negatives_foreign, true_stops, false_stops_own, false_stops_foreign,
+/// precision, recall, by_distance, by_heading_within_radius,
+/// aliasing_inliers, pr_curve ([alpha_m, precision, recall]).
+nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples, const GoalConfig& goal);
+
+/// Draws `figures`' precision-recall curve and its operating point as a PNG.
+void drawPrecisionRecall(const nlohmann::ordered_json& figures, const std::string& png);
+
+struct RecognitionBenchOptions {
+  std::string scenes;  ///< train homes
+  std::string model;   ///< a FeudalNav model.json: its goal thresholds and its HLM
+  std::string out;     ///< recognition.json and recognition_pr.png
+  int episodes = 60;
+  int homes = 10;
+  uint64_t seed = 7;   ///< the validation episodes' generator seed (calibration's is 101)
+  int threads = 0;
+  bool json = false;
+};
+
+/// Runs the bench and prints its figures. Throws navbench::Error for missing
+/// or test homes and a malformed model.
+void benchRecognition(const RecognitionBenchOptions& options);
+
+}  // namespace navbench::feudalnav
