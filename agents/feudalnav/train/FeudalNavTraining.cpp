@@ -24,12 +24,14 @@
 #include <torch/torch.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <mutex>
 #include <set>
+#include <tuple>
 
 namespace navbench::feudalnav {
 
@@ -193,318 +195,472 @@ void drawFigure4(const demos::DemoFrames& data, const std::vector<size_t>& sampl
   cv::imwrite(path.string(), sheet);
 }
 
-}  // namespace
+// ---- What both tiers' runs share ----
 
-WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRequest& r) {
-  const WayNetPreset& p = r.preset;
-  if (wayNetUsesMap(r.input) != r.map.has_value())
-    fail("train waynet: input {} {} a map, got mpm {}", wayNetInputName(r.input),
-         wayNetUsesMap(r.input) ? "needs" : "takes no", mapChoiceName(r.map));
-  if (!(p.frame_fraction > 0.0 && p.frame_fraction <= 1.0))
-    fail("train waynet: frame_fraction must lie in (0, 1], got {}", p.frame_fraction);
-  const fs::path out(r.out);
-  WayNetTrainResult result;
+/// model.json is written last, so with --resume its presence means the tier
+/// finished: its figures are the result and nothing is retrained.
+template <class Result, class ReadManifest>
+bool finishedRun(const fs::path& out, bool resume, ReadManifest read, Result& result) {
   result.model_json = (out / "model.json").string();
-  if (r.resume && fs::exists(result.model_json)) {
-    result.figures = nlohmann::json::parse(readWayNetManifest(result.model_json).figures);
-    return result;
-  }
-  fs::create_directories(out);
-  learn::configureTorchThreads(r.threads > 0 ? r.threads : hardwareThreads());
-  const auto t0 = learn::Clock::now();
-  const std::vector<uint8_t> views = wayNetUsesMap(r.input) ? mapViews(data, r) : std::vector<uint8_t>{};
-  const double views_seconds = learn::secondsSince(t0);
-  const std::vector<size_t> train = decisionsIn(data, r.held_out_homes, false);
-  const std::vector<size_t> held = decisionsIn(data, r.held_out_homes, true);
-  if (train.empty()) fail("train waynet: every home of '{}' is held out", r.demos_dir);
-  const std::vector<size_t> prev = previousDecisions(data);
-  const int frames = wayNetFrames(r.input);
+  if (!(resume && fs::exists(result.model_json))) return false;
+  result.figures = nlohmann::json::parse(read(result.model_json).figures);
+  return true;
+}
 
-  torch::manual_seed(r.seed);
-  WayNet net(r.input, p);
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(p.lr));
+/// The model directory and torch's threads, for a run that trains.
+void startRun(const fs::path& out, int threads) {
+  fs::create_directories(out);
+  learn::configureTorchThreads(threads > 0 ? threads : hardwareThreads());
+}
+
+/// The trainer settings both tiers set alike; the caller adds what must match
+/// on resume (settings) and its epochs' batches (plan).
+template <class Request, class Preset>
+learn::TrainerConfig trainerConfig(const Request& r, const Preset& p, int width, int height, std::string label) {
   learn::TrainerConfig tc;
   tc.out = r.out;
   tc.epochs = p.epochs;
   tc.batch_size = p.batch;
-  tc.width = p.width;
-  tc.height = p.height;
+  tc.width = width;
+  tc.height = height;
   tc.render_workers = std::max(1, r.render_workers);
   tc.seed = r.seed;
   tc.resume = r.resume;
-  tc.label = "train " + out.filename().string();
-  tc.settings = {{"preset", wayNetPresetJson(p)}, {"input", wayNetInputName(r.input)}, {"mpm", mapChoiceName(r.map)},
-                 {"seed", r.seed}, {"decisions", data.size()}};
-  const size_t per_epoch = std::max<size_t>(1, static_cast<size_t>(std::lround(p.frame_fraction * train.size())));
-  tc.plan = [&](std::mt19937_64& rng) {
-    std::vector<size_t> order = sampleOrder(train.size(), &rng);
-    order.resize(per_epoch);
-    for (size_t& o : order) o = train[o];
-    std::vector<std::vector<size_t>> batches = splitBatches(order, static_cast<size_t>(p.batch));
-    for (auto& b : batches) b = withHistory(b, frames, prev);
-    return batches;
-  };
-  learn::Trainer trainer(tc, *net, optimizer);
-  trainer.restore();
-  std::vector<float> scratch;
-  const size_t factor = static_cast<size_t>(frames);
+  tc.label = std::move(label);
+  return tc;
+}
 
-  // Held-out pixel error (at most 2,000 decisions, a fixed sample).
-  std::vector<size_t> scored = held;
-  if (scored.size() > 2000) {
-    std::mt19937_64 rng(r.seed + 11);
-    std::vector<size_t> order = sampleOrder(scored.size(), &rng);
-    order.resize(2000);
-    std::sort(order.begin(), order.end());
-    for (size_t& o : order) o = held[o];
-    scored = order;
-  }
-  torch::Tensor last_pred;
-  auto score = [&]() {
-    torch::NoGradGuard no_grad;
-    net->eval();
-    std::vector<std::vector<size_t>> batches = splitBatches(scored, 64);
-    for (auto& b : batches) b = withHistory(b, frames, prev);
-    demos::FramePrefetcher loader(data, batches, p.width, p.height, tc.render_workers);
-    ImageBatch b;
-    double sum = 0.0;
-    std::vector<torch::Tensor> preds;
-    while (loader.next(b)) {
-      const size_t n = b.count() / factor;
-      const torch::Tensor pred = net->forward(wayNetBatch(b, n, r, views, scratch));
-      sum += pixelErrorSum(pred, clickTensor(data, b.samples, n));
-      preds.push_back(pred);
-    }
-    net->train();
-    last_pred = preds.empty() ? torch::Tensor() : torch::cat(preds);
-    return scored.empty() ? std::nan("") : sum / static_cast<double>(scored.size());
-  };
-  trainer.fit(
-      data,
-      [&](const ImageBatch& b) {
-        const size_t n = b.count() / factor;
-        const torch::Tensor loss = torch::mse_loss(net->forward(wayNetBatch(b, n, r, views, scratch)),
-                                                   clickTensor(data, b.samples, n));
-        optimizer.zero_grad();
-        loss.backward();
-        optimizer.step();
-        const double l = loss.item<double>();
-        if (!std::isfinite(l)) fail("train waynet: the loss is not finite ({})", l);
-        return l;
-      },
-      held.empty() ? learn::Trainer::Validate{} : learn::Trainer::Validate(score));
-  learn::saveModule(*net, out / "waynet.pt");
+/// One optimiser step on a batch's loss; a non-finite loss stops the run
+/// (`what` names it in the error).
+double optimiserStep(torch::optim::Optimizer& optimizer, const torch::Tensor& loss, const char* what) {
+  optimizer.zero_grad();
+  loss.backward();
+  optimizer.step();
+  const double l = loss.item<double>();
+  if (!std::isfinite(l)) fail("{}: the loss is not finite ({})", what, l);
+  return l;
+}
 
-  // Figures: the held-out pixel error against always clicking the centre
-  // and against the training set's mean click.
-  double centre = 0.0, mean_u = 0.0, mean_v = 0.0;
-  for (size_t i : train) {
-    mean_u += data.decision(i).click.u;
-    mean_v += data.decision(i).click.v;
-  }
-  mean_u /= static_cast<double>(train.size());
-  mean_v /= static_cast<double>(train.size());
-  double mean_click = 0.0;
-  for (size_t i : scored) {
-    const auto& c = data.decision(i).click;
-    centre += std::hypot(c.u - kClickWidth / 2, c.v - kClickHeight / 2);
-    mean_click += std::hypot(c.u - mean_u, c.v - mean_v);
-  }
-  const double err = held.empty() ? std::nan("") : score();
-  nlohmann::ordered_json figures;
-  figures["held_out_decisions_scored"] = scored.size();
-  figures["pixel_error_640x480"] = err;
-  figures["centre_click_pixel_error"] = scored.empty() ? std::nan("") : centre / static_cast<double>(scored.size());
-  figures["mean_click_pixel_error"] = scored.empty() ? std::nan("") : mean_click / static_cast<double>(scored.size());
-  std::vector<double> losses, val;
+/// The training curves for the figures: mean batch loss and held-out figure
+/// per epoch, and the seconds over every session of the run.
+struct Curves {
+  std::vector<double> loss, held_out;
+  double seconds = 0.0;
+};
+
+Curves curvesOf(const learn::Trainer& trainer) {
+  Curves c;
   for (const auto& e : trainer.history()) {
-    losses.push_back(e.loss);
-    val.push_back(e.val_loss);
+    c.loss.push_back(e.loss);
+    c.held_out.push_back(e.val_loss);
   }
-  figures["loss_per_epoch"] = losses;
-  figures["held_out_pixel_error_per_epoch"] = val;
-  figures["map_views_seconds"] = views_seconds;
-  figures["training_seconds"] = trainer.wallSeconds();
-  if (!scored.empty() && last_pred.defined()) {
-    std::vector<size_t> sample;
-    for (size_t k = 0; k < 8 && k < scored.size(); ++k) sample.push_back(k * (scored.size() / 8));
-    torch::Tensor picked = last_pred.index_select(0, torch::tensor(std::vector<int64_t>(sample.begin(), sample.end())));
-    for (size_t& s : sample) s = scored[s];
-    drawFigure4(data, sample, picked, out / "figure4.png");
-  }
+  c.seconds = trainer.wallSeconds();
+  return c;
+}
 
-  WayNetManifest m;
-  m.weights_fnv1a64 = fileFnv1aHex((out / m.weights).string());
-  m.preset = p;
-  m.input = r.input;
-  m.map = r.map;
-  m.channels = wayNetChannels(r.input);
+/// The manifest fields both tiers share (the weights must be written).
+template <class Request>
+void fillTierManifest(TierManifest& m, const Request& r, std::string deviations, size_t train_decisions,
+                      const nlohmann::ordered_json& figures) {
+  m.weights_fnv1a64 = fileFnv1aHex((fs::path(r.out) / m.weights).string());
   m.seed = r.seed;
-  m.deviations_from_paper =
-      learn::deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name").dump();
+  m.deviations_from_paper = std::move(deviations);
   m.demos = pathName(r.demos_dir);
   m.demos_manifest_fnv1a64 = dataManifestHash(r.demos_dir);
-  m.hlm = fs::absolute(r.hlm_dir).string();
-  m.train_decisions = train.size();
-  m.decisions_per_epoch = per_epoch;
+  m.train_decisions = train_decisions;
   m.held_out_homes = r.held_out_homes;
   m.figures = figures.dump();
   m.git_revision = r.provenance.value("git_revision", std::string("unknown"));
   m.provenance = r.provenance.dump();
-  writeWayNetManifest((out / "model.json").string(), m);
+}
+
+// ---- WayNet ----
+
+void checkWayNetRequest(const WayNetTrainRequest& r) {
+  if (wayNetUsesMap(r.input) != r.map.has_value())
+    fail("train waynet: input {} {} a map, got mpm {}", wayNetInputName(r.input),
+         wayNetUsesMap(r.input) ? "needs" : "takes no", mapChoiceName(r.map));
+  if (!(r.preset.frame_fraction > 0.0 && r.preset.frame_fraction <= 1.0))
+    fail("train waynet: frame_fraction must lie in (0, 1], got {}", r.preset.frame_fraction);
+}
+
+/// What a WayNet trains and is scored on, fixed before the model exists.
+struct WayNetData {
+  std::vector<uint8_t> views;  ///< mapViews(); empty for inputs without a map
+  double views_seconds = 0.0;
+  std::vector<size_t> train, held;
+  std::vector<size_t> scored;  ///< the held-out decisions scored (heldOutSample)
+  std::vector<size_t> prev;    ///< previousDecisions(), for the history frames
+  int frames = 1;              ///< frames per sample: 3 for the 3-frame inputs
+  size_t per_epoch = 0;        ///< training decisions drawn per epoch (frame_fraction)
+};
+
+/// At most 2,000 held-out decisions, a fixed sample in set order. Its own
+/// generator (seed + 11), so it draws nothing from the trainer's.
+std::vector<size_t> heldOutSample(const std::vector<size_t>& held, uint64_t seed) {
+  if (held.size() <= 2000) return held;
+  std::mt19937_64 rng(seed + 11);
+  std::vector<size_t> order = sampleOrder(held.size(), &rng);
+  order.resize(2000);
+  std::sort(order.begin(), order.end());
+  for (size_t& o : order) o = held[o];
+  return order;
+}
+
+WayNetData wayNetData(const demos::DemoFrames& data, const WayNetTrainRequest& r) {
+  WayNetData d;
+  const auto t0 = learn::Clock::now();
+  if (wayNetUsesMap(r.input)) d.views = mapViews(data, r);
+  d.views_seconds = learn::secondsSince(t0);
+  d.train = decisionsIn(data, r.held_out_homes, false);
+  d.held = decisionsIn(data, r.held_out_homes, true);
+  if (d.train.empty()) fail("train waynet: every home of '{}' is held out", r.demos_dir);
+  d.prev = previousDecisions(data);
+  d.frames = wayNetFrames(r.input);
+  d.per_epoch =
+      std::max<size_t>(1, static_cast<size_t>(std::lround(r.preset.frame_fraction * d.train.size())));
+  d.scored = heldOutSample(d.held, r.seed);
+  return d;
+}
+
+/// The plan draws a fresh per_epoch of the training decisions each epoch,
+/// each batch followed by its samples' history (withHistory).
+learn::TrainerConfig wayNetTrainerConfig(const demos::DemoFrames& data, const WayNetTrainRequest& r,
+                                         const WayNetData& d) {
+  const WayNetPreset& p = r.preset;
+  learn::TrainerConfig tc = trainerConfig(r, p, p.width, p.height, "train " + fs::path(r.out).filename().string());
+  tc.settings = {{"preset", wayNetPresetJson(p)}, {"input", wayNetInputName(r.input)}, {"mpm", mapChoiceName(r.map)},
+                 {"seed", r.seed}, {"decisions", data.size()}};
+  tc.plan = [&d, batch = p.batch](std::mt19937_64& rng) {
+    std::vector<size_t> order = sampleOrder(d.train.size(), &rng);
+    order.resize(d.per_epoch);
+    for (size_t& o : order) o = d.train[o];
+    std::vector<std::vector<size_t>> batches = splitBatches(order, static_cast<size_t>(batch));
+    for (auto& b : batches) b = withHistory(b, d.frames, d.prev);
+    return batches;
+  };
+  return tc;
+}
+
+/// The mean held-out pixel error over d.scored (NaN for none), without
+/// gradient or random draws; `pred` gets the predictions, for Figure 4.
+double wayNetHeldOutError(WayNet& net, const demos::DemoFrames& data, const WayNetTrainRequest& r,
+                          const WayNetData& d, int render_workers, std::vector<float>& scratch, torch::Tensor& pred) {
+  torch::NoGradGuard no_grad;
+  net->eval();
+  std::vector<std::vector<size_t>> batches = splitBatches(d.scored, 64);
+  for (auto& b : batches) b = withHistory(b, d.frames, d.prev);
+  demos::FramePrefetcher loader(data, batches, r.preset.width, r.preset.height, render_workers);
+  ImageBatch b;
+  double sum = 0.0;
+  std::vector<torch::Tensor> preds;
+  while (loader.next(b)) {
+    const size_t n = b.count() / static_cast<size_t>(d.frames);
+    const torch::Tensor batch_pred = net->forward(wayNetBatch(b, n, r, d.views, scratch));
+    sum += pixelErrorSum(batch_pred, clickTensor(data, b.samples, n));
+    preds.push_back(batch_pred);
+  }
+  net->train();
+  pred = preds.empty() ? torch::Tensor() : torch::cat(preds);
+  return d.scored.empty() ? std::nan("") : sum / static_cast<double>(d.scored.size());
+}
+
+/// What training a WayNet leaves for its figures.
+struct WayNetFit {
+  double pixel_error = std::nan("");  ///< the final held-out score; NaN without held-out homes
+  torch::Tensor pred;                 ///< that score's predictions of d.scored
+  Curves curves;
+};
+
+/// Seeds torch before building the net (learn/Trainer.h), trains the epochs
+/// left after the newest checkpoint, scoring held out after each, writes
+/// waynet.pt and scores the final net once more.
+WayNetFit fitWayNet(const demos::DemoFrames& data, const WayNetTrainRequest& r, const WayNetData& d) {
+  torch::manual_seed(r.seed);
+  WayNet net(r.input, r.preset);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(r.preset.lr));
+  const learn::TrainerConfig tc = wayNetTrainerConfig(data, r, d);
+  learn::Trainer trainer(tc, *net, optimizer);
+  trainer.restore();
+  std::vector<float> scratch;  // the batches' input, shared by training and scoring
+  WayNetFit fit;
+  auto score = [&]() { return wayNetHeldOutError(net, data, r, d, tc.render_workers, scratch, fit.pred); };
+  trainer.fit(
+      data,
+      [&](const ImageBatch& b) {
+        const size_t n = b.count() / static_cast<size_t>(d.frames);
+        const torch::Tensor loss = torch::mse_loss(net->forward(wayNetBatch(b, n, r, d.views, scratch)),
+                                                   clickTensor(data, b.samples, n));
+        return optimiserStep(optimizer, loss, "train waynet");
+      },
+      d.held.empty() ? learn::Trainer::Validate{} : learn::Trainer::Validate(score));
+  learn::saveModule(*net, fs::path(r.out) / "waynet.pt");
+  fit.pixel_error = d.held.empty() ? std::nan("") : score();
+  fit.curves = curvesOf(trainer);
+  return fit;
+}
+
+/// The held-out pixel error against always clicking the centre and against
+/// the training set's mean click, and the curves (in model.json's key order).
+nlohmann::ordered_json wayNetFigures(const demos::DemoFrames& data, const WayNetData& d, const WayNetFit& fit) {
+  double centre = 0.0, mean_u = 0.0, mean_v = 0.0;
+  for (size_t i : d.train) {
+    mean_u += data.decision(i).click.u;
+    mean_v += data.decision(i).click.v;
+  }
+  mean_u /= static_cast<double>(d.train.size());
+  mean_v /= static_cast<double>(d.train.size());
+  double mean_click = 0.0;
+  for (size_t i : d.scored) {
+    const auto& c = data.decision(i).click;
+    centre += std::hypot(c.u - kClickWidth / 2, c.v - kClickHeight / 2);
+    mean_click += std::hypot(c.u - mean_u, c.v - mean_v);
+  }
+  const double scored = static_cast<double>(d.scored.size());
+  nlohmann::ordered_json figures;
+  figures["held_out_decisions_scored"] = d.scored.size();
+  figures["pixel_error_640x480"] = fit.pixel_error;
+  figures["centre_click_pixel_error"] = d.scored.empty() ? std::nan("") : centre / scored;
+  figures["mean_click_pixel_error"] = d.scored.empty() ? std::nan("") : mean_click / scored;
+  figures["loss_per_epoch"] = fit.curves.loss;
+  figures["held_out_pixel_error_per_epoch"] = fit.curves.held_out;
+  figures["map_views_seconds"] = d.views_seconds;
+  figures["training_seconds"] = fit.curves.seconds;
+  return figures;
+}
+
+/// Figure 4 on 8 scored decisions spread evenly over the set (none without
+/// held-out predictions).
+void drawFigure4Sample(const demos::DemoFrames& data, const WayNetData& d, const torch::Tensor& pred,
+                       const fs::path& path) {
+  if (d.scored.empty() || !pred.defined()) return;
+  std::vector<size_t> sample;
+  for (size_t k = 0; k < 8 && k < d.scored.size(); ++k) sample.push_back(k * (d.scored.size() / 8));
+  torch::Tensor picked = pred.index_select(0, torch::tensor(std::vector<int64_t>(sample.begin(), sample.end())));
+  for (size_t& s : sample) s = d.scored[s];
+  drawFigure4(data, sample, picked, path);
+}
+
+void writeWayNetModelJson(const WayNetTrainRequest& r, const WayNetData& d, const nlohmann::ordered_json& figures) {
+  const WayNetPreset& p = r.preset;
+  WayNetManifest m;
+  fillTierManifest(m, r,
+                   learn::deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name").dump(),
+                   d.train.size(), figures);
+  m.preset = p;
+  m.input = r.input;
+  m.map = r.map;
+  m.channels = wayNetChannels(r.input);
+  m.hlm = fs::absolute(r.hlm_dir).string();
+  m.decisions_per_epoch = d.per_epoch;
+  writeWayNetManifest((fs::path(r.out) / "model.json").string(), m);
+}
+
+// ---- The Cl worker ----
+
+int workerLabel(const demos::DemoFrames& data, size_t i) {
+  return workerClassOf(static_cast<int>(data.decision(i).actions[0]));
+}
+
+/// The decisions of `from` the worker learns from: those whose first action
+/// is forward, left or right.
+std::vector<size_t> labelledDecisions(const demos::DemoFrames& data, const std::vector<size_t>& from) {
+  std::vector<size_t> keep;
+  for (size_t i : from)
+    if (data.decision(i).actions.count > 0 && workerLabel(data, i) >= 0)
+      keep.push_back(i);
+  return keep;
+}
+
+/// What the worker trains and is scored on, and its loss's class weights.
+struct WorkerData {
+  std::vector<size_t> train, held;
+  std::array<double, kWorkerClasses> counts{};  ///< training decisions per class
+  std::vector<float> weights;                   ///< per class
+};
+
+WorkerData workerData(const demos::DemoFrames& data, const WorkerTrainRequest& r) {
+  WorkerData d;
+  d.train = labelledDecisions(data, decisionsIn(data, r.held_out_homes, false));
+  d.held = labelledDecisions(data, decisionsIn(data, r.held_out_homes, true));
+  if (d.train.empty()) fail("train worker: no training decision has an action");
+  for (size_t i : d.train) d.counts[static_cast<size_t>(workerLabel(data, i))] += 1.0;
+  d.weights.resize(kWorkerClasses);
+  for (int c = 0; c < kWorkerClasses; ++c)  // n / (classes * n_c); an absent class weighs 0
+    d.weights[static_cast<size_t>(c)] = d.counts[static_cast<size_t>(c)] > 0
+        ? static_cast<float>(static_cast<double>(d.train.size()) / (kWorkerClasses * d.counts[static_cast<size_t>(c)]))
+        : 0.0f;
+  return d;
+}
+
+/// A batch's worker inputs: (depth window, expert click as the waypoint,
+/// class label) tensors that view this object's buffers until the next call.
+class WorkerInputs {
+ public:
+  WorkerInputs(const demos::DemoFrames& data, const WorkerTrainRequest& r)
+      : data_(data), r_(r), depth_size_(static_cast<size_t>(r.preset.depth_width * r.preset.depth_height)),
+        plane_(static_cast<size_t>(r.frame_width * r.frame_height)) {}
+
+  std::tuple<torch::Tensor, torch::Tensor, torch::Tensor> operator()(const ImageBatch& b) {
+    depth_.resize(b.count() * depth_size_);
+    target_.resize(2 * b.count());
+    labels_.resize(b.count());
+    for (size_t k = 0; k < b.count(); ++k) {
+      packWorkerDepth(b.rgbd.data() + (4 * k + 3) * plane_, r_.frame_width, r_.frame_height, r_.preset,
+                      depth_.data() + k * depth_size_);
+      target_[2 * k] = static_cast<float>(data_.decision(b.samples[k]).click.u / kClickWidth);
+      target_[2 * k + 1] = static_cast<float>(data_.decision(b.samples[k]).click.v / kClickHeight);
+      labels_[k] = workerLabel(data_, b.samples[k]);
+    }
+    const auto n = static_cast<int64_t>(b.count());
+    return std::make_tuple(torch::from_blob(depth_.data(), {n, static_cast<int64_t>(depth_size_)}),
+                           torch::from_blob(target_.data(), {n, 2}),
+                           torch::from_blob(labels_.data(), {n}, torch::kLong));
+  }
+
+ private:
+  const demos::DemoFrames& data_;
+  const WorkerTrainRequest& r_;
+  const size_t depth_size_, plane_;
+  std::vector<float> depth_, target_;
+  std::vector<int64_t> labels_;
+};
+
+/// Held-out decisions and those predicted right, per class.
+struct ClassTally {
+  std::array<double, kWorkerClasses> correct{}, total{};
+};
+
+/// The held-out accuracy over all classes (NaN for none), without gradient;
+/// `tally` gets the per-class counts.
+double workerHeldOutAccuracy(WorkerNet& net, const demos::DemoFrames& data, const WorkerTrainRequest& r,
+                             const std::vector<size_t>& held, int render_workers, WorkerInputs& inputs,
+                             ClassTally& tally) {
+  torch::NoGradGuard no_grad;
+  tally.correct.fill(0.0);
+  tally.total.fill(0.0);
+  demos::FramePrefetcher loader(data, splitBatches(held, 256), r.frame_width, r.frame_height, render_workers);
+  ImageBatch b;
+  while (loader.next(b)) {
+    const auto [d, w, y] = inputs(b);
+    const torch::Tensor pred = net->forward(d, w).argmax(1);
+    for (size_t k = 0; k < b.count(); ++k) {
+      const auto c = static_cast<size_t>(y[static_cast<int64_t>(k)].item<int64_t>());
+      tally.total[c] += 1.0;
+      tally.correct[c] += pred[static_cast<int64_t>(k)].item<int64_t>() == static_cast<int64_t>(c) ? 1.0 : 0.0;
+    }
+  }
+  double all = 0.0, n = 0.0;
+  for (int c = 0; c < kWorkerClasses; ++c) {
+    all += tally.correct[static_cast<size_t>(c)];
+    n += tally.total[static_cast<size_t>(c)];
+  }
+  return n > 0 ? all / n : std::nan("");
+}
+
+/// What training the worker leaves for its figures.
+struct WorkerFit {
+  double accuracy = std::nan("");  ///< the final held-out score; NaN without held-out homes
+  ClassTally tally;                ///< the last score's counts
+  Curves curves;
+};
+
+/// Seeds torch before building the net (learn/Trainer.h), trains the epochs
+/// left after the newest checkpoint on every training decision once per
+/// epoch, scoring held out after each, writes worker.pt and scores the final
+/// net once more.
+WorkerFit fitWorker(const demos::DemoFrames& data, const WorkerTrainRequest& r, const WorkerData& d) {
+  const WorkerPreset& p = r.preset;
+  const torch::Tensor class_weights = torch::tensor(d.weights);
+  torch::manual_seed(r.seed);
+  WorkerNet net(p);
+  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(p.lr));
+  learn::TrainerConfig tc = trainerConfig(r, p, r.frame_width, r.frame_height, "train worker-cl");
+  tc.settings = {{"preset", workerPresetJson(p)}, {"frame", {r.frame_width, r.frame_height}}, {"seed", r.seed},
+                 {"decisions", data.size()}};
+  tc.plan = [&d, batch = p.batch](std::mt19937_64& rng) {
+    std::vector<size_t> order = sampleOrder(d.train.size(), &rng);
+    for (size_t& o : order) o = d.train[o];
+    return splitBatches(order, static_cast<size_t>(batch));
+  };
+  learn::Trainer trainer(tc, *net, optimizer);
+  trainer.restore();
+  WorkerInputs inputs(data, r);
+  WorkerFit fit;
+  auto score = [&]() { return workerHeldOutAccuracy(net, data, r, d.held, tc.render_workers, inputs, fit.tally); };
+  trainer.fit(
+      data,
+      [&](const ImageBatch& b) {
+        const auto [depth, waypoint, y] = inputs(b);
+        const torch::Tensor loss = torch::nn::functional::cross_entropy(
+            net->forward(depth, waypoint), y, torch::nn::functional::CrossEntropyFuncOptions().weight(class_weights));
+        return optimiserStep(optimizer, loss, "train worker");
+      },
+      d.held.empty() ? learn::Trainer::Validate{} : learn::Trainer::Validate(score));
+  learn::saveModule(*net, fs::path(r.out) / "worker.pt");
+  fit.accuracy = d.held.empty() ? std::nan("") : score();
+  fit.curves = curvesOf(trainer);
+  return fit;
+}
+
+/// The held-out accuracy, overall and per class, the class counts and
+/// weights, and the curves (in model.json's key order).
+nlohmann::ordered_json workerFigures(const WorkerData& d, const WorkerFit& fit) {
+  nlohmann::ordered_json figures;
+  figures["held_out_decisions"] = d.held.size();
+  figures["held_out_accuracy"] = fit.accuracy;
+  static const char* kNames[kWorkerClasses] = {"forward", "left", "right"};
+  for (int c = 0; c < kWorkerClasses; ++c) {
+    const auto k = static_cast<size_t>(c);
+    figures["held_out_accuracy_per_class"][kNames[c]] =
+        fit.tally.total[k] > 0 ? fit.tally.correct[k] / fit.tally.total[k] : std::nan("");
+    figures["train_class_counts"][kNames[c]] = d.counts[k];
+    figures["class_weights"][kNames[c]] = d.weights[k];
+  }
+  figures["loss_per_epoch"] = fit.curves.loss;
+  figures["held_out_accuracy_per_epoch"] = fit.curves.held_out;
+  figures["training_seconds"] = fit.curves.seconds;
+  return figures;
+}
+
+void writeWorkerModelJson(const WorkerTrainRequest& r, const WorkerData& d, const nlohmann::ordered_json& figures) {
+  const WorkerPreset& p = r.preset;
+  WorkerManifest m;
+  fillTierManifest(m, r,
+                   learn::deviationsFromPaper(workerPresetJson(workerPreset("paper")), workerPresetJson(p), "name").dump(),
+                   d.train.size(), figures);
+  m.preset = p;
+  m.frame_width = r.frame_width;
+  m.frame_height = r.frame_height;
+  writeWorkerManifest((fs::path(r.out) / "model.json").string(), m);
+}
+
+}  // namespace
+
+WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRequest& r) {
+  checkWayNetRequest(r);
+  const fs::path out(r.out);
+  WayNetTrainResult result;
+  if (finishedRun(out, r.resume, readWayNetManifest, result)) return result;
+  startRun(out, r.threads);
+  const WayNetData d = wayNetData(data, r);
+  const WayNetFit fit = fitWayNet(data, r, d);
+  const nlohmann::ordered_json figures = wayNetFigures(data, d, fit);
+  drawFigure4Sample(data, d, fit.pred, out / "figure4.png");
+  writeWayNetModelJson(r, d, figures);  // last: its presence marks the WayNet trained
   result.figures = figures;
   return result;
 }
 
 WorkerTrainResult trainWorker(const demos::DemoFrames& data, const WorkerTrainRequest& r) {
-  const WorkerPreset& p = r.preset;
   const fs::path out(r.out);
   WorkerTrainResult result;
-  result.model_json = (out / "model.json").string();
-  if (r.resume && fs::exists(result.model_json)) {
-    result.figures = nlohmann::json::parse(readWorkerManifest(result.model_json).figures);
-    return result;
-  }
-  fs::create_directories(out);
-  learn::configureTorchThreads(r.threads > 0 ? r.threads : hardwareThreads());
-  auto labelled = [&](const std::vector<size_t>& from) {
-    std::vector<size_t> keep;
-    for (size_t i : from)
-      if (data.decision(i).actions.count > 0 && workerClassOf(static_cast<int>(data.decision(i).actions[0])) >= 0)
-        keep.push_back(i);
-    return keep;
-  };
-  const std::vector<size_t> train = labelled(decisionsIn(data, r.held_out_homes, false));
-  const std::vector<size_t> held = labelled(decisionsIn(data, r.held_out_homes, true));
-  if (train.empty()) fail("train worker: no training decision has an action");
-  auto label = [&](size_t i) { return workerClassOf(static_cast<int>(data.decision(i).actions[0])); };
-  std::array<double, kWorkerClasses> counts{};
-  for (size_t i : train) counts[static_cast<size_t>(label(i))] += 1.0;
-  std::vector<float> weights(kWorkerClasses);
-  for (int c = 0; c < kWorkerClasses; ++c)  // n / (classes * n_c); an absent class weighs 0
-    weights[static_cast<size_t>(c)] = counts[static_cast<size_t>(c)] > 0
-        ? static_cast<float>(static_cast<double>(train.size()) / (kWorkerClasses * counts[static_cast<size_t>(c)]))
-        : 0.0f;
-  const torch::Tensor class_weights = torch::tensor(weights);
-
-  torch::manual_seed(r.seed);
-  WorkerNet net(p);
-  torch::optim::Adam optimizer(net->parameters(), torch::optim::AdamOptions(p.lr));
-  learn::TrainerConfig tc;
-  tc.out = r.out;
-  tc.epochs = p.epochs;
-  tc.batch_size = p.batch;
-  tc.width = r.frame_width;
-  tc.height = r.frame_height;
-  tc.render_workers = std::max(1, r.render_workers);
-  tc.seed = r.seed;
-  tc.resume = r.resume;
-  tc.label = "train worker-cl";
-  tc.settings = {{"preset", workerPresetJson(p)}, {"frame", {r.frame_width, r.frame_height}}, {"seed", r.seed},
-                 {"decisions", data.size()}};
-  tc.plan = [&](std::mt19937_64& rng) {
-    std::vector<size_t> order = sampleOrder(train.size(), &rng);
-    for (size_t& o : order) o = train[o];
-    return splitBatches(order, static_cast<size_t>(p.batch));
-  };
-  learn::Trainer trainer(tc, *net, optimizer);
-  trainer.restore();
-  const size_t depth_size = static_cast<size_t>(p.depth_width * p.depth_height);
-  const size_t plane = static_cast<size_t>(r.frame_width * r.frame_height);
-  std::vector<float> depth, target;
-  std::vector<int64_t> labels;
-  auto inputs = [&](const ImageBatch& b) {
-    depth.resize(b.count() * depth_size);
-    target.resize(2 * b.count());
-    labels.resize(b.count());
-    for (size_t k = 0; k < b.count(); ++k) {
-      packWorkerDepth(b.rgbd.data() + (4 * k + 3) * plane, r.frame_width, r.frame_height, p,
-                      depth.data() + k * depth_size);
-      target[2 * k] = static_cast<float>(data.decision(b.samples[k]).click.u / kClickWidth);
-      target[2 * k + 1] = static_cast<float>(data.decision(b.samples[k]).click.v / kClickHeight);
-      labels[k] = label(b.samples[k]);
-    }
-    const auto n = static_cast<int64_t>(b.count());
-    return std::make_tuple(torch::from_blob(depth.data(), {n, static_cast<int64_t>(depth_size)}),
-                           torch::from_blob(target.data(), {n, 2}), torch::from_blob(labels.data(), {n}, torch::kLong));
-  };
-  // Held-out accuracy, per class.
-  std::array<double, kWorkerClasses> correct{}, total{};
-  auto score = [&]() {
-    torch::NoGradGuard no_grad;
-    correct.fill(0.0);
-    total.fill(0.0);
-    demos::FramePrefetcher loader(data, splitBatches(held, 256), r.frame_width, r.frame_height,
-                                  tc.render_workers);
-    ImageBatch b;
-    while (loader.next(b)) {
-      const auto [d, w, y] = inputs(b);
-      const torch::Tensor pred = net->forward(d, w).argmax(1);
-      for (size_t k = 0; k < b.count(); ++k) {
-        const auto c = static_cast<size_t>(y[static_cast<int64_t>(k)].item<int64_t>());
-        total[c] += 1.0;
-        correct[c] += pred[static_cast<int64_t>(k)].item<int64_t>() == static_cast<int64_t>(c) ? 1.0 : 0.0;
-      }
-    }
-    double all = 0.0, n = 0.0;
-    for (int c = 0; c < kWorkerClasses; ++c) {
-      all += correct[static_cast<size_t>(c)];
-      n += total[static_cast<size_t>(c)];
-    }
-    return n > 0 ? all / n : std::nan("");
-  };
-  trainer.fit(
-      data,
-      [&](const ImageBatch& b) {
-        const auto [d, w, y] = inputs(b);
-        const torch::Tensor loss = torch::nn::functional::cross_entropy(
-            net->forward(d, w), y, torch::nn::functional::CrossEntropyFuncOptions().weight(class_weights));
-        optimizer.zero_grad();
-        loss.backward();
-        optimizer.step();
-        const double l = loss.item<double>();
-        if (!std::isfinite(l)) fail("train worker: the loss is not finite ({})", l);
-        return l;
-      },
-      held.empty() ? learn::Trainer::Validate{} : learn::Trainer::Validate(score));
-  learn::saveModule(*net, out / "worker.pt");
-
-  nlohmann::ordered_json figures;
-  const double accuracy = held.empty() ? std::nan("") : score();
-  figures["held_out_decisions"] = held.size();
-  figures["held_out_accuracy"] = accuracy;
-  static const char* kNames[kWorkerClasses] = {"forward", "left", "right"};
-  for (int c = 0; c < kWorkerClasses; ++c) {
-    const auto k = static_cast<size_t>(c);
-    figures["held_out_accuracy_per_class"][kNames[c]] = total[k] > 0 ? correct[k] / total[k] : std::nan("");
-    figures["train_class_counts"][kNames[c]] = counts[k];
-    figures["class_weights"][kNames[c]] = weights[k];
-  }
-  std::vector<double> losses, val;
-  for (const auto& e : trainer.history()) {
-    losses.push_back(e.loss);
-    val.push_back(e.val_loss);
-  }
-  figures["loss_per_epoch"] = losses;
-  figures["held_out_accuracy_per_epoch"] = val;
-  figures["training_seconds"] = trainer.wallSeconds();
-
-  WorkerManifest m;
-  m.weights_fnv1a64 = fileFnv1aHex((out / m.weights).string());
-  m.preset = p;
-  m.frame_width = r.frame_width;
-  m.frame_height = r.frame_height;
-  m.seed = r.seed;
-  m.deviations_from_paper =
-      learn::deviationsFromPaper(workerPresetJson(workerPreset("paper")), workerPresetJson(p), "name").dump();
-  m.demos = pathName(r.demos_dir);
-  m.demos_manifest_fnv1a64 = dataManifestHash(r.demos_dir);
-  m.train_decisions = train.size();
-  m.held_out_homes = r.held_out_homes;
-  m.figures = figures.dump();
-  m.git_revision = r.provenance.value("git_revision", std::string("unknown"));
-  m.provenance = r.provenance.dump();
-  writeWorkerManifest((out / "model.json").string(), m);
+  if (finishedRun(out, r.resume, readWorkerManifest, result)) return result;
+  startRun(out, r.threads);
+  const WorkerData d = workerData(data, r);
+  const WorkerFit fit = fitWorker(data, r, d);
+  const nlohmann::ordered_json figures = workerFigures(d, fit);
+  writeWorkerModelJson(r, d, figures);  // last: its presence marks the worker trained
   result.figures = figures;
   return result;
 }
