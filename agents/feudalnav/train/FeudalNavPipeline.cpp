@@ -18,6 +18,7 @@
 #include "demos/TrainHomes.h"
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -119,6 +120,12 @@ std::vector<std::pair<std::optional<MpmVariant>, WayNetInput>> wayNetsAsked(cons
 }
 
 /// The HLM files a FeudalNav model needs, copied from a trained HLM directory.
+/// A held-out figure of a WayNet's figures: NaN where it is null (no held-out homes) or absent.
+double heldOutFigure(const nlohmann::json& figures, const char* key) {
+  const auto it = figures.find(key);
+  return it != figures.end() && it->is_number() ? it->get<double>() : std::nan("");
+}
+
 void copyHlm(const fs::path& from, const fs::path& to) {
   if (!fs::exists(from / "model.json")) fail("--hlm '{}' holds no trained HLM (no model.json)", from.string());
   fs::create_directories(to / "smog");
@@ -187,8 +194,8 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
     std::fprintf(stderr, "train feudalnav: %s ...\n", fs::path(r.out).filename().c_str());
     const WayNetTrainResult res = trainWayNet(data, r);
     std::printf("%s: held-out pixel error %.1f px at 640x480 (centre click %.1f px)\n",
-                fs::path(r.out).filename().c_str(), res.figures.value("pixel_error_640x480", 0.0),
-                res.figures.value("centre_click_pixel_error", 0.0));
+                fs::path(r.out).filename().c_str(), heldOutFigure(res.figures, "pixel_error_640x480"),
+                heldOutFigure(res.figures, "centre_click_pixel_error"));
   }
 
   // Every WayNet the directory holds (earlier sessions' too), for the manifest.
@@ -199,8 +206,12 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
   std::sort(dirs.begin(), dirs.end());
   for (const fs::path& d : dirs) {
     const nlohmann::json f = nlohmann::json::parse(readWayNetManifest((d / "model.json").string()).figures);
-    waynets[d.filename().string()] = {{"pixel_error_640x480", f.value("pixel_error_640x480", 0.0)},
-                                      {"centre_click_pixel_error", f.value("centre_click_pixel_error", 0.0)}};
+    const auto figure = [&](const char* key) {  // null without held-out homes, as written
+      const double v = heldOutFigure(f, key);
+      return std::isnan(v) ? nlohmann::json() : nlohmann::json(v);
+    };
+    waynets[d.filename().string()] = {{"pixel_error_640x480", figure("pixel_error_640x480")},
+                                      {"centre_click_pixel_error", figure("centre_click_pixel_error")}};
   }
 
   // Stage 3: the Cl worker.
