@@ -28,6 +28,9 @@ struct GoalSample {
   GoalEvidence own;       ///< against this episode's goal
   std::optional<GoalEvidence> foreign;  ///< against another goal more than 3 m away; empty: none
   bool foreign_same_home = false;       ///< that goal is in this frame's home
+  /// Against a goal of another home (GoalSampleRequest::other_home_negatives):
+  /// aliasing across homes. Not read by the thresholds.
+  std::optional<GoalEvidence> other_home;
   double heading_deg = 0.0;             ///< |heading - the goal view's heading|, degrees in [0, 180]
 };
 

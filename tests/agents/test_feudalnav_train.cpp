@@ -89,6 +89,7 @@ TEST(RecognitionBench, FiguresOfHandBuiltFrames) {
   s[3].distance = 2.5, s[3].own = evidence(0.1, 4.0, 5);
   s[3].foreign = evidence(0.95, 0.5, 25);
   s[3].foreign_same_home = true;
+  s[2].other_home = evidence(0.1, 3.0, 9);  // aliasing only: not a negative of the classifier
   GoalConfig g;
   g.alpha_m = 0.7;
   g.psi = 0.85;
@@ -111,7 +112,9 @@ TEST(RecognitionBench, FiguresOfHandBuiltFrames) {
   EXPECT_DOUBLE_EQ(f["by_heading_within_radius"][2]["recall"].get<double>(), 0.0);
   EXPECT_EQ(f["aliasing_inliers"]["same_place_0-0.5m"]["max"], 40);
   EXPECT_EQ(f["aliasing_inliers"]["other_place_same_home"]["p50"], 25);
-  EXPECT_EQ(f["aliasing_inliers"]["other_home"]["frames"], 0);
+  EXPECT_EQ(f["aliasing_inliers"]["other_home"]["frames"], 1);
+  EXPECT_EQ(f["aliasing_inliers"]["other_home"]["max"], 9);
+  EXPECT_EQ(f["negatives_foreign"], 1);
   // The curve: at alpha_m 0 frame B still does not stop (depth 3 m, area 0.1),
   // nor D's own view; at 1.0 nothing stops (no precision, recall 0).
   EXPECT_DOUBLE_EQ(f["pr_curve"][0][2].get<double>(), 0.5);

@@ -130,6 +130,14 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
     goals[e] = describe(g.rgb);
     goal_features[e] = encode(g);
   }
+  // The next episode (cyclically) made in another home, for cross-home negatives; -1: one home only.
+  std::vector<long> elsewhere(eps.size(), -1);
+  for (size_t e = 0; e < eps.size(); ++e)
+    for (size_t k = 1; k < eps.size(); ++k)
+      if (eps[(e + k) % eps.size()].scene_id != eps[e].scene_id) {
+        elsewhere[e] = static_cast<long>((e + k) % eps.size());
+        break;
+      }
   double check_seconds = 0.0;
   for (size_t e = 0; e < eps.size(); ++e) {
     const episodes::Episode& ep = eps[e];
@@ -155,6 +163,8 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
       smp.foreign_same_home = eps[other].scene_id == ep.scene_id;
       if (!smp.foreign_same_home || metrics::euclideanDistance(here, eps[other].goal.position) > 3.0)
         smp.foreign = goalEvidence(matcher, cur, o->depth, goals[other], r.match);
+      if (r.other_home_negatives && elsewhere[e] >= 0)
+        smp.other_home = goalEvidence(matcher, cur, o->depth, goals[static_cast<size_t>(elsewhere[e])], r.match);
       out.samples.push_back(smp);
       const sim::Action a = follower.nextAction(s.pose(), goal_pose.position);
       if (a == sim::Action::Stop) break;

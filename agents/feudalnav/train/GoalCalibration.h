@@ -35,6 +35,7 @@ struct GoalSampleRequest {
   int threads = 0;
   GoalConfig match;     ///< the matcher and match size the frames are described with
   std::string who = "goal calibration";  ///< names the caller in messages
+  bool other_home_negatives = false;     ///< also match each frame against a goal of another home
 };
 
 struct GoalSampleSet {

@@ -129,6 +129,7 @@ nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples
     else if (s.distance <= 1.0) near1.push_back(s.own.inliers);
     else if (s.distance <= 2.0) near2.push_back(s.own.inliers);
     if (s.foreign) (s.foreign_same_home ? same_home : other_home).push_back(s.foreign->inliers);
+    if (s.other_home) other_home.push_back(s.other_home->inliers);
   }
   j["aliasing_inliers"] = {{"same_place_0-0.5m", quantiles(near05)},
                            {"same_place_0.5-1m", quantiles(near1)},
@@ -191,6 +192,7 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   q.threads = o.threads;
   q.match = m.goal;
   q.who = "bench recognition";
+  q.other_home_negatives = true;
   const GoalSampleSet set = collectGoalSamples(q);
   nlohmann::ordered_json j = recognitionFigures(set.samples, m.goal);
   j["check_ms"] = set.check_ms;

@@ -4,7 +4,7 @@
 // of shortest-path walks of validation episodes made in train homes (never
 // test homes; another seed than the calibration's), each matched against its
 // goal and, as negatives, against another episode's goal (GoalThresholds.h's
-// rule). It reports precision and recall, the stop rate by distance band and
+// rule) and a goal of another home (aliasing across homes). It reports precision and recall, the stop rate by distance band and
 // recall by heading band, the cost of a check, the matcher's inliers between
 // views of different places (the homes' perceptual aliasing) against views
 // of the same place, and a precision-recall curve over alpha_m, drawn.
