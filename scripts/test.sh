@@ -41,9 +41,29 @@ cmake -S "$root" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DNAVBENCH_SANI
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:check_initialization_order=1
 export LSAN_OPTIONS=suppressions=$root/scripts/sanitizers/lsan.supp:print_suppressions=0
 export UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1
+# LeakSanitizer's stop-the-world tracer now and then segfaults at a
+# process's exit on a loaded machine ("Tracer caught signal 11", "LeakSanitizer
+# has encountered a fatal error": google/sanitizers#1353) after the test
+# passed. When that is all that failed (no sanitizer report, no failed
+# assertion), the failed tests run once more; anything else fails the run.
+ctest_sanitized() {
+  local log=$build/ctest-sanitize.log rc=0
+  set +e
+  ctest --test-dir "$build" --output-on-failure -j "$jobs" "$@" 2>&1 | tee "$log"
+  rc=${PIPESTATUS[0]}
+  set -e
+  [ "$rc" = 0 ] && return 0
+  if grep -q 'LeakSanitizer has encountered a fatal error' "$log" &&
+     ! grep -Eq 'ERROR: (AddressSanitizer|LeakSanitizer: detected)|runtime error:|\[  FAILED  \]' "$log"; then
+    echo "test.sh: only LeakSanitizer's tracer crashed; rerunning the failed tests once" >&2
+    ctest --test-dir "$build" --output-on-failure --rerun-failed
+    return
+  fi
+  return "$rc"
+}
 if [ "$ci" = 0 ]; then
   cmake --build "$build" -j "$jobs"
-  ctest --test-dir "$build" --output-on-failure -j "$jobs"
+  ctest_sanitized
   exit
 fi
 mapfile -t targets < <(sed 's/#.*//; s/[[:space:]]//g' "$root/scripts/sanitizers/ci-tests.txt" | grep -v '^$')
@@ -57,4 +77,4 @@ for t in $(sed -n 's/^navbench_fuzz_target(\([a-z_]*\).*/\1/p' "$root/tests/fuzz
   grep -qx "fuzz_replay_$t" < <(printf '%s\n' "${targets[@]}") || skip="$skip|^fuzz_replay_$t\$"
 done
 grep -qx navbench < <(printf '%s\n' "${targets[@]}") || skip="$skip|^(demos|eval)_quick_data\$"
-ctest --test-dir "$build" --output-on-failure -j "$jobs" -E "$skip"
+ctest_sanitized -E "$skip"
