@@ -149,6 +149,7 @@ class StartBarrier {
 
 /// What the K walkers share: one scene, one collision world, the start.
 struct SimBench {
+  explicit SimBench(const BenchSimOptions& options) : o(options) {}
   const BenchSimOptions& o;
   std::shared_ptr<const sim::Scene> scene;
   std::shared_ptr<const sim::CollisionWorld> world;
@@ -270,7 +271,7 @@ void runBenchSim(const BenchSimOptions& o) {
   if (o.steps <= 0) fail("--steps {} must be positive", o.steps);
   if (o.threads <= 0 || o.threads > 256) fail("--threads {} must be in 1..256", o.threads);
 
-  SimBench b{o};
+  SimBench b(o);
   b.scene = std::make_shared<const sim::Scene>(scenes::loadScene(o.scene, scenes::parseUpAxis(o.up)));
   b.world = std::make_shared<const sim::CollisionWorld>(*b.scene);
   b.start = findStart(*b.scene, *b.world);
