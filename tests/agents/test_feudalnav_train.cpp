@@ -115,6 +115,9 @@ TEST(RecognitionBench, FiguresOfHandBuiltFrames) {
   EXPECT_EQ(f["aliasing_inliers"]["other_home"]["frames"], 1);
   EXPECT_EQ(f["aliasing_inliers"]["other_home"]["max"], 9);
   EXPECT_EQ(f["negatives_foreign"], 1);
+  // B, the one miss within the radius, fails on confidence (0.2 < 0.7).
+  EXPECT_EQ(f["misses_within_radius"]["below_alpha_m"], 1);
+  EXPECT_EQ(f["misses_within_radius"]["depth_and_area_tests"], 0);
   // The curve: at alpha_m 0 frame B still does not stop (depth 3 m, area 0.1),
   // nor D's own view; at 1.0 nothing stops (no precision, recall 0).
   EXPECT_DOUBLE_EQ(f["pr_curve"][0][2].get<double>(), 0.5);

@@ -5,6 +5,7 @@
 #include "agents/feudalnav/train/GoalCalibration.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "core/Protocol.h"
 
 #include <fmt/format.h>
 #include <opencv2/imgcodecs.hpp>
@@ -76,7 +77,7 @@ nlohmann::ordered_json quantiles(std::vector<int> v) {
 }  // namespace
 
 nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples, const GoalConfig& g) {
-  constexpr double kRadius = 1.0;  // the success radius (core/Protocol.h)
+  constexpr double kRadius = kProtocol.success_radius_m;
   const Counts c = count(samples, g, kRadius);
   nlohmann::ordered_json j;
   j["stop_rule"] = {{"alpha_m", g.alpha_m}, {"psi", g.psi}, {"stop_depth_m", g.stop_depth_m}, {"gate", g.gate}};
@@ -121,6 +122,19 @@ nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples
                        {"recall", n ? number(static_cast<double>(stop) / n) : nullptr}});
   }
   j["by_heading_within_radius"] = heading;
+  // Why frames within the radius did not stop: the first clause of the rule
+  // each fails (the latent gate, no match, confidence below alpha_m, then
+  // both geometric tests: median depth beyond stop_depth_m and hull ratio below psi).
+  int gate = 0, no_match = 0, confidence = 0, geometry = 0;
+  for (const GoalSample& s : samples) {
+    if (s.distance > kRadius || stops(s.own, s.latent, g)) continue;
+    if (!(s.latent <= g.gate)) ++gate;
+    else if (s.own.inliers <= 0) ++no_match;
+    else if (!(s.own.confidence >= g.alpha_m)) ++confidence;
+    else ++geometry;
+  }
+  j["misses_within_radius"] = {{"latent_gate", gate}, {"no_match", no_match}, {"below_alpha_m", confidence},
+                               {"depth_and_area_tests", geometry}};
   // Perceptual aliasing: inliers of views of the same place (own frames near
   // their goal) against views of different places (foreign goals).
   std::vector<int> near05, near1, near2, same_home, other_home;

@@ -24,6 +24,7 @@ namespace navbench::feudalnav {
 /// they overcount false stops. Keys: frames, positives, negatives_own,
 /// negatives_foreign, true_stops, false_stops_own, false_stops_foreign,
 /// precision, recall, by_distance, by_heading_within_radius,
+/// misses_within_radius (which clause of the rule each miss failed first),
 /// aliasing_inliers, pr_curve ([alpha_m, precision, recall]).
 nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples, const GoalConfig& goal);
 
