@@ -1,8 +1,8 @@
 // `navbench failures RUN_DIR... [--json]`: where each agent's episodes
 // failed (metrics/Failures.h), per split and on average.
 #include "apps/Commands.h"
+#include "apps/RunLabels.h"
 #include "core/Error.h"
-#include "core/PortablePath.h"
 #include "metrics/Failures.h"
 #include "metrics/RunLog.h"
 
@@ -38,15 +38,9 @@ void runFailures(const FailuresOptions& o) {
     }
   }
   // The same agent in two runs is told apart by the run directory's name.
-  std::vector<std::string> labels;
-  for (size_t i = 0; i < all.size(); ++i) {
-    labels.push_back(all[i].agent);
-    for (size_t k = 0; k < all.size(); ++k)
-      if (k != i && all[k].agent == all[i].agent) {
-        labels.back() += " (" + pathName(dirs[i]) + ")";
-        break;
-      }
-  }
+  std::vector<std::string> agents;
+  for (const metrics::FailureBreakdown& b : all) agents.push_back(b.agent);
+  const std::vector<std::string> labels = runLabels(agents, dirs, [](std::size_t, std::size_t) { return true; });
   for (size_t i = 0; i < all.size(); ++i) all[i].agent = labels[i];
   const std::string text = o.json ? metrics::failureTableJson(all) : metrics::failureTableText(all);
   std::fwrite(text.data(), 1, text.size(), stdout);

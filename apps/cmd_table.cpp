@@ -2,6 +2,7 @@
 // the paper's Table 1 layout (or Table 2's, the FeudalNav ablation, with its
 // MPM / WayNet / LLW columns) from the episode records of one or more runs.
 #include "apps/Commands.h"
+#include "apps/RunLabels.h"
 #include "eval/RunDirectory.h"
 #include "metrics/Aggregate.h"
 #include "metrics/PaperResults.h"
@@ -9,7 +10,6 @@
 #include "metrics/Summary.h"
 #include "metrics/Table.h"
 #include "core/Error.h"
-#include "core/PortablePath.h"
 
 #include <algorithm>
 #include <cstdio>
@@ -72,19 +72,12 @@ RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
 }
 
 /// Rows of one agent that `same` cannot tell apart are labelled with their
-/// run directory's name.
+/// run directory's name (RunLabels.h).
 template <class Same>
 void labelClashes(std::vector<metrics::TableRow*> rows, const std::vector<std::string>& dirs, Same same) {
-  std::vector<std::string> labels(rows.size());
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    labels[i] = rows[i]->agent;
-    for (std::size_t k = 0; k < rows.size(); ++k) {
-      if (k != i && rows[k]->agent == rows[i]->agent && same(i, k)) {
-        labels[i] += " (" + pathName(dirs[i]) + ")";
-        break;
-      }
-    }
-  }
+  std::vector<std::string> agents;
+  for (const metrics::TableRow* r : rows) agents.push_back(r->agent);
+  const std::vector<std::string> labels = runLabels(agents, dirs, same);
   for (std::size_t i = 0; i < rows.size(); ++i) rows[i]->agent = labels[i];
 }
 

@@ -1,6 +1,7 @@
 #include "core/Json.h"
 
 #include <cmath>
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -46,6 +47,25 @@ JsonDoc readJsonFile(const std::string& path) {
   text << in.rdbuf();
   if (in.bad()) fail("{}: read failed", path);
   return parseJson(text.str(), path);
+}
+
+std::string memberText(const nlohmann::ordered_json& all, const char* key) {
+  return all.contains(key) ? all[key].dump() : std::string("{}");
+}
+
+nlohmann::ordered_json unknownMembers(const nlohmann::ordered_json& all, const std::vector<std::string>& known) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const auto& [key, v] : all.items())
+    if (std::find(known.begin(), known.end(), key) == known.end()) out[key] = v;
+  return out;
+}
+
+nlohmann::ordered_json memberValue(const std::string& text, const std::string& what) {
+  try {
+    return nlohmann::ordered_json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    fail("{} is not JSON text: {}", what, e.what());
+  }
 }
 
 // ---------------------------------------------------------------- fields

@@ -18,6 +18,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <vector>
 #include <type_traits>
 
 namespace navbench {
@@ -202,6 +203,28 @@ class JsonField {
   void requireObject() const;
   [[noreturn]] void failRange(const std::string& lo, const std::string& hi) const;
 };
+
+/// `parse(field.raw())`, a navbench::Error from it renamed "SOURCE: field
+/// 'PATH' is malformed: <its message>" (a sub-reader such as a preset's).
+template <class Parse>
+auto parsedField(const JsonField& field, Parse parse) {
+  try {
+    return parse(field.raw());
+  } catch (const Error& e) {
+    field.fail(std::string("is malformed: ") + e.what());
+  }
+}
+
+// What model manifests keep whole: members handed on as JSON text, and the
+// members a type does not model (notes added by hand), in the file's order.
+
+/// `all[key]` as JSON text; "{}" when absent.
+std::string memberText(const nlohmann::ordered_json& all, const char* key);
+/// The members of `all` whose keys are not among `known`.
+nlohmann::ordered_json unknownMembers(const nlohmann::ordered_json& all, const std::vector<std::string>& known);
+/// JSON text a manifest holds as a member; `what` names the member when it
+/// is not JSON (a caller's bug).
+nlohmann::ordered_json memberValue(const std::string& text, const std::string& what);
 
 /// `field` as a T with the reader's checks: an integer type must hold an
 /// integral value within T's range (1e300 or 3.5 for an int is a named

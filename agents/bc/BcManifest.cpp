@@ -8,6 +8,8 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace navbench::bc {
 
@@ -15,31 +17,17 @@ namespace {
 
 using Ordered = nlohmann::ordered_json;
 
+/// A member the manifest holds as JSON text, as a value.
+Ordered member(const std::string& text, const char* name) {
+  return memberValue(text, std::string("BC manifest member '") + name + "'");
+}
+
 constexpr int kFormat = 1;
 // The keys of the file, in the order they are written.
-const char* const kKeys[] = {"kind",           "format",         "config",          "encoder",
+const std::vector<std::string> kKeys = {"kind",           "format",         "config",          "encoder",
                              "weights_fnv1a64", "deviations_from_paper", "data",    "history",
                              "train_accuracy", "held_out_accuracy", "train_seconds", "resumed",
                              "resumed_from_epoch", "git_revision", "provenance",   "seconds_this_session"};
-
-/// A JSON-text member of the manifest as a value (not JSON: a caller's bug, named).
-Ordered value(const std::string& text, const char* member) {
-  try {
-    return Ordered::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    fail("BC manifest: member '{}' is not JSON text: {}", member, e.what());
-  }
-}
-
-/// `parse` of `field`'s value, its errors prefixed with the file and the field's path.
-template <class Parse>
-auto within(const JsonField& field, Parse parse) {
-  try {
-    return parse(field.raw());
-  } catch (const Error& e) {
-    field.fail(std::string("is malformed: ") + e.what());
-  }
-}
 
 /// A number that may be null (a NaN when written).
 double numberOrNull(const JsonField& f) {
@@ -64,7 +52,7 @@ std::string bcManifestText(const BcManifest& m) {
                   {"weights_fnv1a64", m.encoder_weights_fnv1a64},
                   {"note", m.encoder_note}};
   j["weights_fnv1a64"] = m.weights_fnv1a64;
-  j["deviations_from_paper"] = value(m.deviations_from_paper, "deviations_from_paper");
+  j["deviations_from_paper"] = member(m.deviations_from_paper, "deviations_from_paper");
   j["data"] = {{"demos", m.demos},
                {"manifest_fnv1a64", m.demos_manifest_fnv1a64},
                {"trajectories", m.trajectories},
@@ -80,9 +68,9 @@ std::string bcManifestText(const BcManifest& m) {
   j["resumed"] = m.resumed;
   if (m.resumed_from_epoch) j["resumed_from_epoch"] = *m.resumed_from_epoch;
   j["git_revision"] = m.git_revision;
-  j["provenance"] = value(m.provenance, "provenance");
+  j["provenance"] = member(m.provenance, "provenance");
   j["seconds_this_session"] = m.seconds_this_session;
-  const Ordered extras = value(m.extras, "extras");  // named: items() of a temporary would dangle
+  const Ordered extras = member(m.extras, "extras");  // named: items() of a temporary would dangle
   for (const auto& [key, v] : extras.items()) j[key] = v;
   return j.dump(2) + "\n";
 }
@@ -102,9 +90,9 @@ BcManifest parseBcManifest(const std::string& text, const std::string& source) {
   const int format = root.at("format").asInt(1, 1000);
   if (format != kFormat) fail("{}: format {} is not {} (made by another navbench)", source, format, kFormat);
   const JsonField config = root.at("config");
-  m.preset = within(config, bcPresetFromJson);
+  m.preset = parsedField(config, bcPresetFromJson);
   m.seed = config.uint64Or("seed", m.seed);
-  if (m.kind == BcKind::MetricMap) m.map = within(config.at("map"), metricMapConfigFromJson);
+  if (m.kind == BcKind::MetricMap) m.map = parsedField(config.at("map"), metricMapConfigFromJson);
   m.feature_dim = config.at("feature_dim").asInt(1, 1 << 16);
   m.inflection_coefficient = config.doubleOr("inflection_coefficient", m.inflection_coefficient);
   const JsonField encoder = root.at("encoder");
@@ -135,16 +123,9 @@ BcManifest parseBcManifest(const std::string& text, const std::string& source) {
   m.seconds_this_session = root.doubleOr("seconds_this_session", m.seconds_this_session);
   // What is kept whole, with its keys' order, from an order-keeping parse.
   const Ordered all = Ordered::parse(text);
-  auto whole = [&all](const char* key) { return all.contains(key) ? all[key].dump() : std::string("{}"); };
-  m.deviations_from_paper = whole("deviations_from_paper");
-  m.provenance = whole("provenance");
-  Ordered extras = Ordered::object();
-  for (const auto& [key, v] : all.items()) {
-    bool known = false;
-    for (const char* k : kKeys) known = known || key == k;
-    if (!known) extras[key] = v;
-  }
-  m.extras = extras.dump();
+  m.deviations_from_paper = memberText(all, "deviations_from_paper");
+  m.provenance = memberText(all, "provenance");
+  m.extras = unknownMembers(all, kKeys).dump();
   return m;
 }
 

@@ -14,7 +14,7 @@ namespace {
 constexpr const char* kKind = "feudalnav";
 constexpr int kFormat = 1;
 // The keys of the file, in the order they are written.
-const char* const kKeys[] = {"kind", "format", "preset", "hlm", "waynets", "worker", "goal", "goal_calibration",
+const std::vector<std::string> kKeys = {"kind", "format", "preset", "hlm", "waynets", "worker", "goal", "goal_calibration",
                              "agent_default", "deviations_from_paper", "data", "git_revision", "provenance"};
 
 }  // namespace
@@ -70,11 +70,7 @@ FeudalNavManifest parseFeudalNavManifest(const std::string& text, const std::str
   }
   m.git_revision = root.stringOr("git_revision", "unknown");
   m.provenance = all.value("provenance", nlohmann::ordered_json::object());
-  for (const auto& [key, value] : all.items()) {
-    bool known = false;
-    for (const char* k : kKeys) known = known || key == k;
-    if (!known) m.extras[key] = value;
-  }
+  m.extras = unknownMembers(all, kKeys);
   return m;
 }
 

@@ -10,6 +10,8 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <string>
+#include <vector>
 
 namespace navbench::feudalnav {
 
@@ -17,30 +19,16 @@ namespace {
 
 using Ordered = nlohmann::ordered_json;
 
+/// A member the manifest holds as JSON text, as a value.
+Ordered member(const std::string& text, const char* name) {
+  return memberValue(text, std::string("HLM manifest member '") + name + "'");
+}
+
 constexpr const char* kKind = "feudalnav_hlm";
 constexpr int kFormat = 1;
 // The keys of the file, in the order they are written.
-const char* const kKeys[] = {"kind",     "format", "config",      "deviations_from_paper", "data",      "clusters",
+const std::vector<std::string> kKeys = {"kind",     "format", "config",      "deviations_from_paper", "data",      "clusters",
                              "stages", "imitator_r2", "git_revision", "provenance"};
-
-/// A JSON-text member of the manifest as a value (not JSON: a caller's bug, named).
-Ordered value(const std::string& text, const char* member) {
-  try {
-    return Ordered::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    fail("HLM manifest: member '{}' is not JSON text: {}", member, e.what());
-  }
-}
-
-/// `parse` of `field`'s value, its errors prefixed with the file and the field's path.
-template <class Parse>
-auto within(const JsonField& field, Parse parse) {
-  try {
-    return parse(field.raw());
-  } catch (const Error& e) {
-    field.fail(std::string("is malformed: ") + e.what());
-  }
-}
 
 }  // namespace
 
@@ -59,19 +47,19 @@ std::string hlmManifestText(const HlmManifest& m) {
                         {"loss", m.imitator_loss}, {"output", m.imitator_output}};
   if (m.mpm) config["mpm"] = mpmConfigJson(*m.mpm);
   j["config"] = config;
-  j["deviations_from_paper"] = value(m.deviations_from_paper, "deviations_from_paper");
+  j["deviations_from_paper"] = member(m.deviations_from_paper, "deviations_from_paper");
   j["data"] = {{"demos", m.demos},
                {"manifest_fnv1a64", m.demos_manifest_fnv1a64},
                {"decisions", m.decisions},
                {"train_decisions", m.train_decisions},
                {"held_out_homes", m.held_out_homes}};
-  j["clusters"] = value(m.clusters, "clusters");
+  j["clusters"] = member(m.clusters, "clusters");
   if (m.cluster_alpha) j["clusters"]["alpha"] = *m.cluster_alpha;
-  j["stages"] = value(m.stages, "stages");
+  j["stages"] = member(m.stages, "stages");
   j["imitator_r2"] = m.imitator_r2;  // NaN dumps as null
   j["git_revision"] = m.git_revision;
-  j["provenance"] = value(m.provenance, "provenance");
-  const Ordered extras = value(m.extras, "extras");  // named: items() of a temporary would dangle
+  j["provenance"] = member(m.provenance, "provenance");
+  const Ordered extras = member(m.extras, "extras");  // named: items() of a temporary would dangle
   for (const auto& [key, v] : extras.items()) j[key] = v;
   return j.dump(2) + "\n";
 }
@@ -86,7 +74,7 @@ HlmManifest parseHlmManifest(const std::string& text, const std::string& source)
   if (format != kFormat) fail("{}: format {} is not {} (made by another navbench)", source, format, kFormat);
   HlmManifest m;
   const JsonField config = root.at("config");
-  m.preset = within(config, hlmPresetFromJson);
+  m.preset = parsedField(config, hlmPresetFromJson);
   m.seed = config.uint64Or("seed", m.seed);
   // The networks' description: written by every `train hlm`, read leniently.
   if (const auto e = config.find("encoder")) {
@@ -115,7 +103,7 @@ HlmManifest parseHlmManifest(const std::string& text, const std::string& source)
     m.imitator_loss = s->stringOr("loss", m.imitator_loss);
     m.imitator_output = s->stringOr("output", m.imitator_output);
   }
-  if (const auto mpm = config.find("mpm")) m.mpm = within(*mpm, mpmConfigFromJson);
+  if (const auto mpm = config.find("mpm")) m.mpm = parsedField(*mpm, mpmConfigFromJson);
   const JsonField data = root.at("data");
   m.demos = data.stringOr("demos", m.demos);
   m.demos_manifest_fnv1a64 = data.stringOr("manifest_fnv1a64", m.demos_manifest_fnv1a64);
@@ -129,18 +117,11 @@ HlmManifest parseHlmManifest(const std::string& text, const std::string& source)
   m.git_revision = root.stringOr("git_revision", m.git_revision);
   // What is kept whole, with its keys' order, from an order-keeping parse.
   const Ordered all = Ordered::parse(text);
-  auto whole = [&all](const char* key) { return all.contains(key) ? all[key].dump() : std::string("{}"); };
-  m.deviations_from_paper = whole("deviations_from_paper");
-  m.clusters = whole("clusters");
-  m.stages = whole("stages");
-  m.provenance = whole("provenance");
-  Ordered extras = Ordered::object();
-  for (const auto& [key, v] : all.items()) {
-    bool known = false;
-    for (const char* k : kKeys) known = known || key == k;
-    if (!known) extras[key] = v;
-  }
-  m.extras = extras.dump();
+  m.deviations_from_paper = memberText(all, "deviations_from_paper");
+  m.clusters = memberText(all, "clusters");
+  m.stages = memberText(all, "stages");
+  m.provenance = memberText(all, "provenance");
+  m.extras = unknownMembers(all, kKeys).dump();
   return m;
 }
 

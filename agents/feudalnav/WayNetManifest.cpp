@@ -8,6 +8,8 @@
 
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <vector>
 #include <utility>
 
 namespace navbench::feudalnav {
@@ -16,31 +18,17 @@ namespace {
 
 using Ordered = nlohmann::ordered_json;
 
+/// A member the manifest holds as JSON text, as a value.
+Ordered member(const std::string& text, const char* name) {
+  return memberValue(text, std::string("FeudalNav tier manifest member '") + name + "'");
+}
+
 constexpr const char* kWayNetKind = "feudalnav_waynet";
 constexpr const char* kWorkerKind = "feudalnav_worker_cl";
 constexpr int kFormat = 1;
 // The keys of both files, in the order they are written.
-const char* const kKeys[] = {"kind", "format",  "weights",      "weights_fnv1a64", "config",
+const std::vector<std::string> kKeys = {"kind", "format",  "weights",      "weights_fnv1a64", "config",
                              "deviations_from_paper", "data", "figures", "git_revision", "provenance"};
-
-/// A JSON-text member of the manifest as a value (not JSON: a caller's bug, named).
-Ordered value(const std::string& text, const char* member) {
-  try {
-    return Ordered::parse(text);
-  } catch (const nlohmann::json::exception& e) {
-    fail("FeudalNav tier manifest: member '{}' is not JSON text: {}", member, e.what());
-  }
-}
-
-/// `parse` of `field`'s value, its errors prefixed with the file and the field's path.
-template <class Parse>
-auto within(const JsonField& field, Parse parse) {
-  try {
-    return parse(field.raw());
-  } catch (const Error& e) {
-    field.fail(std::string("is malformed: ") + e.what());
-  }
-}
 
 /// `field`'s string through `parse` (navbench::Error for an unknown name), named likewise.
 template <class Parse>
@@ -61,12 +49,12 @@ std::string tierText(const TierManifest& m, const char* kind, Ordered config, Or
   j["weights_fnv1a64"] = m.weights_fnv1a64;
   config["seed"] = m.seed;
   j["config"] = std::move(config);
-  j["deviations_from_paper"] = value(m.deviations_from_paper, "deviations_from_paper");
+  j["deviations_from_paper"] = member(m.deviations_from_paper, "deviations_from_paper");
   j["data"] = std::move(data);
-  j["figures"] = value(m.figures, "figures");
+  j["figures"] = member(m.figures, "figures");
   j["git_revision"] = m.git_revision;
-  j["provenance"] = value(m.provenance, "provenance");
-  const Ordered extras = value(m.extras, "extras");  // named: items() of a temporary would dangle
+  j["provenance"] = member(m.provenance, "provenance");
+  const Ordered extras = member(m.extras, "extras");  // named: items() of a temporary would dangle
   for (const auto& [key, v] : extras.items()) j[key] = v;
   return j.dump(2) + "\n";
 }
@@ -96,17 +84,10 @@ M parseTier(const std::string& text, const std::string& source, const char* kind
   m.git_revision = root.stringOr("git_revision", m.git_revision);
   // What is kept whole, with its keys' order, from an order-keeping parse.
   const Ordered all = Ordered::parse(text);
-  auto whole = [&all](const char* key) { return all.contains(key) ? all[key].dump() : std::string("{}"); };
-  m.deviations_from_paper = whole("deviations_from_paper");
-  m.figures = whole("figures");
-  m.provenance = whole("provenance");
-  Ordered extras = Ordered::object();
-  for (const auto& [key, v] : all.items()) {
-    bool known = false;
-    for (const char* kk : kKeys) known = known || key == kk;
-    if (!known) extras[key] = v;
-  }
-  m.extras = extras.dump();
+  m.deviations_from_paper = memberText(all, "deviations_from_paper");
+  m.figures = memberText(all, "figures");
+  m.provenance = memberText(all, "provenance");
+  m.extras = unknownMembers(all, kKeys).dump();
   return m;
 }
 
@@ -149,7 +130,7 @@ std::string workerManifestText(const WorkerManifest& m) {
 WayNetManifest parseWayNetManifest(const std::string& text, const std::string& source) {
   return parseTier<WayNetManifest>(text, source, kWayNetKind, "WayNet", [](const JsonField& config, const JsonField& data,
                                                                            WayNetManifest& m) {
-    m.preset = within(config.at("preset"), wayNetPresetFromJson);
+    m.preset = parsedField(config.at("preset"), wayNetPresetFromJson);
     m.input = named(config.at("input"), parseWayNetInput);
     m.map = named(config.at("mpm"), parseMapChoice);
     m.channels = config.intOr("channels", wayNetChannels(m.input), 1, 1 << 10);
@@ -163,7 +144,7 @@ WayNetManifest parseWayNetManifest(const std::string& text, const std::string& s
 WorkerManifest parseWorkerManifest(const std::string& text, const std::string& source) {
   return parseTier<WorkerManifest>(text, source, kWorkerKind, "Cl worker", [](const JsonField& config, const JsonField&,
                                                                               WorkerManifest& m) {
-    m.preset = within(config.at("preset"), workerPresetFromJson);
+    m.preset = parsedField(config.at("preset"), workerPresetFromJson);
     if (const auto frame = config.find("frame")) {
       if (frame->size() != 2) frame->fail("is not [width, height]");
       m.frame_width = frame->at(0).asInt(1, 1 << 16);
