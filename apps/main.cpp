@@ -1,11 +1,13 @@
 // navbench: headless benchmark harness for image-goal visual navigation.
 #include "apps/Commands.h"
+#include "core/CrashReport.h"
 #include "core/Error.h"
 
 #include <cstdio>
 #include <exception>
 
 int main(int argc, char** argv) {
+  navbench::installCrashReport("navbench");
   CLI::App app{"navbench: headless image-goal navigation benchmark"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "navbench 0.1.0");

@@ -5,6 +5,7 @@
 add_library(navbench_perception
   DescriptorDistance.cpp
   KeypointMatcher.cpp
+  GmsFilter.cpp
   GoalPose.cpp
 )
 navbench_include_root(navbench_perception perception)

@@ -1,6 +1,7 @@
 #include "perception/KeypointMatcher.h"
 
 #include "perception/DescriptorDistance.h"
+#include "perception/GmsFilter.h"
 #include "core/Error.h"
 
 #include <fmt/format.h>
@@ -8,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <limits>
@@ -33,20 +35,21 @@ cv::Ptr<cv::Feature2D> makeDetector(const KeypointMatcherConfig& c) {
   // several threads, and making one costs microseconds.
   if (c.detector == Detector::Sift)
     return cv::SIFT::create(c.max_features, 3, 0.04, 10, 1.6, CV_8U);  // 8-bit: 4x less to store and to compare
+  if (c.detector == Detector::Akaze) return cv::AKAZE::create();   // the strongest max_features are kept in describe()
   return cv::ORB::create(c.max_features);
 }
 
-/// Mutual nearest neighbours that pass the ratio test in both directions,
-/// read off the two nearest of every row and column of the na x nb distance
-/// matrix (smaller is nearer). `ratio` applies to the matrix's values
-/// (squared for squared distances).
+/// Mutual nearest neighbours that pass the ratio test in both directions
+/// (every mutual pair with `ratio` 0: no test), read off the two nearest of
+/// every row and column of the na x nb distance matrix (smaller is nearer).
+/// `ratio` applies to the matrix's values (squared for squared distances).
 template <typename T>
 void mutualRatioMatches(const Features& a, const Features& b, const NearestTwo<T>& n, double ratio,
                         std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
   const T kNone = std::numeric_limits<T>::max();
   // A lone candidate (second == kNone) passes: there is nothing to confuse it with.
   auto passes = [&](T best, T second) {
-    return second == kNone || static_cast<double>(best) < ratio * static_cast<double>(second);
+    return ratio == 0.0 || second == kNone || static_cast<double>(best) < ratio * static_cast<double>(second);
   };
   for (size_t i = 0; i < a.size(); ++i) {
     const int j = n.row_arg[i];
@@ -71,15 +74,33 @@ thread_local Scratch scratch;
 /// Tentative matches of a and b (same detector, both non-empty).
 void tentativeMatches(const Features& a, const Features& b, const KeypointMatcherConfig& c,
                       std::vector<cv::Point2f>& pa, std::vector<cv::Point2f>& pb) {
-  if (c.detector == Detector::Orb) {
+  const bool gms = c.filter == MatchFilter::Gms;
+  const double ratio = gms ? 0.0 : c.ratio;
+  if (c.detector != Detector::Sift) {  // binary descriptors
     hammingMatrix(a.descriptors, b.descriptors, scratch.hamming);
     nearestTwo(scratch.hamming.data(), a.size(), b.size(), scratch.hamming_nearest);
-    mutualRatioMatches(a, b, scratch.hamming_nearest, c.ratio, pa, pb);
+    mutualRatioMatches(a, b, scratch.hamming_nearest, ratio, pa, pb);
   } else {
     squaredL2Matrix(a.descriptors, b.descriptors, scratch.l2);
     nearestTwo(scratch.l2.data(), a.size(), b.size(), scratch.l2_nearest);
-    mutualRatioMatches(a, b, scratch.l2_nearest, c.ratio * c.ratio, pa, pb);  // squared distances, squared ratio
+    mutualRatioMatches(a, b, scratch.l2_nearest, ratio * ratio, pa, pb);  // squared distances, squared ratio
   }
+  if (!gms || pa.empty()) return;
+  // The paper's 20 x 20 grid is made for ~10,000 keypoints; with a
+  // thousand a cell would hold one match or none and the statistics would
+  // say nothing. The grid keeps about 8 matches a cell instead.
+  GmsConfig gc;
+  gc.grid = std::clamp(static_cast<int>(std::lround(std::sqrt(static_cast<double>(pa.size()) / 8.0))), 4, 20);
+  const std::vector<uint8_t> keep = gmsInliers(pa, a.image_size, pb, b.image_size, gc);
+  size_t n = 0;
+  for (size_t k = 0; k < pa.size(); ++k)
+    if (keep[k]) {
+      pa[n] = pa[k];
+      pb[n] = pb[k];
+      ++n;
+    }
+  pa.resize(n);
+  pb.resize(n);
 }
 
 int countMask(const cv::Mat& mask) { return mask.empty() ? 0 : cv::countNonZero(mask); }
@@ -89,10 +110,19 @@ int countMask(const cv::Mat& mask) { return mask.empty() ? 0 : cv::countNonZero(
 Detector detectorFromName(const std::string& name, const std::string& field) {
   if (name == "sift") return Detector::Sift;
   if (name == "orb") return Detector::Orb;
-  fail("{}: unknown detector '{}' (want sift or orb)", field, name);
+  if (name == "akaze") return Detector::Akaze;
+  fail("{}: unknown detector '{}' (want sift, orb or akaze)", field, name);
 }
 
-const char* detectorName(Detector d) { return d == Detector::Sift ? "sift" : "orb"; }
+const char* detectorName(Detector d) { return d == Detector::Sift ? "sift" : d == Detector::Akaze ? "akaze" : "orb"; }
+
+MatchFilter matchFilterFromName(const std::string& name, const std::string& field) {
+  if (name == "ratio") return MatchFilter::Ratio;
+  if (name == "gms") return MatchFilter::Gms;
+  fail("{}: unknown match filter '{}' (want ratio or gms)", field, name);
+}
+
+const char* matchFilterName(MatchFilter f) { return f == MatchFilter::Gms ? "gms" : "ratio"; }
 
 double matchConfidence(int tentative, int inliers, const KeypointMatcherConfig& config) {
   if (tentative < config.min_tentative || tentative <= 0 || inliers <= 0) return 0.0;
@@ -118,7 +148,14 @@ Features KeypointMatcher::describe(const cv::Mat& image) const {
   const cv::Mat grey = toGrey(image);
   Features f;
   f.image_size = grey.size();
-  makeDetector(config_)->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
+  const cv::Ptr<cv::Feature2D> detector = makeDetector(config_);
+  if (config_.detector == Detector::Akaze) {
+    detector->detect(grey, f.keypoints);
+    cv::KeyPointsFilter::retainBest(f.keypoints, config_.max_features);
+    detector->compute(grey, f.keypoints, f.descriptors);
+  } else {
+    detector->detectAndCompute(grey, cv::noArray(), f.keypoints, f.descriptors);
+  }
   if (f.descriptors.empty()) f.keypoints.clear();
   NAVBENCH_ASSERT(f.descriptors.rows == static_cast<int>(f.keypoints.size()));
   NAVBENCH_ASSERT(f.descriptors.empty() || f.descriptors.type() == CV_8U);
@@ -222,8 +259,9 @@ MatchResult matchShared(const KeypointMatcher& matcher, const Features& frame, c
   if (!memo) return matcher.match(frame, other, min_confidence);
   // Everything match() reads besides the two feature sets.
   const KeypointMatcherConfig& c = matcher.config();
-  const std::string key = fmt::format("match {} {} {}x{} {} {} {} {} {} {} {}", detectorName(c.detector), c.max_features,
-                                      frame.image_size.width, frame.image_size.height, c.ratio, c.min_tentative,
+  const std::string key = fmt::format("match {} {} {}x{} {} {} {} {} {} {} {} {}", detectorName(c.detector), c.max_features,
+                                      frame.image_size.width, frame.image_size.height, c.ratio, matchFilterName(c.filter),
+                                      c.min_tentative,
                                       c.f_threshold_px, c.h_threshold_px, c.inlier_saturation, c.ransac_iterations,
                                       c.ransac_confidence);
   auto* kept = memo->find<std::vector<SharedMatch>>(key);

@@ -2,10 +2,11 @@
 // FeudalNav's keypoint matcher, OpenCV's stand-in for SuperGlue (whose
 // weights are not available offline). One matcher serves the high-level
 // manager's clustering and, later, goal matching and stopping:
-//  - describe(): keypoints and descriptors of one image (ORB or SIFT on
-//    greyscale), computed once per frame;
+//  - describe(): keypoints and descriptors of one image (ORB, SIFT or AKAZE
+//    on greyscale), computed once per frame;
 //  - match(): mutual nearest neighbours that pass Lowe's ratio test both
-//    ways, then a fundamental matrix (1 px) and a homography (3 px) by
+//    ways (or, with the GMS filter, mutual nearest neighbours kept by grid
+//    motion statistics, GmsFilter.h), then a fundamental matrix (1 px) and a homography (3 px) by
 //    RANSAC (OpenCV's USAC); the larger inlier set wins (a turn in place is
 //    a pure rotation, which H models exactly and F only degenerately; a
 //    step forward needs F);
@@ -23,11 +24,20 @@
 
 namespace navbench::perception {
 
-enum class Detector { Sift, Orb };
+enum class Detector { Sift, Orb, Akaze };
 
-/// "sift" or "orb"; throws navbench::Error naming `field` and the value otherwise.
+/// How tentative matches are chosen from mutual nearest neighbours.
+enum class MatchFilter {
+  Ratio,  ///< Lowe's ratio test, both ways
+  Gms,    ///< grid-based motion statistics (GmsFilter.h), no ratio test
+};
+
+/// "sift", "orb" or "akaze"; throws navbench::Error naming `field` and the value otherwise.
 Detector detectorFromName(const std::string& name, const std::string& field = "detector");
 const char* detectorName(Detector d);
+/// "ratio" or "gms"; throws navbench::Error naming `field` and the value otherwise.
+MatchFilter matchFilterFromName(const std::string& name, const std::string& field = "filter");
+const char* matchFilterName(MatchFilter f);
 
 struct KeypointMatcherConfig {
   /// ORB: on navbench's frames it gives purer clusters for the count than
@@ -35,6 +45,7 @@ struct KeypointMatcherConfig {
   Detector detector = Detector::Orb;
   int max_features = 1024;        ///< strongest keypoints kept per image
   double ratio = 0.75;            ///< Lowe's ratio: best distance < ratio * second best, both ways
+  MatchFilter filter = MatchFilter::Ratio;
   int min_tentative = 8;          ///< fewer mutual matches: confidence 0, no geometry
   double f_threshold_px = 1.0;    ///< RANSAC: distance to the epipolar line, pixels
   double h_threshold_px = 3.0;    ///< RANSAC: reprojection error of the homography, pixels

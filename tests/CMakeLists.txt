@@ -26,6 +26,7 @@ endfunction()
 
 navbench_add_test(test_core core/test_core.cpp LIBS navbench_core)
 navbench_add_test(test_json core/test_json.cpp LIBS navbench_core)
+navbench_add_test(test_crash_report core/test_crash_report.cpp LIBS navbench_core)
 # Layering: includes between our libraries follow the table in
 # scripts/check_layering.cmake. The source tree must pass; the fixture trees
 # check the checker (tests/layering/check_fixture.cmake asserts exit status
@@ -75,6 +76,7 @@ target_compile_definitions(test_hlm_manifest PRIVATE NAVBENCH_SOURCE_DIR="${PROJ
 navbench_add_test(test_waynet_manifest agents/test_waynet_manifest.cpp LIBS navbench_feudalnav nlohmann_json::nlohmann_json)
 target_compile_definitions(test_waynet_manifest PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 navbench_add_test(test_goal_pose perception/test_goal_pose.cpp LIBS navbench_perception navbench_scenes)
+navbench_add_test(test_gms_filter perception/test_gms_filter.cpp LIBS navbench_perception)
 navbench_add_test(test_sling_last_mile agents/test_sling_last_mile.cpp LIBS navbench_sling navbench_scenes)
 navbench_add_test(test_bc agents/test_bc.cpp LIBS navbench_bc navbench_demos navbench_scenes)
 navbench_add_test(test_bc_manifest agents/test_bc_manifest.cpp LIBS navbench_bc nlohmann_json::nlohmann_json)

@@ -2,6 +2,7 @@
 
 #include "core/Error.h"
 #include "core/Json.h"
+#include "perception/KeypointMatcher.h"
 
 #include <limits>
 
@@ -13,7 +14,8 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WayNetPreset, name, width, heigh
                                                 crop_width, crop_height, frame_fraction)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WorkerPreset, name, depth_width, depth_height, epochs, batch, lr)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(GoalConfig, alpha_k, alpha_m, psi, stop_depth_m, min_inliers, gate,
-                                                match_width, match_height, max_features)
+                                                match_width, match_height, max_features, detector, filter,
+                                                inlier_saturation)
 
 namespace {
 
@@ -116,13 +118,26 @@ nlohmann::json workerPresetJson(const WorkerPreset& p) { return p; }
 WorkerPreset workerPresetFromJson(const nlohmann::json& j) {
   return parsed<WorkerPreset>(j, workerPreset("cpu"), "worker config");
 }
-nlohmann::json goalConfigJson(const GoalConfig& g) { return g; }
+nlohmann::json goalConfigJson(const GoalConfig& g) {
+  // The matcher's fields are written only where they differ from ORB with
+  // the ratio test and saturation 50, the matcher of manifests made before
+  // they existed: those files and the tables citing their hashes stay valid.
+  nlohmann::json j = g;
+  const GoalConfig d;
+  if (g.detector == d.detector) j.erase("detector");
+  if (g.filter == d.filter) j.erase("filter");
+  if (g.inlier_saturation == d.inlier_saturation) j.erase("inlier_saturation");
+  return j;
+}
 GoalConfig goalConfigFromJson(const nlohmann::json& j) {
   GoalConfig g = parsed<GoalConfig>(j, GoalConfig{}, "goal config");
   for (double v : {g.alpha_k, g.alpha_m, g.psi})
     if (!(v >= 0.0 && v <= 1.0)) fail("goal config: alpha_k, alpha_m and psi must lie in [0, 1], got {}", v);
   if (!(g.stop_depth_m > 0.0) || !(g.gate >= 0.0) || g.match_width < 16 || g.match_height < 16 || g.max_features < 8)
     fail("goal config: stop_depth_m > 0, gate >= 0, match size >= 16 and max_features >= 8 are required");
+  perception::detectorFromName(g.detector, "goal config: detector");
+  perception::matchFilterFromName(g.filter, "goal config: filter");
+  if (g.inlier_saturation < 1) fail("goal config: inlier_saturation must be at least 1, got {}", g.inlier_saturation);
   return g;
 }
 

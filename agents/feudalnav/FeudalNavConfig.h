@@ -92,7 +92,10 @@ struct GoalConfig {
   int min_inliers = 12;        ///< below: no match (unrelated views reach ~18 inliers at p99)
   double gate = 2.0;           ///< latent cosine distance; 2 = match every decision
   int match_width = 640, match_height = 480;
-  int max_features = 1024;     ///< ORB keypoints per image
+  int max_features = 1024;     ///< keypoints per image
+  std::string detector = "orb";  ///< orb, sift or akaze (perception::Detector)
+  std::string filter = "ratio";  ///< tentative matches: ratio or gms (perception::MatchFilter)
+  int inlier_saturation = 50;    ///< inliers at which the count stops lowering the confidence
 };
 nlohmann::json goalConfigJson(const GoalConfig& g);
 GoalConfig goalConfigFromJson(const nlohmann::json& j);

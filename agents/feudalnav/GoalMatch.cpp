@@ -48,8 +48,10 @@ bool goalOverrides(const GoalEvidence& e, const GoalConfig& c) { return e.inlier
 
 perception::KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config) {
   perception::KeypointMatcherConfig k;
-  k.detector = perception::Detector::Orb;
+  k.detector = perception::detectorFromName(config.detector, "goal config: detector");
+  k.filter = perception::matchFilterFromName(config.filter, "goal config: filter");
   k.max_features = config.max_features;
+  k.inlier_saturation = config.inlier_saturation;
   return k;
 }
 

@@ -34,7 +34,7 @@ bool goalStops(const GoalEvidence& e, const GoalConfig& config);
 /// The override: confidence >= alpha_k.
 bool goalOverrides(const GoalEvidence& e, const GoalConfig& config);
 
-/// The matcher goal recognition uses (ORB, GoalConfig::max_features).
+/// The matcher goal recognition uses (GoalConfig's detector, filter, max_features, inlier_saturation).
 perception::KeypointMatcherConfig goalMatcherConfig(const GoalConfig& config);
 
 }  // namespace navbench::feudalnav

@@ -8,8 +8,8 @@
 
 namespace navbench::feudalnav {
 
-GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples) {
-  GoalConfig g;
+GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples, const GoalConfig& matcher) {
+  GoalConfig g = matcher;
   std::vector<GoalEvidence> near_stop, far_stop, unrelated;
   std::vector<double> near_latent;
   for (const GoalSample& s : samples) {

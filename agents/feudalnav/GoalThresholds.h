@@ -32,13 +32,15 @@ struct GoalSample {
   /// aliasing across homes. Not read by the thresholds.
   std::optional<GoalEvidence> other_home;
   double heading_deg = 0.0;             ///< |heading - the goal view's heading|, degrees in [0, 180]
+  size_t episode = 0;                   ///< the walk it belongs to; a walk's frames are in step order
 };
 
 struct GoalThresholds {
-  GoalConfig config;              ///< GoalConfig's defaults with the chosen thresholds
+  GoalConfig config;              ///< `matcher`'s matcher and match size with the chosen thresholds
   nlohmann::ordered_json report;  ///< the thresholds, recall and firing rates by distance band
 };
 
-GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples);
+/// `matcher`: the matcher the samples were described with (its thresholds are not read).
+GoalThresholds chooseGoalThresholds(const std::vector<GoalSample>& samples, const GoalConfig& matcher = {});
 
 }  // namespace navbench::feudalnav

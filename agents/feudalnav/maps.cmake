@@ -11,4 +11,4 @@ add_library(navbench_feudalnav_maps
 )
 target_link_libraries(navbench_feudalnav_maps
   PUBLIC navbench_agents Eigen3::Eigen ${OpenCV_LIBS} nlohmann_json::nlohmann_json
-  PRIVATE navbench_warnings)
+  PRIVATE navbench_perception navbench_warnings)

@@ -61,6 +61,36 @@ TEST(FeudalNavConfig, PresetsAndGoalConfigRoundTripAndRejectBadFields) {
   EXPECT_THROW(wayNetPreset("gpu"), Error);
 }
 
+TEST(FeudalNavConfig, TheGoalMatcherIsWrittenOnlyWhereItIsNotTheFormatOneMatcher) {
+  GoalConfig g;
+  const nlohmann::json plain = goalConfigJson(g);
+  EXPECT_FALSE(plain.contains("detector"));
+  EXPECT_FALSE(plain.contains("filter"));
+  EXPECT_FALSE(plain.contains("inlier_saturation"));
+  g.detector = "akaze";
+  g.filter = "gms";
+  g.inlier_saturation = 30;
+  const GoalConfig back = goalConfigFromJson(goalConfigJson(g));
+  EXPECT_EQ(back.detector, "akaze");
+  EXPECT_EQ(back.filter, "gms");
+  EXPECT_EQ(back.inlier_saturation, 30);
+  const perception::KeypointMatcherConfig k = goalMatcherConfig(back);
+  EXPECT_EQ(k.detector, perception::Detector::Akaze);
+  EXPECT_EQ(k.filter, perception::MatchFilter::Gms);
+  EXPECT_EQ(k.inlier_saturation, 30);
+  for (const auto& [key, value] : {std::pair<const char*, nlohmann::json>{"detector", "surf"}, {"filter", "lowe"},
+                                   {"inlier_saturation", 0}}) {
+    nlohmann::json bad = goalConfigJson(g);
+    bad[key] = value;
+    try {
+      goalConfigFromJson(bad);
+      ADD_FAILURE() << key << " accepted";
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(WayNetView, PacksFramesDepthAndMapInOrder) {
   constexpr int W = 4, H = 2, P = W * H;
   std::vector<float> newest(4 * P), older(4 * P);

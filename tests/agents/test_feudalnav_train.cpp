@@ -90,6 +90,7 @@ TEST(RecognitionBench, FiguresOfHandBuiltFrames) {
   s[3].foreign = evidence(0.95, 0.5, 25);
   s[3].foreign_same_home = true;
   s[2].other_home = evidence(0.1, 3.0, 9);  // aliasing only: not a negative of the classifier
+  s[1].episode = 2, s[2].episode = 1, s[3].episode = 1;
   GoalConfig g;
   g.alpha_m = 0.7;
   g.psi = 0.85;
@@ -123,4 +124,10 @@ TEST(RecognitionBench, FiguresOfHandBuiltFrames) {
   EXPECT_DOUBLE_EQ(f["pr_curve"][0][2].get<double>(), 0.5);
   EXPECT_TRUE(f["pr_curve"][50][1].is_null());
   EXPECT_DOUBLE_EQ(f["pr_curve"][50][2].get<double>(), 0.0);
+  // Walks: A alone (walk 0) stops within 1 m; C then D (walk 1) first stop
+  // at C, 1.5 m away; B alone (walk 2) never stops.
+  EXPECT_EQ(f["walks"]["walks"], 3);
+  EXPECT_DOUBLE_EQ(f["walks"]["first_stop_within_radius"].get<double>(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f["walks"]["first_stop_beyond_radius"].get<double>(), 1.0 / 3.0);
+  EXPECT_DOUBLE_EQ(f["walks"]["never_stops"].get<double>(), 1.0 / 3.0);
 }

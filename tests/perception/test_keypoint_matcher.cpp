@@ -70,11 +70,18 @@ cv::Point2d apply(const cv::Matx33d& h, const cv::Point2f& p) {
   return {q[0] / q[2], q[1] / q[2]};
 }
 
-class KeypointMatcherTest : public ::testing::TestWithParam<Detector> {
+struct MatcherKind {
+  Detector detector;
+  MatchFilter filter;
+};
+void PrintTo(const MatcherKind& k, std::ostream* os) { *os << detectorName(k.detector) << "/" << matchFilterName(k.filter); }
+
+class KeypointMatcherTest : public ::testing::TestWithParam<MatcherKind> {
  protected:
   KeypointMatcher matcher() const {
     KeypointMatcherConfig c;
-    c.detector = GetParam();
+    c.detector = GetParam().detector;
+    c.filter = GetParam().filter;
     return KeypointMatcher(c);
   }
 };
@@ -84,8 +91,10 @@ TEST_P(KeypointMatcherTest, WarpedTextureMatchesWithInliersOnTheKnownHomography)
   const cv::Mat a = texture(1);
   const cv::Matx33d h = viewChange(12.0, 0.9, 15.0, -10.0, 2e-4);
   const MatchResult r = m.match(m.describe(a), m.describe(warp(a, h)));
-  EXPECT_GE(r.tentative, 100);
-  EXPECT_GE(r.inliers, 80);
+  // AKAZE finds fewer keypoints on this small texture (77 matches, all inliers).
+  const int want = GetParam().detector == Detector::Akaze ? 60 : 100;
+  EXPECT_GE(r.tentative, want);
+  EXPECT_GE(r.inliers, want * 4 / 5);
   EXPECT_GT(r.confidence, 0.7);
   EXPECT_LE(r.confidence, 1.0);
   EXPECT_NE(r.model, MatchModel::None);
@@ -94,12 +103,15 @@ TEST_P(KeypointMatcherTest, WarpedTextureMatchesWithInliersOnTheKnownHomography)
   // The inlier pairs agree with the true warp, not just with the estimated
   // model: all of them when H won; when F won (it may: a 1 px point-to-line
   // test admits more), all but the odd mismatch lying along its epipolar line.
+  // GMS passes matches without a ratio test, so more of them, and the
+  // estimated H (3 px) admits the odd one just beyond 3 px of the true warp.
   int off = 0;
   for (size_t k = 0; k < r.points_a.size(); ++k) {
     const cv::Point2d p = apply(h, r.points_a[k]);
     off += std::hypot(p.x - r.points_b[k].x, p.y - r.points_b[k].y) >= 3.0;
   }
-  EXPECT_LE(off, r.model == MatchModel::Homography ? 0 : r.inliers / 50)
+  const int slack = GetParam().filter == MatchFilter::Gms ? r.inliers / 100 : 0;
+  EXPECT_LE(off, r.model == MatchModel::Homography ? slack : r.inliers / 50)
       << "of " << r.inliers << " inliers (" << r.tentative << " tentative), model " << static_cast<int>(r.model);
 }
 
@@ -414,8 +426,14 @@ TEST_P(KeypointMatcherTest, SharedCentresCarryOverToTheNextTrajectory) {
   EXPECT_EQ(alone.add(4, conf), 1);
 }
 
-INSTANTIATE_TEST_SUITE_P(Detectors, KeypointMatcherTest, ::testing::Values(Detector::Sift, Detector::Orb),
-                         [](const auto& info) { return std::string(detectorName(info.param)); });
+INSTANTIATE_TEST_SUITE_P(Detectors, KeypointMatcherTest,
+                         ::testing::Values(MatcherKind{Detector::Sift, MatchFilter::Ratio},
+                                           MatcherKind{Detector::Orb, MatchFilter::Ratio},
+                                           MatcherKind{Detector::Akaze, MatchFilter::Ratio},
+                                           MatcherKind{Detector::Orb, MatchFilter::Gms}),
+                         [](const auto& info) {
+                           return std::string(detectorName(info.param.detector)) + "_" + matchFilterName(info.param.filter);
+                         });
 
 TEST(KeypointClusters, TiesGoToTheOlderCentreAndAlphaIsInclusive) {
   KeypointClusters c(0.5);

@@ -105,6 +105,12 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
         cmd->add_option("--seed", o->seed, "their generator seed (goal calibration uses 101)")->capture_default_str();
         cmd->add_option("--threads", o->threads, "threads (0 = one per core)")->capture_default_str();
         cmd->add_flag("--json", o->json, "print the figures as JSON");
+        cmd->add_option("--detector", o->detector, "matcher's detector: orb, sift or akaze (default: the model's)");
+        cmd->add_option("--filter", o->filter, "tentative matches: ratio or gms (default: the model's)");
+        cmd->add_option("--features", o->max_features, "keypoints per image (default: the model's)");
+        cmd->add_option("--saturation", o->inlier_saturation, "inliers at which confidence saturates (default: the model's)");
+        cmd->add_flag("--recalibrate", o->recalibrate, "choose the thresholds for this matcher first, on other train-home episodes");
+        cmd->add_option("--calibration-seed", o->calibration_seed, "their generator seed")->capture_default_str();
         cmd->callback([o] { benchRecognition(*o); });
       }));
   registerHlmFigureCommands(r);

@@ -150,6 +150,7 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
     const sim::Observation* o = &s.reset(ep.start.toPose());
     for (int step = 0; step < 300; ++step) {
       GoalSample smp;
+      smp.episode = e;
       const auto& p = s.pose().position;
       const metrics::Point3 here{static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
       smp.distance = metrics::euclideanDistance(here, goal_point);
@@ -195,8 +196,9 @@ GoalCalibration calibrateGoal(const GoalCalibrationRequest& r) {
   q.homes = r.homes;
   q.generator_seed = r.seed + 101;
   q.threads = r.threads;
+  q.match = r.match;
   const GoalSampleSet set = collectGoalSamples(q);
-  const GoalThresholds chosen = chooseGoalThresholds(set.samples);
+  const GoalThresholds chosen = chooseGoalThresholds(set.samples, r.match);
   GoalCalibration out;
   out.config = chosen.config;
   nlohmann::ordered_json j = chosen.report;

@@ -22,6 +22,7 @@ struct GoalCalibrationRequest {
   uint64_t seed = 0;
   int threads = 0;
   bool resume = false;  ///< an existing `out` is read back
+  GoalConfig match;     ///< the matcher and match size to calibrate (its thresholds are not read)
 };
 
 /// Frames of shortest-path walks of episodes generated in train homes, each

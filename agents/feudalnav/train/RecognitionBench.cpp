@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <limits>
+#include <map>
 
 namespace navbench::feudalnav {
 
@@ -159,6 +160,23 @@ nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples
     curve.push_back({swept.alpha_m, number(s.precision()), number(s.recall())});
   }
   j["pr_curve"] = curve;
+  // Walks: whether the rule's first stop of each walk (every frame checked)
+  // falls within the radius, beyond it, or never comes.
+  std::map<size_t, int> first;  // walk -> 1 at the goal, -1 away, 0 never
+  for (const GoalSample& s : samples) {
+    int& f = first[s.episode];
+    if (f == 0 && stops(s.own, s.latent, g)) f = s.distance <= kRadius ? 1 : -1;
+  }
+  int at_goal = 0, away = 0;
+  for (const auto& [walk, f] : first) {
+    at_goal += f > 0 ? 1 : 0;
+    away += f < 0 ? 1 : 0;
+  }
+  const double walks = static_cast<double>(first.size());
+  j["walks"] = {{"walks", first.size()},
+                {"first_stop_within_radius", walks ? number(at_goal / walks) : nullptr},
+                {"first_stop_beyond_radius", walks ? number(away / walks) : nullptr},
+                {"never_stops", walks ? number((walks - at_goal - away) / walks) : nullptr}};
   return j;
 }
 
@@ -195,6 +213,20 @@ void drawPrecisionRecall(const nlohmann::ordered_json& f, const std::string& png
   if (!cv::imwrite(png, img)) fail("cannot write '{}'", png);
 }
 
+namespace {
+
+/// The model's goal config with the options' matcher.
+GoalConfig benchMatcher(const GoalConfig& model, const RecognitionBenchOptions& o) {
+  GoalConfig g = model;
+  if (!o.detector.empty()) g.detector = o.detector;
+  if (!o.filter.empty()) g.filter = o.filter;
+  if (o.max_features > 0) g.max_features = o.max_features;
+  if (o.inlier_saturation > 0) g.inlier_saturation = o.inlier_saturation;
+  return goalConfigFromJson(goalConfigJson(g));  // validated
+}
+
+}  // namespace
+
 void benchRecognition(const RecognitionBenchOptions& o) {
   const FeudalNavManifest m = readFeudalNavManifest(o.model);
   GoalSampleRequest q;
@@ -202,13 +234,26 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   q.hlm_dir = (fs::path(o.model).parent_path() / m.hlm).string();
   q.episodes = o.episodes;
   q.homes = o.homes;
-  q.generator_seed = o.seed;
   q.threads = o.threads;
-  q.match = m.goal;
+  q.match = benchMatcher(m.goal, o);
+  nlohmann::ordered_json calibration;
+  if (o.recalibrate) {
+    q.who = "bench recognition (calibration)";
+    q.generator_seed = o.calibration_seed;
+    const GoalThresholds chosen = chooseGoalThresholds(collectGoalSamples(q).samples, q.match);
+    q.match = chosen.config;
+    calibration = chosen.report;
+    calibration["seed"] = o.calibration_seed;
+  }
+  q.generator_seed = o.seed;
   q.who = "bench recognition";
   q.other_home_negatives = true;
   const GoalSampleSet set = collectGoalSamples(q);
-  nlohmann::ordered_json j = recognitionFigures(set.samples, m.goal);
+  nlohmann::ordered_json j = recognitionFigures(set.samples, q.match);
+  j["matcher"] = {{"detector", q.match.detector}, {"filter", q.match.filter}, {"max_features", q.match.max_features},
+                  {"inlier_saturation", q.match.inlier_saturation}};
+  j["thresholds"] = o.recalibrate ? "recalibrated" : "the model's";
+  if (o.recalibrate) j["calibration"] = calibration;
   j["check_ms"] = set.check_ms;
   j["episodes"] = set.episodes;
   j["homes"] = set.homes;
@@ -220,6 +265,9 @@ void benchRecognition(const RecognitionBenchOptions& o) {
     std::printf("%s\n", j.dump(2).c_str());
     return;
   }
+  std::printf("bench recognition: %s/%s, %d keypoints, saturation %d, %s thresholds (alpha_m %.2f, psi %.2f)\n",
+              q.match.detector.c_str(), q.match.filter.c_str(), q.match.max_features, q.match.inlier_saturation,
+              o.recalibrate ? "recalibrated" : "the model's", q.match.alpha_m, q.match.psi);
   std::printf("bench recognition: %zu frames of %zu episodes in %zu train homes; precision %.3f, recall %.3f "
               "(%d true stops, %d false on own frames beyond 1 m, %d on foreign goals); %.1f ms a check\n",
               set.samples.size(), set.episodes, set.homes, j["precision"].is_null() ? NAN : j["precision"].get<double>(),
@@ -228,6 +276,10 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   for (const auto& b : j["by_distance"])
     std::printf("  %-14s %6d frames  stop rate %s\n", b["band"].get<std::string>().c_str(), b["frames"].get<int>(),
                 b["stop_rate"].is_null() ? "-" : fmt::format("{:.3f}", b["stop_rate"].get<double>()).c_str());
+  const auto& w = j["walks"];
+  std::printf("  walks: first stop within 1 m %.3f, beyond %.3f, never %.3f\n",
+              w["first_stop_within_radius"].get<double>(), w["first_stop_beyond_radius"].get<double>(),
+              w["never_stops"].get<double>());
   std::printf("wrote %s and recognition_pr.png\n", (fs::path(o.out) / "recognition.json").string().c_str());
 }
 

@@ -40,6 +40,15 @@ struct RecognitionBenchOptions {
   uint64_t seed = 7;   ///< the validation episodes' generator seed (calibration's is 101)
   int threads = 0;
   bool json = false;
+  /// The matcher, when not the model's (empty or 0: the model's): a lever
+  /// measured with the model's thresholds, or with --recalibrate its own.
+  std::string detector, filter;
+  int max_features = 0, inlier_saturation = 0;
+  /// Thresholds chosen for the matcher as `train feudalnav` chooses them
+  /// (GoalThresholds.h), on frames of other episodes of the same homes
+  /// (generator seed `calibration_seed`), before the bench's frames are read.
+  bool recalibrate = false;
+  uint64_t calibration_seed = 101;
 };
 
 /// Runs the bench and prints its figures. Throws navbench::Error for missing
