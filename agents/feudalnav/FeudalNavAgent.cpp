@@ -23,6 +23,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <deque>
+#include <utility>
 #include <random>
 #include <filesystem>
 
@@ -54,6 +55,7 @@ class FeudalNavState final : public agents::Agent {
   perception::Features goal;
   std::vector<sim::Action> pending;       // Det's second action
   long decisions = 0;                     // since reset
+  bool confirming = false;                // confirm: the last check passed the stop rule
   int turns = 0;                          // turns in a row
   sim::Action last = sim::Action::Stop;   // the previous action
   // C: the episode's online clusters (centres' keypoints, newest last).
@@ -231,6 +233,7 @@ void FeudalNavState::reset(const agents::EpisodeStart& start) {
   frames.clear();
   pending.clear();
   decisions = 0;
+  confirming = false;
   turns = 0;
   last = sim::Action::Stop;
   centres.clear();
@@ -379,12 +382,20 @@ FeudalNavModel::GoalCheck FeudalNavModel::checkGoal(FeudalNavState& s, const age
   double dot = 0.0;
   for (int d = 0; d < encoder->dimension(); ++d)
     dot += static_cast<double>(feature[d]) * s.goal_feature[static_cast<size_t>(d)];
-  if (s.decisions++ % options.goal_every != 0 || !(1.0 - dot <= goal.gate)) return GoalCheck::None;  // NaN: no check
+  const bool scheduled = s.decisions++ % options.goal_every == 0;
+  const bool confirming = std::exchange(s.confirming, false);
+  if (!(scheduled || confirming) || !(1.0 - dot <= goal.gate)) return GoalCheck::None;  // NaN: no check
   FrameMemo* memo = o.memo.get();
   const GoalEvidence e = goalEvidence(*matcher, describeForGoal(o.rgb, memo), o.depth, s.goal, goal,
                                       std::min(goal.alpha_k, goal.alpha_m), memo);
-  if (!options.oracle_stop && goalStops(e, goal)) return GoalCheck::Stop;  // the oracle stops instead
-  if (!goalOverrides(e, goal)) return GoalCheck::None;
+  const bool stops = goalStops(e, goal);
+  if (options.confirm && stops && !confirming) {
+    s.confirming = true;  // steer toward the match and look again next decision
+  } else if (!options.oracle_stop && stops) {
+    return GoalCheck::Stop;  // the oracle stops instead
+  } else if (!goalOverrides(e, goal)) {
+    return GoalCheck::None;
+  }
   waypoint = {e.mean_point.x * kClickWidth / goal.match_width, e.mean_point.y * kClickHeight / goal.match_height};
   return GoalCheck::Override;
 }

@@ -36,11 +36,16 @@ std::shared_ptr<const agents::AgentModel> loadFeudalNavModel(const FeudalNavOpti
 /// navbench::Error naming the option for a value FeudalNav does not take.
 std::map<std::string, std::string> feudalNavTableColumns(const std::map<std::string, std::string>& options);
 
-/// `oracle_stop` / `oracle_waypoint` make the privileged component-oracle
-/// entries "feudalnav+oracle_stop", "feudalnav+oracle_waypoint" and
-/// "feudalnav+oracle_stop+oracle_waypoint" (FeudalNavOptions), with the same options.
+/// A named entry beside FeudalNav's own (FeudalNavOptions says what each does).
+struct FeudalNavVariant {
+  bool oracle_stop = false, oracle_waypoint = false;  ///< privileged: "+oracle_stop", "+oracle_waypoint"
+  bool confirm = false;                               ///< "+confirm"
+};
+
+/// `variant` makes the entries "feudalnav+confirm" and the privileged
+/// component oracles "feudalnav+oracle_stop", "feudalnav+oracle_waypoint" and
+/// "feudalnav+oracle_stop+oracle_waypoint", with the same options.
 agents::AgentInfo describeFeudalNavAgent(std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load,
-                                         std::string default_model, bool oracle_stop = false,
-                                         bool oracle_waypoint = false);
+                                         std::string default_model, FeudalNavVariant variant = {});
 
 }  // namespace navbench::feudalnav

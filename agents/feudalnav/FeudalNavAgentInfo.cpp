@@ -58,21 +58,24 @@ std::map<std::string, std::string> feudalNavTableColumns(const std::map<std::str
 
 agents::AgentInfo describeFeudalNavAgent(
     std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load, std::string default_model,
-    bool oracle_stop, bool oracle_waypoint) {
+    FeudalNavVariant v) {
   agents::AgentInfo info;
-  info.name = std::string("feudalnav") + (oracle_stop ? "+oracle_stop" : "") + (oracle_waypoint ? "+oracle_waypoint" : "");
+  info.name = std::string("feudalnav") + (v.confirm ? "+confirm" : "") + (v.oracle_stop ? "+oracle_stop" : "") +
+              (v.oracle_waypoint ? "+oracle_waypoint" : "");
   info.summary = "FeudalNav: memory proxy map, WayNet, Det/Cl worker, keypoint goal stop (trained, no pose)";
-  info.privileged = oracle_stop || oracle_waypoint;
-  if (oracle_stop) info.summary += "; oracle stop (privileged)";
-  if (oracle_waypoint) info.summary += "; oracle waypoints on the geodesic (privileged)";
+  info.privileged = v.oracle_stop || v.oracle_waypoint;
+  if (v.confirm) info.summary += "; a stop confirmed at the next check (not in the paper)";
+  if (v.oracle_stop) info.summary += "; oracle stop (privileged)";
+  if (v.oracle_waypoint) info.summary += "; oracle waypoints on the geodesic (privileged)";
   info.sensors = {true, true};
   info.default_model = default_model;
   info.model_kind = "feudalnav";
   info.table_columns = feudalNavTableColumns;
-  info.configure = [load, default_model, oracle_stop, oracle_waypoint](agents::AgentOptions& o) {
+  info.configure = [load, default_model, v](agents::AgentOptions& o) {
     FeudalNavOptions f;
-    f.oracle_stop = oracle_stop;
-    f.oracle_waypoint = oracle_waypoint;
+    f.oracle_stop = v.oracle_stop;
+    f.oracle_waypoint = v.oracle_waypoint;
+    f.confirm = v.confirm;
     f.model = o.getModelFile("model", default_model);
     f.map = parseMapChoice(o.getChoice("mpm", "H", {"none", "H", "C", "A"}));
     f.waynet = parseWayNetInput(o.getChoice("waynet", "rgbd-m", {"rgb", "rgbd", "3rgbd", "rgbd-m", "3rgbd-m"}));

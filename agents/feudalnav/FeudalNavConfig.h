@@ -123,6 +123,11 @@ struct FeudalNavOptions {
   /// geodesic path replaces WayNet, feeding the same worker.
   bool oracle_stop = false;
   bool oracle_waypoint = false;
+  /// feudalnav+confirm (not in the paper, not privileged): a stop needs the
+  /// stop rule at two goal checks in a row. The first steers toward the
+  /// matched keypoints (the override's waypoint) and makes the next decision
+  /// check the goal again, whatever goal_every says.
+  bool confirm = false;
 };
 
 /// Table 2's 11 rows in the paper's order, as (map, input, worker).

@@ -77,10 +77,37 @@ TEST(FeudalNavOracles, TheOracleStopSucceedsExactlyWhereTheAgentCameWithinTheRad
       const bool came = !rec.at("first_step_within_success").is_null();
       within += came ? 1 : 0;
       EXPECT_EQ(rec.at("success").get<bool>(), came) << agent << " " << key;
-      if (came) EXPECT_EQ(rec.at("steps").get<int>(), rec.at("first_step_within_success").get<int>() + 1) << key;
+      if (came) {
+        EXPECT_EQ(rec.at("steps").get<int>(), rec.at("first_step_within_success").get<int>() + 1) << key;
+      }
     }
     EXPECT_GT(within, 0) << agent;
   }
+}
+
+// feudalnav+confirm walks exactly as FeudalNav until the stop rule first
+// passes; there it steers toward the match and checks again instead of
+// stopping, so wherever FeudalNav stopped, the confirmed agent is still
+// walking at that step. It reads nothing privileged.
+TEST(FeudalNavConfirm, NeverStopsWhereTheRuleFirstPasses) {
+  const auto plain = testing::episodeRecords(kModel + "/quick_records.jsonl");
+  const fs::path out = fs::path(::testing::TempDir()) / "feudalnav_confirm";
+  fs::remove_all(out);
+  const testing::CliResult r = testing::runCli("eval --agent feudalnav+confirm --episodes " + kData +
+                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 2 --out " +
+                                               out.string() + " --progress quiet --threads 2 --batch 4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(testing::fileBytes(out / "config.yaml").find("privileged: false"), std::string::npos);
+  const auto confirmed = testing::episodeRecords(out / "episodes.jsonl");
+  ASSERT_EQ(confirmed.size(), plain.size());
+  int stopped = 0;
+  for (const auto& [key, rec] : plain) {
+    if (!rec.at("stop_called").get<bool>()) continue;
+    ++stopped;
+    ASSERT_TRUE(confirmed.count(key)) << key;
+    EXPECT_GT(confirmed.at(key).at("steps").get<int>(), rec.at("steps").get<int>()) << key;
+  }
+  EXPECT_GT(stopped, 0);
 }
 
 TEST(FeudalNavShipped, AMissingWayNetIsAClearError) {

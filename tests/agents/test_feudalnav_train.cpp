@@ -12,6 +12,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -59,6 +60,53 @@ TEST(GoalCalibration, RefusesATestHomeWhateverItsName) {
     EXPECT_NE(what.find("is a home of the test set"), std::string::npos) << what;
   }
   EXPECT_FALSE(std::filesystem::exists(r.out));
+}
+
+// Frames at the poses of recorded trajectories (`eval --trajectories`'
+// JSON): every `every`-th pose, labelled by its distance and heading to the
+// trajectory's goal; a trajectory of a home not given is refused by name.
+TEST(GoalSamples, FromRecordedTrajectoriesEveryNthPose) {
+  testing::ScratchDir dir("goal_samples_recorded");
+  const scenes::SceneSetEntry e = scenes::sceneSet("train", 1).front();
+  std::filesystem::create_directories(dir.path() / "homes");
+  scenes::writeGlb(scenes::generateHome(e.seed, e.name).scene, (dir.path() / "homes" / (e.name + ".glb")).string());
+  const auto trajectory = [&](const std::string& scene, const std::string& file) {
+    // Goal at (1, 0, 1) facing yaw 0; poses 1 m east-north of it (0.6, 0.8),
+    // 2 m, 3 m and 4 m along the same line, each turned 30 degrees.
+    std::string steps;
+    for (int k = 1; k <= 4; ++k)
+      steps += std::string(k > 1 ? "," : "") + "{\"step\":" + std::to_string(k - 1) + ",\"position\":[" +
+               std::to_string(1.0 + 0.6 * k) + ",0," + std::to_string(1.0 + 0.8 * k) +
+               "],\"yaw_deg\":30,\"action\":null,\"collided\":false}";
+    std::filesystem::create_directories(dir.path() / "traj" / "straight_easy");
+    std::ofstream(dir.path() / "traj" / "straight_easy" / file)
+        << "{\"episode_id\":\"x\",\"scene_id\":\"" << scene << "\",\"goal\":{\"position\":[1,0,1],\"yaw_deg\":0},"
+        << "\"steps\":[" << steps << "]}\n";
+  };
+  trajectory(e.name + ".glb", "a.json");
+  trajectory(e.name + ".glb", "b.json");
+  GoalSampleRequest q;
+  q.scenes = (dir.path() / "homes").string();
+  q.hlm_dir = NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/hlm";
+  q.homes = 1;
+  q.threads = 1;
+  q.trajectories = (dir.path() / "traj").string();
+  q.every = 2;
+  const GoalSampleSet set = collectGoalSamples(q);
+  ASSERT_EQ(set.samples.size(), 4u);  // poses 1 and 3 of each
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_NEAR(set.samples[i].distance, i % 2 == 0 ? 1.0 : 3.0, 1e-5) << i;
+    EXPECT_NEAR(set.samples[i].heading_deg, 30.0, 1e-4) << i;
+    EXPECT_EQ(set.samples[i].episode, i / 2) << i;
+  }
+  trajectory("train_009.glb", "c.json");
+  try {
+    collectGoalSamples(q);
+    FAIL() << "a trajectory of another home was sampled";
+  } catch (const Error& err) {
+    EXPECT_NE(std::string(err.what()).find("scene_id"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("c.json"), std::string::npos) << err.what();
+  }
 }
 
 }  // namespace

@@ -17,11 +17,11 @@
 namespace navbench::feudalnav {
 
 void registerFeudalNavPlugin(agents::PluginRegistry& r) {
-  // FeudalNav, then its component oracles (privileged: the bounds of its stop and waypoint tiers).
-  constexpr std::pair<bool, bool> kVariants[] = {{false, false}, {true, false}, {false, true}, {true, true}};
-  for (const auto& [stop, waypoint] : kVariants)
-    r.agents.add(describeFeudalNavAgent(&loadFeudalNavModel, NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json",
-                                        stop, waypoint));
+  // FeudalNav, its confirmed stop, then its component oracles (privileged:
+  // the bounds of its stop and waypoint tiers).
+  const FeudalNavVariant kVariants[] = {{}, {false, false, true}, {true, false}, {false, true}, {true, true}};
+  for (const FeudalNavVariant& v : kVariants)
+    r.agents.add(describeFeudalNavAgent(&loadFeudalNavModel, NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json", v));
   const auto provenance = r.provenance_json;
   r.commands.push_back(agents::cliCommand(
       "train", "hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator", [provenance](CLI::App& app) {
@@ -111,6 +111,9 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
         cmd->add_option("--saturation", o->inlier_saturation, "inliers at which confidence saturates (default: the model's)");
         cmd->add_flag("--recalibrate", o->recalibrate, "choose the thresholds for this matcher first, on other train-home episodes");
         cmd->add_option("--calibration-seed", o->calibration_seed, "their generator seed")->capture_default_str();
+        cmd->add_option("--trajectories", o->trajectories,
+                        "frames at the poses of RUN_DIR/trajectories (eval --trajectories on train-home episodes)");
+        cmd->add_option("--every", o->every, "with --trajectories: every N-th pose")->capture_default_str();
         cmd->callback([o] { benchRecognition(*o); });
       }));
   registerHlmFigureCommands(r);

@@ -62,6 +62,10 @@ class Homes {
   std::map<std::string, WalkableHome> homes_;
 };
 
+metrics::Point3 point3(const Eigen::Vector3f& p) {
+  return {static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
+}
+
 double cosineDistance(const float* a, const float* b, int n) {
   double dot = 0.0;
   for (int i = 0; i < n; ++i) dot += static_cast<double>(a[i]) * b[i];
@@ -70,12 +74,17 @@ double cosineDistance(const float* a, const float* b, int n) {
 
 }  // namespace
 
-GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
-  // Train homes only: a test home is refused by its mesh hash.
-  std::vector<fs::path> files;
-  for (const std::string& f : demos::trainHomeFiles(r.scenes, r.homes, r.who)) files.push_back(f);
+namespace {
 
-  Homes cache;
+/// One walk to sample. A generated episode is walked along the shortest
+/// path from its start; a recorded trajectory's poses are visited in order.
+struct Walk {
+  std::string scene_id;
+  sim::Pose start, goal;
+  std::vector<sim::Pose> poses;  ///< empty: the shortest path from start
+};
+
+std::vector<Walk> generatedWalks(const GoalSampleRequest& r, const std::vector<fs::path>& files, Homes& cache) {
   std::vector<episodes::GeneratorScene> gen;
   for (const fs::path& f : files) {
     const WalkableHome* res = &cache.get(f.string());
@@ -87,9 +96,64 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
   config.seed = r.generator_seed;
   config.threads = r.threads;
   std::fprintf(stderr, "%s: %d episodes in %zu train homes ...\n", r.who.c_str(), 6 * per_split, files.size());
-  const std::vector<episodes::Episode> eps = episodes::EpisodeGenerator(config).generate(gen);
-  if (eps.size() < 2) fail("{}: the train homes in '{}' gave {} episodes", r.who, r.scenes, eps.size());
+  std::vector<Walk> walks;
+  for (const episodes::Episode& e : episodes::EpisodeGenerator(config).generate(gen))
+    walks.push_back({e.scene_id, e.start.toPose(), e.goal.toPose(), {}});
+  return walks;
+}
 
+Eigen::Vector3f vec3(const JsonField& f) {
+  if (!f.isArray() || f.size() != 3) f.fail("is not [x, y, z]");
+  return {static_cast<float>(f.at(0).asDouble()), static_cast<float>(f.at(1).asDouble()), static_cast<float>(f.at(2).asDouble())};
+}
+
+/// The trajectories `eval --trajectories` wrote under `dir` (sorted by
+/// path), every `every`-th pose; each must be of one of `homes`.
+std::vector<Walk> recordedWalks(const std::string& dir, int every, const std::vector<fs::path>& homes,
+                                const std::string& who) {
+  if (!fs::is_directory(dir)) fail("{}: trajectories '{}' is not a directory (`eval --trajectories` writes one)", who, dir);
+  if (every < 1) fail("{}: a pose stride of {} (want >= 1)", who, every);
+  std::vector<fs::path> files;
+  for (const auto& e : fs::recursive_directory_iterator(dir))
+    if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  if (files.empty()) fail("{}: no trajectory .json under '{}'", who, dir);
+  std::vector<Walk> walks;
+  for (const fs::path& f : files) {
+    const JsonDoc doc = readJsonFile(f.string());
+    const JsonField root = doc.root();
+    Walk w;
+    w.scene_id = root.at("scene_id").asString();
+    if (std::none_of(homes.begin(), homes.end(), [&](const fs::path& h) { return h.filename() == w.scene_id; }))
+      root.at("scene_id").fail("is not one of the train homes given (a trajectory of a test home is refused)");
+    w.goal.position = vec3(root.at("goal").at("position"));
+    w.goal.yaw = static_cast<float>(sim::degToRad(static_cast<float>(root.at("goal").at("yaw_deg").asDouble())));
+    const JsonField steps = root.at("steps");
+    if (!steps.isArray() || steps.size() == 0) steps.fail("is not a non-empty list");
+    for (size_t k = 0; k < steps.size(); k += static_cast<size_t>(every)) {
+      sim::Pose p;
+      p.position = vec3(steps.at(k).at("position"));
+      p.yaw = static_cast<float>(sim::degToRad(static_cast<float>(steps.at(k).at("yaw_deg").asDouble())));
+      w.poses.push_back(p);
+    }
+    w.start = w.poses.front();
+    walks.push_back(std::move(w));
+  }
+  std::fprintf(stderr, "%s: %zu recorded trajectories from '%s' ...\n", who.c_str(), walks.size(), dir.c_str());
+  return walks;
+}
+
+}  // namespace
+
+GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
+  // Train homes only: a test home is refused by its mesh hash.
+  std::vector<fs::path> files;
+  for (const std::string& f : demos::trainHomeFiles(r.scenes, r.homes, r.who)) files.push_back(f);
+
+  Homes cache;
+  const std::vector<Walk> eps =
+      r.trajectories.empty() ? generatedWalks(r, files, cache) : recordedWalks(r.trajectories, r.every, files, r.who);
+  if (eps.size() < 2) fail("{}: the train homes in '{}' gave {} walks", r.who, r.scenes, eps.size());
   std::unique_ptr<learn::LatentEncoder> encoder = learn::loadLatentEncoder(r.hlm_dir, "smog", r.threads);
   const perception::KeypointMatcher matcher(goalMatcherConfig(r.match));
   const cv::Size match_size(r.match.match_width, r.match.match_height);
@@ -126,7 +190,7 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
   };
   for (size_t e = 0; e < eps.size(); ++e) {
     sim::Simulator& s = simOf(eps[e].scene_id);
-    const sim::Observation g = s.renderAt(eps[e].goal.toPose());
+    const sim::Observation g = s.renderAt(eps[e].goal);
     goals[e] = describe(g.rgb);
     goal_features[e] = encode(g);
   }
@@ -140,38 +204,43 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
       }
   double check_seconds = 0.0;
   for (size_t e = 0; e < eps.size(); ++e) {
-    const episodes::Episode& ep = eps[e];
-    const size_t other = (e + eps.size() / 2) % eps.size();  // another episode's goal: a negative
+    const Walk& ep = eps[e];
+    const size_t other = (e + eps.size() / 2) % eps.size();  // another walk's goal: a negative
     sim::Simulator& s = simOf(ep.scene_id);
-    const WalkableHome* res = &cache.get((fs::path(r.scenes) / ep.scene_id).string());
-    nav::ShortestPathFollower follower(*res->geodesic);
-    const sim::Pose goal_pose = ep.goal.toPose();
-    const metrics::Point3 goal_point = ep.goal.position;
-    const sim::Observation* o = &s.reset(ep.start.toPose());
-    for (int step = 0; step < 300; ++step) {
+    const metrics::Point3 goal_point = point3(ep.goal.position);
+    auto sample = [&](const sim::Pose& pose, const sim::Observation& o) {
       GoalSample smp;
       smp.episode = e;
-      const auto& p = s.pose().position;
-      const metrics::Point3 here{static_cast<double>(p.x()), static_cast<double>(p.y()), static_cast<double>(p.z())};
+      const metrics::Point3 here = point3(pose.position);
       smp.distance = metrics::euclideanDistance(here, goal_point);
-      smp.heading_deg = std::abs(std::remainder(static_cast<double>(s.pose().yaw) - goal_pose.yaw, 2.0 * M_PI)) * 180.0 / M_PI;
-      const std::vector<float> f = encode(*o);
+      smp.heading_deg = std::abs(std::remainder(static_cast<double>(pose.yaw) - ep.goal.yaw, 2.0 * M_PI)) * 180.0 / M_PI;
+      const std::vector<float> f = encode(o);
       smp.latent = cosineDistance(f.data(), goal_features[e].data(), encoder->dimension());
       const auto c0 = std::chrono::steady_clock::now();
-      const perception::Features cur = describe(o->rgb);
-      smp.own = goalEvidence(matcher, cur, o->depth, goals[e], r.match);
+      const perception::Features cur = describe(o.rgb);
+      smp.own = goalEvidence(matcher, cur, o.depth, goals[e], r.match);
       check_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
       smp.foreign_same_home = eps[other].scene_id == ep.scene_id;
-      if (!smp.foreign_same_home || metrics::euclideanDistance(here, eps[other].goal.position) > 3.0)
-        smp.foreign = goalEvidence(matcher, cur, o->depth, goals[other], r.match);
+      if (!smp.foreign_same_home || metrics::euclideanDistance(here, point3(eps[other].goal.position)) > 3.0)
+        smp.foreign = goalEvidence(matcher, cur, o.depth, goals[other], r.match);
       if (r.other_home_negatives && elsewhere[e] >= 0)
-        smp.other_home = goalEvidence(matcher, cur, o->depth, goals[static_cast<size_t>(elsewhere[e])], r.match);
+        smp.other_home = goalEvidence(matcher, cur, o.depth, goals[static_cast<size_t>(elsewhere[e])], r.match);
       out.samples.push_back(smp);
-      const sim::Action a = follower.nextAction(s.pose(), goal_pose.position);
-      if (a == sim::Action::Stop) break;
-      o = &s.step(a);
+    };
+    if (ep.poses.empty()) {
+      const WalkableHome* res = &cache.get((fs::path(r.scenes) / ep.scene_id).string());
+      nav::ShortestPathFollower follower(*res->geodesic);
+      const sim::Observation* o = &s.reset(ep.start);
+      for (int step = 0; step < 300; ++step) {
+        sample(s.pose(), *o);
+        const sim::Action a = follower.nextAction(s.pose(), ep.goal.position);
+        if (a == sim::Action::Stop) break;
+        o = &s.step(a);
+      }
+    } else {
+      for (const sim::Pose& pose : ep.poses) sample(pose, s.renderAt(pose));
     }
-    std::fprintf(stderr, "\r%s: episode %zu/%zu, %zu frames", r.who.c_str(), e + 1, eps.size(), out.samples.size());
+    std::fprintf(stderr, "\r%s: walk %zu/%zu, %zu frames", r.who.c_str(), e + 1, eps.size(), out.samples.size());
   }
   std::fprintf(stderr, "\n");
   out.check_ms = out.samples.empty() ? 0.0 : 1000.0 * check_seconds / static_cast<double>(out.samples.size());

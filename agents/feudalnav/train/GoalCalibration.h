@@ -37,6 +37,12 @@ struct GoalSampleRequest {
   GoalConfig match;     ///< the matcher and match size the frames are described with
   std::string who = "goal calibration";  ///< names the caller in messages
   bool other_home_negatives = false;     ///< also match each frame against a goal of another home
+  /// Not empty: instead of generated episodes' shortest paths, the poses of
+  /// the trajectories `eval --trajectories` wrote under this directory (of
+  /// train-home episodes: a trajectory of another home is refused), every
+  /// `every`-th one (the agent's goal_every).
+  std::string trajectories;
+  int every = 2;
 };
 
 struct GoalSampleSet {

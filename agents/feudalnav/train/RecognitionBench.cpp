@@ -248,11 +248,14 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   q.generator_seed = o.seed;
   q.who = "bench recognition";
   q.other_home_negatives = true;
+  q.trajectories = o.trajectories;
+  q.every = o.every;
   const GoalSampleSet set = collectGoalSamples(q);
   nlohmann::ordered_json j = recognitionFigures(set.samples, q.match);
   j["matcher"] = {{"detector", q.match.detector}, {"filter", q.match.filter}, {"max_features", q.match.max_features},
                   {"inlier_saturation", q.match.inlier_saturation}};
   j["thresholds"] = o.recalibrate ? "recalibrated" : "the model's";
+  j["frames_from"] = o.trajectories.empty() ? "shortest-path walks" : "recorded trajectories, every " + std::to_string(o.every) + " steps";
   if (o.recalibrate) j["calibration"] = calibration;
   j["check_ms"] = set.check_ms;
   j["episodes"] = set.episodes;

@@ -49,6 +49,11 @@ struct RecognitionBenchOptions {
   /// (generator seed `calibration_seed`), before the bench's frames are read.
   bool recalibrate = false;
   uint64_t calibration_seed = 101;
+  /// Not empty: the frames are the poses of an agent's own trajectories
+  /// (`eval --trajectories` on train-home episodes, every `every`-th step)
+  /// rather than shortest-path walks.
+  std::string trajectories;
+  int every = 2;
 };
 
 /// Runs the bench and prints its figures. Throws navbench::Error for missing
