@@ -34,15 +34,16 @@ done
 /usr/bin/python3 - "$out" <<'PY'
 import json, pathlib, sys
 out = pathlib.Path(sys.argv[1])
-print("| lever | matcher | alpha_m | psi | precision | recall | 0-0.5 m | 0.5-1 m | 1-2 m | walks: stop within 1 m | stop beyond | never | ms a check |")
-print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
+print("| lever | matcher | alpha_m | psi | precision | recall | 0-0.5 m | 0.5-1 m | 1-2 m | walks: stop within 1 m | stop beyond | never | other places: inliers p99 / max | ms a check |")
+print("|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
 for f in sorted(out.glob("*/recognition.json")):
     j = json.loads(f.read_text())
     m, r, w = j["matcher"], j["stop_rule"], j["walks"]
+    a = j["aliasing_inliers"]["other_place_same_home"]
     band = {b["band"]: b["stop_rate"] for b in j["by_distance"]}
     fmt = lambda v, k=3: "-" if v is None else f"{v:.{k}f}"
     print(f"| {f.parent.name} | {m['detector']}/{m['filter']} {m['max_features']}, sat {m['inlier_saturation']} | "
           f"{r['alpha_m']:.2f} | {r['psi']:.2f} | {fmt(j['precision'])} | {fmt(j['recall'])} | {fmt(band['0-0.5 m'])} | "
           f"{fmt(band['0.5-1 m'])} | {fmt(band['1-2 m'])} | {fmt(w['first_stop_within_radius'])} | "
-          f"{fmt(w['first_stop_beyond_radius'])} | {fmt(w['never_stops'])} | {j['check_ms']:.1f} |")
+          f"{fmt(w['first_stop_beyond_radius'])} | {fmt(w['never_stops'])} | {a['p99']} / {a['max']} | {j['check_ms']:.1f} |")
 PY
