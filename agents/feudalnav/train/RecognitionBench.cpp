@@ -207,8 +207,11 @@ void drawPrecisionRecall(const nlohmann::ordered_json& f, const std::string& png
   cv::putText(img, fmt::format("alpha_m swept 0..1; dot: alpha_m {:.2f}", f["stop_rule"]["alpha_m"].get<double>()),
               cv::Point(kMargin, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   cv::putText(img,
-              fmt::format("navbench bench recognition: {} train-home frames of {} episodes, seed {}", f.at("frames").get<size_t>(),
-                          f.value("episodes", 0), f.value("seed", 0)),
+              f.value("frames_from", std::string()).rfind("recorded", 0) == 0
+                  ? fmt::format("navbench bench recognition: {} train-home frames of {} recorded episodes",
+                                f.at("frames").get<size_t>(), f.value("episodes", 0))
+                  : fmt::format("navbench bench recognition: {} train-home frames of {} episodes, seed {}",
+                                f.at("frames").get<size_t>(), f.value("episodes", 0), f.value("seed", 0)),
               cv::Point(8, kSize + 2 * kMargin - 6), cv::FONT_HERSHEY_SIMPLEX, 0.38, cv::Scalar(90, 90, 90));
   if (!cv::imwrite(png, img)) fail("cannot write '{}'", png);
 }
