@@ -4,6 +4,7 @@
 #include "eval/SceneCache.h"
 #include "core/AtomicFile.h"
 #include "eval/TrajectoryLog.h"
+#include "episodes/TrajectoryRecord.h"
 #include "eval/TrajectoryPicture.h"
 #include "nav/ShortestPathFollower.h"
 #include "metrics/Spl.h"
@@ -74,7 +75,7 @@ struct Slot {
   EpisodeProtocol run;
   metrics::EpisodeResult record;
   Clock::time_point t0;
-  std::vector<TrajectoryStep> trace;  ///< reused between episodes (--trajectories only)
+  std::vector<episodes::TrajectoryStep> trace;  ///< reused between episodes (--trajectories only)
 };
 
 /// One worker thread: B slots run B episodes in lockstep, and the model is
@@ -185,7 +186,7 @@ class Worker {
       slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, slot.run, *res.geodesic, ep, request_.sim.forward_step,
                                                             request_.sim.turn_deg);
     }
-    if (!request_.trajectories_dir.empty()) slot.trace.assign(1, TrajectoryStep{slot.sim->pose()});
+    if (!request_.trajectories_dir.empty()) slot.trace.assign(1, episodes::TrajectoryStep{slot.sim->pose()});
     slot.item = &item;
     try {
       agents::EpisodeStart es;
@@ -237,9 +238,9 @@ class Worker {
   /// The episode's picture and its steps as JSON (outside its wall time);
   /// throws navbench::Error when they cannot be written.
   void writeTrajectory(const episodes::Episode& ep, const SceneResources& res,
-                       const std::vector<TrajectoryStep>& trace, const metrics::EpisodeResult& r) {
+                       const std::vector<episodes::TrajectoryStep>& trace, const metrics::EpisodeResult& r) {
     std::vector<Eigen::Vector3f> walked;  // the feet wherever they went: STOP adds no point
-    for (const TrajectoryStep& t : trace)
+    for (const episodes::TrajectoryStep& t : trace)
       if (!t.has_action || t.action != sim::Action::Stop) walked.push_back(t.pose.position);
     const std::shared_ptr<const scenes::TopDownMap> base = maps_.get(res);
     const sim::Pose start = ep.start.toPose();
@@ -250,7 +251,7 @@ class Worker {
     std::filesystem::create_directories(std::filesystem::path(file).parent_path(), ec);
     if (ec) fail("cannot create '{}': {}", std::filesystem::path(file).parent_path().string(), ec.message());
     sim::writePng(file, drawTrajectoryPicture(*base, ep, walked, shortest, r));
-    writeFileAtomic(trajectoryDataPath(request_.trajectories_dir, ep), trajectoryJson(ep, r.agent, trace));
+    writeFileAtomic(trajectoryDataPath(request_.trajectories_dir, ep), episodes::trajectoryJson(ep, r.agent, trace));
   }
 
   void switchScene(Slot& slot, const std::string& path) {

@@ -129,8 +129,7 @@ nlohmann::json goalConfigJson(const GoalConfig& g) {
   if (g.inlier_saturation == d.inlier_saturation) j.erase("inlier_saturation");
   return j;
 }
-GoalConfig goalConfigFromJson(const nlohmann::json& j) {
-  GoalConfig g = parsed<GoalConfig>(j, GoalConfig{}, "goal config");
+void checkGoalConfig(const GoalConfig& g) {
   for (double v : {g.alpha_k, g.alpha_m, g.psi})
     if (!(v >= 0.0 && v <= 1.0)) fail("goal config: alpha_k, alpha_m and psi must lie in [0, 1], got {}", v);
   if (!(g.stop_depth_m > 0.0) || !(g.gate >= 0.0) || g.match_width < 16 || g.match_height < 16 || g.max_features < 8)
@@ -138,6 +137,11 @@ GoalConfig goalConfigFromJson(const nlohmann::json& j) {
   perception::detectorFromName(g.detector, "goal config: detector");
   perception::matchFilterFromName(g.filter, "goal config: filter");
   if (g.inlier_saturation < 1) fail("goal config: inlier_saturation must be at least 1, got {}", g.inlier_saturation);
+}
+
+GoalConfig goalConfigFromJson(const nlohmann::json& j) {
+  GoalConfig g = parsed<GoalConfig>(j, GoalConfig{}, "goal config");
+  checkGoalConfig(g);
   return g;
 }
 

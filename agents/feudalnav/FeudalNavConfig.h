@@ -98,7 +98,9 @@ struct GoalConfig {
   int inlier_saturation = 50;    ///< inliers at which the count stops lowering the confidence
 };
 nlohmann::json goalConfigJson(const GoalConfig& g);
-GoalConfig goalConfigFromJson(const nlohmann::json& j);
+GoalConfig goalConfigFromJson(const nlohmann::json& j);  ///< parsed, then checkGoalConfig
+/// Throws navbench::Error naming the field for a value out of range or an unknown matcher.
+void checkGoalConfig(const GoalConfig& g);
 
 /// The agent's options (--agent-options / configs/feudalnav/*.yaml).
 struct FeudalNavOptions {

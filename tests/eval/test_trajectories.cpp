@@ -105,7 +105,9 @@ TEST(Trajectories, EvalFlagWritesOnePicturePerEpisodeWithMarkers) {
     ASSERT_EQ(steps.size(), static_cast<size_t>(rec->steps) + 1);
     EXPECT_TRUE(steps[0]["action"].is_null());
     for (int k = 0; k < 3; ++k) EXPECT_NEAR(steps[0]["position"][k].get<double>(), ep.start.position[k], 1e-5);
-    if (rec->stop_called) EXPECT_EQ(steps.back()["action"], "stop");
+    if (rec->stop_called) {
+      EXPECT_EQ(steps.back()["action"], "stop");
+    }
     double walked = 0.0;
     int collisions = 0;
     for (size_t k = 1; k < steps.size(); ++k) {

@@ -7,6 +7,7 @@
 #include "learn/LatentEncoder.h"
 #include "core/Error.h"
 #include "core/Json.h"
+#include "episodes/TrajectoryRecord.h"
 #include "demos/TrainHomes.h"
 #include "demos/Trajectory.h"
 #include "episodes/EpisodeGenerator.h"
@@ -72,15 +73,11 @@ double cosineDistance(const float* a, const float* b, int n) {
   return 1.0 - dot;  // features are unit vectors
 }
 
-}  // namespace
-
-namespace {
-
 /// One walk to sample. A generated episode is walked along the shortest
 /// path from its start; a recorded trajectory's poses are visited in order.
 struct Walk {
   std::string scene_id;
-  sim::Pose start, goal;
+  sim::Pose start, goal;          ///< start: a generated episode's only
   std::vector<sim::Pose> poses;  ///< empty: the shortest path from start
 };
 
@@ -102,11 +99,6 @@ std::vector<Walk> generatedWalks(const GoalSampleRequest& r, const std::vector<f
   return walks;
 }
 
-Eigen::Vector3f vec3(const JsonField& f) {
-  if (!f.isArray() || f.size() != 3) f.fail("is not [x, y, z]");
-  return {static_cast<float>(f.at(0).asDouble()), static_cast<float>(f.at(1).asDouble()), static_cast<float>(f.at(2).asDouble())};
-}
-
 /// The trajectories `eval --trajectories` wrote under `dir` (sorted by
 /// path), every `every`-th pose; each must be of one of `homes`.
 std::vector<Walk> recordedWalks(const std::string& dir, int every, const std::vector<fs::path>& homes,
@@ -120,23 +112,12 @@ std::vector<Walk> recordedWalks(const std::string& dir, int every, const std::ve
   if (files.empty()) fail("{}: no trajectory .json under '{}'", who, dir);
   std::vector<Walk> walks;
   for (const fs::path& f : files) {
-    const JsonDoc doc = readJsonFile(f.string());
-    const JsonField root = doc.root();
-    Walk w;
-    w.scene_id = root.at("scene_id").asString();
-    if (std::none_of(homes.begin(), homes.end(), [&](const fs::path& h) { return h.filename() == w.scene_id; }))
-      root.at("scene_id").fail("is not one of the train homes given (a trajectory of a test home is refused)");
-    w.goal.position = vec3(root.at("goal").at("position"));
-    w.goal.yaw = static_cast<float>(sim::degToRad(static_cast<float>(root.at("goal").at("yaw_deg").asDouble())));
-    const JsonField steps = root.at("steps");
-    if (!steps.isArray() || steps.size() == 0) steps.fail("is not a non-empty list");
-    for (size_t k = 0; k < steps.size(); k += static_cast<size_t>(every)) {
-      sim::Pose p;
-      p.position = vec3(steps.at(k).at("position"));
-      p.yaw = static_cast<float>(sim::degToRad(static_cast<float>(steps.at(k).at("yaw_deg").asDouble())));
-      w.poses.push_back(p);
-    }
-    w.start = w.poses.front();
+    episodes::RecordedTrajectory t = episodes::readTrajectoryJson(f.string());
+    if (std::none_of(homes.begin(), homes.end(), [&](const fs::path& h) { return h.filename() == t.scene_id; }))
+      fail("'{}': field 'scene_id' = '{}' is not one of the train homes given (a trajectory of a test home is refused)",
+           f.string(), t.scene_id);
+    Walk w{t.scene_id, {}, t.goal, {}};
+    for (size_t k = 0; k < t.poses.size(); k += static_cast<size_t>(every)) w.poses.push_back(t.poses[k]);
     walks.push_back(std::move(w));
   }
   std::fprintf(stderr, "%s: %zu recorded trajectories from '%s' ...\n", who.c_str(), walks.size(), dir.c_str());

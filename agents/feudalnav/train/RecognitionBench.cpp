@@ -207,11 +207,8 @@ void drawPrecisionRecall(const nlohmann::ordered_json& f, const std::string& png
   cv::putText(img, fmt::format("alpha_m swept 0..1; dot: alpha_m {:.2f}", f["stop_rule"]["alpha_m"].get<double>()),
               cv::Point(kMargin, 20), cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
   cv::putText(img,
-              f.value("frames_from", std::string()).rfind("recorded", 0) == 0
-                  ? fmt::format("navbench bench recognition: {} train-home frames of {} recorded episodes",
-                                f.at("frames").get<size_t>(), f.value("episodes", 0))
-                  : fmt::format("navbench bench recognition: {} train-home frames of {} episodes, seed {}",
-                                f.at("frames").get<size_t>(), f.value("episodes", 0), f.value("seed", 0)),
+              fmt::format("navbench bench recognition: {} train-home frames of {} episodes, {}", f.at("frames").get<size_t>(),
+                          f.value("episodes", 0), f.value("frames_from", std::string())),
               cv::Point(8, kSize + 2 * kMargin - 6), cv::FONT_HERSHEY_SIMPLEX, 0.38, cv::Scalar(90, 90, 90));
   if (!cv::imwrite(png, img)) fail("cannot write '{}'", png);
 }
@@ -225,7 +222,8 @@ GoalConfig benchMatcher(const GoalConfig& model, const RecognitionBenchOptions& 
   if (!o.filter.empty()) g.filter = o.filter;
   if (o.max_features > 0) g.max_features = o.max_features;
   if (o.inlier_saturation > 0) g.inlier_saturation = o.inlier_saturation;
-  return goalConfigFromJson(goalConfigJson(g));  // validated
+  checkGoalConfig(g);
+  return g;
 }
 
 }  // namespace
@@ -258,7 +256,8 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   j["matcher"] = {{"detector", q.match.detector}, {"filter", q.match.filter}, {"max_features", q.match.max_features},
                   {"inlier_saturation", q.match.inlier_saturation}};
   j["thresholds"] = o.recalibrate ? "recalibrated" : "the model's";
-  j["frames_from"] = o.trajectories.empty() ? "shortest-path walks" : "recorded trajectories, every " + std::to_string(o.every) + " steps";
+  j["frames_from"] = o.trajectories.empty() ? fmt::format("shortest-path walks, seed {}", o.seed)
+                                            : fmt::format("recorded trajectories, every {} steps", o.every);
   if (o.recalibrate) j["calibration"] = calibration;
   j["check_ms"] = set.check_ms;
   j["episodes"] = set.episodes;
