@@ -11,7 +11,8 @@
 namespace navbench::feudalnav {
 
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WayNetPreset, name, width, height, resnet_width, epochs, batch, lr,
-                                                crop_width, crop_height, frame_fraction)
+                                                crop_width, crop_height, frame_fraction, head, grid_cols, grid_rows,
+                                                sigma_cells)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WorkerPreset, name, depth_width, depth_height, epochs, batch, lr)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(GoalConfig, alpha_k, alpha_m, psi, stop_depth_m, min_inliers, gate,
                                                 match_width, match_height, max_features, detector, filter,
@@ -97,9 +98,20 @@ WayNetPreset wayNetPreset(const std::string& name) {
   // quick: tests (seconds). cpu: 2 cores, ~1 min an epoch on the paper
   // demos. paper: the paper's 640x480, full-width ResNet-18, 250 epochs at
   // batch 16, lr 1e-4.
-  if (name == "quick") return {"quick", 48, 36, 8, 3, 16, 2e-3, 640, 480, 1.0};
-  if (name == "cpu") return {"cpu", 96, 72, 16, 12, 32, 5e-4, 640, 480, 1.0};
-  if (name == "paper") return {"paper", 640, 480, 64, 250, 16, 1e-4, 640, 480, 1.0};
+  const auto preset = [](const char* n, int w, int h, int resnet_width, int epochs, int batch, double lr) {
+    WayNetPreset p;
+    p.name = n;
+    p.width = w;
+    p.height = h;
+    p.resnet_width = resnet_width;
+    p.epochs = epochs;
+    p.batch = batch;
+    p.lr = lr;
+    return p;
+  };
+  if (name == "quick") return preset("quick", 48, 36, 8, 3, 16, 2e-3);
+  if (name == "cpu") return preset("cpu", 96, 72, 16, 12, 32, 5e-4);
+  if (name == "paper") return preset("paper", 640, 480, 64, 250, 16, 1e-4);
   fail("unknown waynet preset '{}' (expected quick, cpu or paper)", name);
 }
 
@@ -110,9 +122,25 @@ WorkerPreset workerPreset(const std::string& name) {
   fail("unknown worker preset '{}' (expected quick, cpu or paper)", name);
 }
 
-nlohmann::json wayNetPresetJson(const WayNetPreset& p) { return p; }
+nlohmann::json wayNetPresetJson(const WayNetPreset& p) {
+  nlohmann::json j = p;
+  if (p.head == "regression")
+    for (const char* key : {"head", "grid_cols", "grid_rows", "sigma_cells"}) j.erase(key);
+  return j;
+}
 WayNetPreset wayNetPresetFromJson(const nlohmann::json& j) {
-  return parsed<WayNetPreset>(j, wayNetPreset("cpu"), "waynet config");
+  WayNetPreset p = parsed<WayNetPreset>(j, wayNetPreset("cpu"), "waynet config");
+  checkWayNetPreset(p);
+  return p;
+}
+void checkWayNetPreset(const WayNetPreset& p) {
+  if (p.head != "regression" && p.head != "heatmap")
+    fail("waynet config: unknown field value head '{}' (expected regression or heatmap)", p.head);
+  if (p.grid_cols < 2 || p.grid_rows < 2 || p.grid_cols > 640 || p.grid_rows > 480)
+    fail("waynet config: grid_cols x grid_rows must lie in [2, 640] x [2, 480], got {} x {}", p.grid_cols,
+         p.grid_rows);
+  if (!(p.sigma_cells > 0.0 && p.sigma_cells <= 100.0))
+    fail("waynet config: sigma_cells must lie in (0, 100], got {}", p.sigma_cells);
 }
 nlohmann::json workerPresetJson(const WorkerPreset& p) { return p; }
 WorkerPreset workerPresetFromJson(const nlohmann::json& j) {

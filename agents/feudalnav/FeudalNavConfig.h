@@ -58,6 +58,13 @@ struct WayNetPreset {
   double lr = 5e-4;                ///< Adam
   int crop_width = 640, crop_height = 480;  ///< map canvas pixels cropped around the current location
   double frame_fraction = 1.0;     ///< of the training decisions used per epoch (a seeded subset; < 1 speeds up variants)
+  /// The output: "regression" (the paper's: sigmoid (u/W, v/H), MSE) or
+  /// "heatmap" (logits over grid_rows x grid_cols cells of the image,
+  /// cross-entropy against a Gaussian of sigma_cells at the click; decoded by
+  /// argmax refined by a soft-argmax over the 3x3 cells around it).
+  std::string head = "regression";
+  int grid_cols = 20, grid_rows = 15;
+  double sigma_cells = 1.0;
 };
 
 struct WorkerPreset {
@@ -70,8 +77,13 @@ struct WorkerPreset {
 /// "quick" (tests), "cpu" (2 cores) or "paper"; navbench::Error otherwise.
 WayNetPreset wayNetPreset(const std::string& name);
 WorkerPreset workerPreset(const std::string& name);
+/// The head's fields are written only for a heatmap head, so a regression
+/// preset's JSON (and every manifest written before heads) stays as it was.
 nlohmann::json wayNetPresetJson(const WayNetPreset& p);
-WayNetPreset wayNetPresetFromJson(const nlohmann::json& j);
+WayNetPreset wayNetPresetFromJson(const nlohmann::json& j);  ///< parsed, then checkWayNetPreset
+/// Throws navbench::Error naming the field for an unknown head or a grid or
+/// sigma out of range.
+void checkWayNetPreset(const WayNetPreset& p);
 nlohmann::json workerPresetJson(const WorkerPreset& p);
 WorkerPreset workerPresetFromJson(const nlohmann::json& j);
 

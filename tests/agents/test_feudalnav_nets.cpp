@@ -3,12 +3,15 @@
 // learns the Det rule's mapping from (depth, waypoint) to actions.
 #include "agents/DetWorker.h"
 #include "agents/feudalnav/FeudalNavNets.h"
+#include "agents/feudalnav/train/ClickScores.h"
 #include "agents/feudalnav/train/FeudalNavTraining.h"
 #include "agents/feudalnav/WayNetView.h"
 #include "core/SeededRng.h"
 
 #include <gtest/gtest.h>
 #include <torch/torch.h>
+
+#include <cmath>
 
 namespace navbench::feudalnav {
 namespace {
@@ -42,6 +45,87 @@ TEST(WayNet, OverfitsAHandfulOfFramesBelowTheCentreClick) {
   const double eval_loss = torch::mse_loss(net->forward(x), y).item<double>();
   EXPECT_LT(loss, 0.1 * centre) << "centre-click loss " << centre;
   EXPECT_LT(eval_loss, 0.5 * centre) << "in eval mode (batch-norm statistics)";
+}
+
+TEST(WayNetHeatmap, DecodesTheBestCellRefinedByItsNeighboursOnly) {
+  constexpr int rows = 3, cols = 4;
+  // Two equal adjacent cells, (1, 1) and (1, 2): the refinement lands between their centres.
+  torch::Tensor logits = torch::full({2, rows * cols}, -60.0f);
+  logits[0][1 * cols + 1] = 0.0f;
+  logits[0][1 * cols + 2] = 0.0f;
+  // The best cell (0, 0) at 0.6 and a far one (2, 3) at 0.4: the far one is outside the 3 x 3 window.
+  logits[1][0] = std::log(0.6f);
+  logits[1][2 * cols + 3] = std::log(0.4f);
+  const torch::Tensor w = decodeHeatmap(logits, rows, cols);
+  EXPECT_NEAR(w[0][0].item<float>(), 0.5f * (1.5f + 2.5f) / cols, 1e-5);  // 0.5
+  EXPECT_NEAR(w[0][1].item<float>(), 1.5f / rows, 1e-5);                  // 0.5
+  EXPECT_NEAR(w[1][0].item<float>(), 0.5f / cols, 1e-5);
+  EXPECT_NEAR(w[1][1].item<float>(), 0.5f / rows, 1e-5);
+}
+
+TEST(WayNetHeatmap, TargetIsAGaussianAtTheClickSummingToOne) {
+  constexpr int rows = 15, cols = 20;
+  // The click at the centre of cell (4, 7): u = 7.5 / 20, v = 4.5 / 15.
+  const torch::Tensor clicks = torch::tensor({7.5f / cols, 4.5f / rows}).reshape({1, 2});
+  const double sigma = 1.0;
+  const torch::Tensor t = heatmapTarget(clicks, rows, cols, sigma).reshape({rows, cols});
+  EXPECT_NEAR(t.sum().item<double>(), 1.0, 1e-5);
+  EXPECT_EQ(t.argmax().item<int64_t>(), 4 * cols + 7);
+  const double centre = t[4][7].item<double>();
+  // One cell away: exp(-1 / (2 sigma^2)) of the centre, alike in all four directions.
+  for (const auto& [r, c] : std::vector<std::pair<int, int>>{{3, 7}, {5, 7}, {4, 6}, {4, 8}})
+    EXPECT_NEAR(t[r][c].item<double>() / centre, std::exp(-0.5), 1e-5) << r << "," << c;
+  EXPECT_NEAR(t[5][8].item<double>() / centre, std::exp(-1.0), 1e-5);  // diagonal: distance^2 = 2
+}
+
+TEST(WayNetHeatmap, OverfitsAHandfulOfFramesBelowTheCentreClick) {
+  torch::manual_seed(3);
+  WayNetPreset p = wayNetPreset("quick");
+  p.head = "heatmap";
+  const int n = 8, c = wayNetChannels(WayNetInput::RgbdM);
+  torch::Tensor x = torch::rand({n, c, p.height, p.width}) * 0.2;
+  torch::Tensor y = torch::rand({n, 2}) * 0.8 + 0.1;
+  for (int i = 0; i < n; ++i) {
+    const int u = static_cast<int>(y[i][0].item<float>() * p.width), v = static_cast<int>(y[i][1].item<float>() * p.height);
+    x.index_put_({i, torch::indexing::Slice(), torch::indexing::Slice(std::max(0, v - 3), v + 3),
+                  torch::indexing::Slice(std::max(0, u - 3), u + 3)},
+                 1.0);
+  }
+  const auto pixels = [](const torch::Tensor& a, const torch::Tensor& b) {
+    return ((a - b) * torch::tensor({640.0f, 480.0f})).pow(2).sum(1).sqrt().mean().item<double>();
+  };
+  const double centre = pixels(torch::full({n, 2}, 0.5), y);
+  WayNet net(WayNetInput::RgbdM, p);
+  ASSERT_TRUE(net->heatmap());
+  torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(3e-3));
+  for (int step = 0; step < 300; ++step) {
+    const torch::Tensor l = net->loss(net->logits(x), y);
+    opt.zero_grad();
+    l.backward();
+    opt.step();
+  }
+  net->eval();
+  torch::NoGradGuard no_grad;
+  const torch::Tensor w = net->forward(x);
+  ASSERT_EQ(w.size(1), 2);
+  // A cell is 32 x 32 px at 640 x 480: the decoded click lies within about a cell of the truth.
+  EXPECT_LT(pixels(w, y), 0.25 * centre) << "centre-click error " << centre << " px";
+}
+
+TEST(ClickTally, PixelErrorWithinAndTheDetRulesAgreement) {
+  const cv::Mat clear(72, 96, CV_32FC1, cv::Scalar(3.0f));  // room ahead: a click above 0.6 H walks
+  ClickTally t;
+  EXPECT_TRUE(std::isnan(t.meanPixelError()));
+  // 1. 30, 40 px off (50 px: not within 48), both in the no-turn band and above the floor line: agree (forward).
+  t.add({320, 240}, {350, 280}, clear);
+  // 2. 40 px off (within), but across the turn band's edge (|u - 320| <= 64): turn right + forward against forward.
+  t.add({390, 200}, {350, 200}, clear);
+  // 3. Exactly on the expert's click: within and agreeing.
+  t.add({100, 100}, {100, 100}, clear);
+  EXPECT_EQ(t.count(), 3u);
+  EXPECT_NEAR(t.meanPixelError(), (50.0 + 40.0 + 0.0) / 3, 1e-9);
+  EXPECT_NEAR(t.withinFraction(), 2.0 / 3, 1e-12);
+  EXPECT_NEAR(t.actionAgreement(), 2.0 / 3, 1e-12);
 }
 
 TEST(WorkerNet, LearnsTheDetRuleOnSyntheticData) {

@@ -61,6 +61,38 @@ TEST(FeudalNavConfig, PresetsAndGoalConfigRoundTripAndRejectBadFields) {
   EXPECT_THROW(wayNetPreset("gpu"), Error);
 }
 
+TEST(FeudalNavConfig, TheWayNetHeadIsWrittenOnlyForAHeatmap) {
+  WayNetPreset p = wayNetPreset("cpu");
+  EXPECT_EQ(p.head, "regression");
+  EXPECT_FALSE(wayNetPresetJson(p).contains("head"));  // presets written before heads read the same
+  EXPECT_FALSE(wayNetPresetJson(p).contains("grid_cols"));
+  p.head = "heatmap";
+  p.grid_cols = 16;
+  p.grid_rows = 12;
+  p.sigma_cells = 1.5;
+  const nlohmann::json j = wayNetPresetJson(p);
+  EXPECT_EQ(j.at("head"), "heatmap");
+  const WayNetPreset back = wayNetPresetFromJson(j);
+  EXPECT_EQ(back.head, "heatmap");
+  EXPECT_EQ(back.grid_cols, 16);
+  EXPECT_EQ(back.grid_rows, 12);
+  EXPECT_DOUBLE_EQ(back.sigma_cells, 1.5);
+  nlohmann::json bad = j;
+  bad["head"] = "mdn";
+  try {
+    wayNetPresetFromJson(bad);
+    ADD_FAILURE() << "an unknown head was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("head 'mdn'"), std::string::npos) << e.what();
+  }
+  bad = j;
+  bad["grid_rows"] = 1;
+  EXPECT_THROW(wayNetPresetFromJson(bad), Error);
+  bad = j;
+  bad["sigma_cells"] = 0.0;
+  EXPECT_THROW(wayNetPresetFromJson(bad), Error);
+}
+
 TEST(FeudalNavConfig, TheGoalMatcherIsWrittenOnlyWhereItIsNotTheFormatOneMatcher) {
   GoalConfig g;
   const nlohmann::json plain = goalConfigJson(g);

@@ -15,6 +15,7 @@ add_library(navbench_feudalnav_train
   HlmTraining.cpp
   FeudalNavTraining.cpp
   ClickTraining.cpp
+  ClickScores.cpp
   GoalCalibration.cpp
   RecognitionBench.cpp
   FeudalNavPipeline.cpp

@@ -143,6 +143,8 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
     fail("'{}' already holds a trained FeudalNav: pass --resume to continue it, or pick another directory", o.out);
   WayNetPreset wp = wayNetPreset(o.preset);
   if (o.frame_fraction > 0) wp.frame_fraction = o.frame_fraction;
+  if (!o.waynet_head.empty()) wp.head = o.waynet_head;
+  checkWayNetPreset(wp);
   const WorkerPreset kp = workerPreset(o.preset);
   const auto asked = wayNetsAsked(o.waynets);
   const nlohmann::json provenance = o.provenance;
@@ -172,6 +174,7 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
 
   std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
   const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
+  hlmFeatures(data, hlm.string(), o.threads, o.workers);  // the maps' input: encoded here for a copied, shipped HLM
 
   // Stage 2: the WayNets.
   nlohmann::ordered_json waynets = nlohmann::ordered_json::object();

@@ -30,6 +30,7 @@ void trainHlmModel(const TrainHlmOptions& o);
 struct TrainFeudalNavOptions {
   std::string demos, scenes, out, preset = "quick", hlm, waynets = "agent";
   double frame_fraction = 0.0;  ///< 0: the preset's
+  std::string waynet_head;      ///< regression or heatmap; empty: the preset's (regression)
   int threads = 0, workers = 1, episodes = 0;
   uint64_t seed = 0;
   bool resume = false;

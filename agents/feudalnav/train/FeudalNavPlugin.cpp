@@ -62,6 +62,8 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
         cmd->add_option("--frame-fraction", o->frame_fraction,
             "WayNet: fraction of the training decisions per epoch (0 = the preset's)")
             ->capture_default_str();
+        cmd->add_option("--waynet-head", o->waynet_head,
+            "WayNet's output: regression (the paper's) or heatmap (a grid of cells, cross-entropy)");
         cmd->add_option("--episodes", o->episodes, "goal calibration: train-home episodes (0 = the preset's)")
             ->capture_default_str();
         cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();

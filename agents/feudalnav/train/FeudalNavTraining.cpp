@@ -7,6 +7,7 @@
 #include "agents/feudalnav/FeudalNavNets.h"
 #include "agents/feudalnav/HlmManifest.h"
 #include "agents/feudalnav/WayNetManifest.h"
+#include "agents/feudalnav/train/ClickScores.h"
 #include "agents/feudalnav/train/HlmTraining.h"
 #include "learn/TorchIo.h"
 #include "agents/feudalnav/WayNetView.h"
@@ -155,26 +156,23 @@ torch::Tensor clickTensor(const demos::DemoFrames& data, const std::vector<size_
   return y;
 }
 
-/// Mean pixel distance at 640x480 between `pred` (N x 2 fractions) and the clicks.
-double pixelErrorSum(const torch::Tensor& pred, const torch::Tensor& y) {
-  const torch::Tensor d = (pred - y) * torch::tensor({static_cast<float>(kClickWidth), static_cast<float>(kClickHeight)});
-  return d.pow(2).sum(1).sqrt().sum().item<double>();
-}
-
 std::string dataManifestHash(const std::string& demos_dir) {
   const fs::path manifest = fs::path(demos_dir) / "manifest.json";
   return fs::exists(manifest) ? fileFnv1aHex(manifest.string()) : std::string("none");
 }
 
-/// Figure 4: held-out frames with the expert's click (orange) and WayNet's (blue).
+/// Figure 4: held-out frames with the expert's click (orange) and WayNet's
+/// (blue); for a heatmap head, its cells' probabilities (rows x cols per
+/// sample in `probs`) blended over the frame, scaled to each frame's most
+/// probable cell (INFERNO).
 void drawFigure4(const demos::DemoFrames& data, const std::vector<size_t>& samples, const torch::Tensor& pred,
-                 const fs::path& path) {
+                 const torch::Tensor& probs, int rows, int cols, const fs::path& path) {
   constexpr int kW = 320, kH = 240, kCols = 4;
   demos::FramePrefetcher loader(data, {samples}, kW, kH, 1);
   ImageBatch b;
   if (!loader.next(b)) return;
-  const int n = static_cast<int>(samples.size()), rows = (n + kCols - 1) / kCols;
-  cv::Mat sheet(rows * kH, kCols * kW, CV_8UC3, cv::Scalar(255, 255, 255));
+  const int n = static_cast<int>(samples.size()), sheet_rows = (n + kCols - 1) / kCols;
+  cv::Mat sheet(sheet_rows * kH, kCols * kW, CV_8UC3, cv::Scalar(255, 255, 255));
   const size_t plane = static_cast<size_t>(kW * kH);
   for (int k = 0; k < n; ++k) {
     cv::Mat tile(kH, kW, CV_8UC3);
@@ -183,6 +181,16 @@ void drawFigure4(const demos::DemoFrames& data, const std::vector<size_t>& sampl
       for (int c = 0; c < 3; ++c)  // RGB planes -> BGR pixels for imwrite
         tile.data[3 * p + static_cast<size_t>(2 - c)] =
             cv::saturate_cast<uint8_t>(f[static_cast<size_t>(c) * plane + p] * 255.0f);
+    if (probs.defined()) {
+      const torch::Tensor pk = probs[k].contiguous();
+      cv::Mat cells(rows, cols, CV_32FC1, const_cast<float*>(pk.data_ptr<float>())), heat, colour;
+      double peak = 0.0;
+      cv::minMaxLoc(cells, nullptr, &peak);
+      cv::resize(cells * (255.0 / std::max(peak, 1e-12)), heat, tile.size(), 0, 0, cv::INTER_LINEAR);
+      heat.convertTo(heat, CV_8UC1);
+      cv::applyColorMap(heat, colour, cv::COLORMAP_INFERNO);
+      cv::addWeighted(tile, 0.55, colour, 0.45, 0.0, tile);
+    }
     const auto& click = data.decision(samples[static_cast<size_t>(k)]).click;
     const cv::Point expert(static_cast<int>(click.u * kW / kClickWidth), static_cast<int>(click.v * kH / kClickHeight));
     const cv::Point predicted(static_cast<int>(pred[k][0].item<float>() * kW),
@@ -342,33 +350,71 @@ learn::TrainerConfig wayNetTrainerConfig(const demos::DemoFrames& data, const Wa
   return tc;
 }
 
-/// The mean held-out pixel error over d.scored (NaN for none), without
-/// gradient or random draws; `pred` gets the predictions, for Figure 4.
+/// The held-out decisions' clicks against the expert's: WayNet's, always
+/// the centre, and each home's mean click over its scored decisions (a
+/// constant that knows the home).
+struct WayNetScore {
+  ClickTally waynet, centre, home_mean;
+};
+
+/// Each scored home's mean expert click (640 x 480 pixels).
+std::map<std::string, agents::Click> homeMeanClicks(const demos::DemoFrames& data, const std::vector<size_t>& scored) {
+  std::map<std::string, std::pair<agents::Click, double>> sum;
+  for (size_t i : scored) {
+    auto& [c, n] = sum[data.trajectoryOf(i).scene_id];
+    c.u += data.decision(i).click.u;
+    c.v += data.decision(i).click.v;
+    n += 1.0;
+  }
+  std::map<std::string, agents::Click> mean;
+  for (const auto& [home, s] : sum) mean[home] = {s.first.u / s.second, s.first.v / s.second};
+  return mean;
+}
+
+/// The held-out figures over d.scored (mean pixel error: NaN for none),
+/// without gradient or random draws; `pred` gets the predictions (and, for
+/// a heatmap head, `probs` the cells' probabilities), for Figure 4.
 double wayNetHeldOutError(WayNet& net, const demos::DemoFrames& data, const WayNetTrainRequest& r,
-                          const WayNetData& d, int render_workers, std::vector<float>& scratch, torch::Tensor& pred) {
+                          const WayNetData& d, int render_workers, std::vector<float>& scratch, torch::Tensor& pred,
+                          torch::Tensor& probs, WayNetScore& score) {
   torch::NoGradGuard no_grad;
   net->eval();
   std::vector<std::vector<size_t>> batches = splitBatches(d.scored, 64);
   for (auto& b : batches) b = withHistory(b, d.frames, d.prev);
   demos::FramePrefetcher loader(data, batches, r.preset.width, r.preset.height, render_workers);
+  const std::map<std::string, agents::Click> home_mean = homeMeanClicks(data, d.scored);
+  const agents::Click centre{kClickWidth / 2, kClickHeight / 2};
+  const size_t plane = static_cast<size_t>(r.preset.width) * static_cast<size_t>(r.preset.height);
+  score = {};
   ImageBatch b;
-  double sum = 0.0;
-  std::vector<torch::Tensor> preds;
+  std::vector<torch::Tensor> preds, cell_probs;
   while (loader.next(b)) {
     const size_t n = b.count() / static_cast<size_t>(d.frames);
-    const torch::Tensor batch_pred = net->forward(wayNetBatch(b, n, r, d.views, scratch));
-    sum += pixelErrorSum(batch_pred, clickTensor(data, b.samples, n));
+    const torch::Tensor logits = net->logits(wayNetBatch(b, n, r, d.views, scratch));
+    const torch::Tensor batch_pred = net->waypoints(logits).contiguous();
+    for (size_t k = 0; k < n; ++k) {
+      const auto& truth = data.decision(b.samples[k]).click;
+      const agents::Click expert{truth.u, truth.v};
+      const cv::Mat depth(r.preset.height, r.preset.width, CV_32FC1, b.rgbd.data() + (4 * k + 3) * plane);
+      const float* q = batch_pred.data_ptr<float>() + 2 * k;
+      score.waynet.add({q[0] * kClickWidth, q[1] * kClickHeight}, expert, depth);
+      score.centre.add(centre, expert, depth);
+      score.home_mean.add(home_mean.at(data.trajectoryOf(b.samples[k]).scene_id), expert, depth);
+    }
     preds.push_back(batch_pred);
+    if (net->heatmap()) cell_probs.push_back(torch::softmax(logits, 1));
   }
   net->train();
   pred = preds.empty() ? torch::Tensor() : torch::cat(preds);
-  return d.scored.empty() ? std::nan("") : sum / static_cast<double>(d.scored.size());
+  probs = cell_probs.empty() ? torch::Tensor() : torch::cat(cell_probs);
+  return score.waynet.meanPixelError();
 }
 
 /// What training a WayNet leaves for its figures.
 struct WayNetFit {
   double pixel_error = std::nan("");  ///< the final held-out score; NaN without held-out homes
-  torch::Tensor pred;                 ///< that score's predictions of d.scored
+  torch::Tensor pred, probs;          ///< that score's predictions of d.scored (probs: heatmap heads)
+  WayNetScore score;                  ///< that score's tallies
   Curves curves;
 };
 
@@ -384,13 +430,15 @@ WayNetFit fitWayNet(const demos::DemoFrames& data, const WayNetTrainRequest& r, 
   trainer.restore();
   std::vector<float> scratch;  // the batches' input, shared by training and scoring
   WayNetFit fit;
-  auto score = [&]() { return wayNetHeldOutError(net, data, r, d, tc.render_workers, scratch, fit.pred); };
+  auto score = [&]() {
+    return wayNetHeldOutError(net, data, r, d, tc.render_workers, scratch, fit.pred, fit.probs, fit.score);
+  };
   trainer.fit(
       data,
       [&](const ImageBatch& b) {
         const size_t n = b.count() / static_cast<size_t>(d.frames);
-        const torch::Tensor loss = torch::mse_loss(net->forward(wayNetBatch(b, n, r, d.views, scratch)),
-                                                   clickTensor(data, b.samples, n));
+        const torch::Tensor loss =
+            net->loss(net->logits(wayNetBatch(b, n, r, d.views, scratch)), clickTensor(data, b.samples, n));
         return optimiserStep(optimizer, loss, "train waynet");
       },
       d.held.empty() ? learn::Trainer::Validate{} : learn::Trainer::Validate(score));
@@ -400,10 +448,11 @@ WayNetFit fitWayNet(const demos::DemoFrames& data, const WayNetTrainRequest& r, 
   return fit;
 }
 
-/// The held-out pixel error against always clicking the centre and against
-/// the training set's mean click, and the curves (in model.json's key order).
+/// The held-out figures beside the centre-click, training-mean-click and
+/// per-home mean-click baselines, and the curves (in model.json's key order;
+/// the keys of models trained before the agreement figures come first).
 nlohmann::ordered_json wayNetFigures(const demos::DemoFrames& data, const WayNetData& d, const WayNetFit& fit) {
-  double centre = 0.0, mean_u = 0.0, mean_v = 0.0;
+  double mean_u = 0.0, mean_v = 0.0;
   for (size_t i : d.train) {
     mean_u += data.decision(i).click.u;
     mean_v += data.decision(i).click.v;
@@ -413,15 +462,22 @@ nlohmann::ordered_json wayNetFigures(const demos::DemoFrames& data, const WayNet
   double mean_click = 0.0;
   for (size_t i : d.scored) {
     const auto& c = data.decision(i).click;
-    centre += std::hypot(c.u - kClickWidth / 2, c.v - kClickHeight / 2);
     mean_click += std::hypot(c.u - mean_u, c.v - mean_v);
   }
   const double scored = static_cast<double>(d.scored.size());
+  const WayNetScore& s = fit.score;
   nlohmann::ordered_json figures;
   figures["held_out_decisions_scored"] = d.scored.size();
   figures["pixel_error_640x480"] = fit.pixel_error;
-  figures["centre_click_pixel_error"] = d.scored.empty() ? std::nan("") : centre / scored;
+  figures["centre_click_pixel_error"] = s.centre.meanPixelError();
   figures["mean_click_pixel_error"] = d.scored.empty() ? std::nan("") : mean_click / scored;
+  figures["home_mean_click_pixel_error"] = s.home_mean.meanPixelError();
+  figures["within_48px"] = s.waynet.withinFraction();
+  figures["centre_click_within_48px"] = s.centre.withinFraction();
+  figures["home_mean_click_within_48px"] = s.home_mean.withinFraction();
+  figures["action_agreement"] = s.waynet.actionAgreement();
+  figures["centre_click_action_agreement"] = s.centre.actionAgreement();
+  figures["home_mean_click_action_agreement"] = s.home_mean.actionAgreement();
   figures["loss_per_epoch"] = fit.curves.loss;
   figures["held_out_pixel_error_per_epoch"] = fit.curves.held_out;
   figures["map_views_seconds"] = d.views_seconds;
@@ -431,23 +487,30 @@ nlohmann::ordered_json wayNetFigures(const demos::DemoFrames& data, const WayNet
 
 /// Figure 4 on 8 scored decisions spread evenly over the set (none without
 /// held-out predictions).
-void drawFigure4Sample(const demos::DemoFrames& data, const WayNetData& d, const torch::Tensor& pred,
-                       const fs::path& path) {
-  if (d.scored.empty() || !pred.defined()) return;
+void drawFigure4Sample(const demos::DemoFrames& data, const WayNetData& d, const WayNetFit& fit,
+                       const WayNetPreset& preset, const fs::path& path) {
+  if (d.scored.empty() || !fit.pred.defined()) return;
   std::vector<size_t> sample;
   for (size_t k = 0; k < 8 && k < d.scored.size(); ++k) sample.push_back(k * (d.scored.size() / 8));
-  torch::Tensor picked = pred.index_select(0, torch::tensor(std::vector<int64_t>(sample.begin(), sample.end())));
+  const torch::Tensor index = torch::tensor(std::vector<int64_t>(sample.begin(), sample.end()));
+  const torch::Tensor probs = fit.probs.defined() ? fit.probs.index_select(0, index) : torch::Tensor();
   for (size_t& s : sample) s = d.scored[s];
-  drawFigure4(data, sample, picked, path);
+  drawFigure4(data, sample, fit.pred.index_select(0, index), probs, preset.grid_rows, preset.grid_cols, path);
 }
 
 void writeWayNetModelJson(const WayNetTrainRequest& r, const WayNetData& d, const nlohmann::ordered_json& figures) {
   const WayNetPreset& p = r.preset;
   WayNetManifest m;
-  fillTierManifest(m, r,
-                   learn::deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name").dump(),
-                   d.train.size(), figures);
+  nlohmann::json deviations = learn::deviationsFromPaper(wayNetPresetJson(wayNetPreset("paper")), wayNetPresetJson(p), "name");
+  if (p.head != "regression") deviations["head"] = {{"paper", "regression"}, {"here", p.head}};
+  fillTierManifest(m, r, deviations.dump(), d.train.size(), figures);
   m.preset = p;
+  if (p.head == "heatmap") {
+    m.output = fmt::format("logits over {} x {} cells of the 640 x 480 image (row-major); argmax, then a soft-argmax "
+                           "over the 3 x 3 cells around it",
+                           p.grid_rows, p.grid_cols);
+    m.loss = fmt::format("cross-entropy against a Gaussian of {} cells at the click", p.sigma_cells);
+  }
   m.input = r.input;
   m.map = r.map;
   m.channels = wayNetChannels(r.input);
@@ -646,7 +709,7 @@ WayNetTrainResult trainWayNet(const demos::DemoFrames& data, const WayNetTrainRe
   const WayNetData d = wayNetData(data, r);
   const WayNetFit fit = fitWayNet(data, r, d);
   const nlohmann::ordered_json figures = wayNetFigures(data, d, fit);
-  drawFigure4Sample(data, d, fit.pred, out / "figure4.png");
+  drawFigure4Sample(data, d, fit, r.preset, out / "figure4.png");
   writeWayNetModelJson(r, d, figures);  // last: its presence marks the WayNet trained
   result.figures = figures;
   return result;

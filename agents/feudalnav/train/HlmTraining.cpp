@@ -410,6 +410,17 @@ nlohmann::json calibrateMpmSigma(const demos::DemoFrames& data, const std::vecto
 
 }  // namespace
 
+std::vector<float> hlmFeatures(const demos::DemoFrames& data, const std::string& hlm_dir, int threads, int workers) {
+  const fs::path path = fs::path(hlm_dir) / "features.f32";
+  const size_t dim = kDimension;
+  if (fs::exists(path) && fs::file_size(path) == data.size() * dim * sizeof(float))
+    return learn::readFloats(path, data.size() * dim);
+  const std::unique_ptr<learn::LatentEncoder> smog = learn::loadLatentEncoder(hlm_dir, "smog", threads);
+  std::vector<float> features = encodeAll(data, *smog, std::max(1, workers), "train hlm: features");
+  learn::writeFloats(path, features);
+  return features;
+}
+
 HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r) {
   const HlmPreset& p = r.preset;
   if (r.cluster_of.size() != data.size())
@@ -438,14 +449,8 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r)
   const auto t_features = learn::Clock::now();
   const size_t dim = kDimension;
   std::vector<float> features;
-  const fs::path features_path = out / "features.f32";
-  if (r.resume && fs::exists(features_path) && fs::file_size(features_path) == data.size() * dim * sizeof(float)) {
-    features = learn::readFloats(features_path, data.size() * dim);
-  } else {
-    const std::unique_ptr<learn::LatentEncoder> smog = learn::loadLatentEncoder(out.string(), "smog", r.threads);
-    features = encodeAll(data, *smog, std::max(1, r.render_workers), "train hlm: features");
-    learn::writeFloats(features_path, features);
-  }
+  if (!r.resume) fs::remove(out / "features.f32", ec);
+  features = hlmFeatures(data, r.out, r.threads, r.render_workers);
   result.stages["features"] = {{"frames", data.size()}, {"dimension", dim}, {"seconds", learn::secondsSince(t_features)}};
 
   // Landmark Isomap of the training homes' features.

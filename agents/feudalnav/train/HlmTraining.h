@@ -26,6 +26,12 @@ namespace navbench::feudalnav {
 /// (without resume) or a non-finite loss.
 HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& request);
 
+/// The SMoG feature of every decision of `data` (N x 128, set order): read
+/// from HLM_DIR/features.f32 when it holds one per decision, else encoded
+/// with HLM_DIR's encoder and written there (a shipped HLM carries no
+/// features: they belong to a demonstration set).
+std::vector<float> hlmFeatures(const demos::DemoFrames& data, const std::string& hlm_dir, int threads, int workers);
+
 /// One epoch of positive-pair batches: every member of every cluster (each
 /// with >= 2 members) is an anchor once, in shuffled order, beside a random
 /// other member of its cluster; a batch holds `pairs` pairs of distinct
