@@ -12,16 +12,17 @@
 #   DEMOS: `navbench demos generate --scenes TRAIN_SCENES --preset paper`
 #   FRACTION: WayNet's --frame-fraction (1 = the cpu preset's 12 epochs)
 #   VAL_EPISODES: e.g. `navbench episodes generate --scenes TRAIN_SCENES --preset quick --seed 5`
-#   Interrupted runs resume.
+#   HEADS (environment): the heads to train, default "regression heatmap".
+#   Interrupted runs resume; finished ones are kept.
 set -euo pipefail
-[ $# -ge 5 ] || { sed -n '2,15p' "$0" >&2; exit 2; }
+[ $# -ge 5 ] || { sed -n '2,17p' "$0" >&2; exit 2; }
 root=$(cd "$(dirname "$0")/.." && pwd)
 navbench=${NAVBENCH:-$root/build/apps/navbench}
 demos=$1 scenes=$2 out=$3 fraction=$4
 shift 4
 shipped=$root/models/feudalnav-cpu
 models=(shipped)
-for head in regression heatmap; do
+for head in ${HEADS:-regression heatmap}; do
   model=$out/$head
   mkdir -p "$model"
   [ -d "$model/worker-cl" ] || cp -r "$shipped/worker-cl" "$model/"
@@ -42,12 +43,13 @@ for episodes in "$@"; do
       mkdir -p "$out/options"
       printf 'model: %s\ngoal_every: %s\n' "$(realpath --relative-to="$out/options" "$model")/model.json" "$every" > "$options"
       dir=$out/val/$set_name/${name}_every$every
+      runs+=("$dir")
+      [ -f "$dir/summary.json" ] && continue  # finished
       resume=()
       [ -f "$dir/episodes.jsonl" ] && resume=(--resume)
       echo "waynet heads: $name, goal every $every, $set_name -> $dir" >&2
       "$navbench" eval --agent feudalnav --agent-config "$options" --episodes "$episodes" --scenes "$scenes" \
         --threads 2 --batch 4 --out "$dir" --progress log "${resume[@]}" > /dev/null
-      runs+=("$dir")
     done
   done
 done

@@ -40,7 +40,7 @@ struct WayNetManifest : TierManifest {
   std::optional<MpmVariant> map = MpmVariant::Heat;  ///< nullopt: "none"
   int channels = 0;                                  ///< as written: wayNetChannels(input)
   std::string output = "sigmoid (u / 640, v / 480)", loss = "mse";
-  std::string hlm;                                   ///< data.hlm: the HLM directory it learned on
+  std::string hlm;                                   ///< data.hlm: the HLM directory it learned on, relative to this one
   size_t decisions_per_epoch = 0;
 };
 

@@ -514,7 +514,7 @@ void writeWayNetModelJson(const WayNetTrainRequest& r, const WayNetData& d, cons
   m.input = r.input;
   m.map = r.map;
   m.channels = wayNetChannels(r.input);
-  m.hlm = fs::absolute(r.hlm_dir).string();
+  m.hlm = fs::absolute(r.hlm_dir).lexically_relative(fs::absolute(r.out)).string();  // "../hlm": no machine path
   m.decisions_per_epoch = d.per_epoch;
   writeWayNetManifest((fs::path(r.out) / "model.json").string(), m);
 }
