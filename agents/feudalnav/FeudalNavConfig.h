@@ -121,7 +121,7 @@ struct FeudalNavOptions {
   WayNetInput waynet = WayNetInput::RgbdM;
   WorkerKind worker = WorkerKind::Cl;
   int torch_threads = 1;                   ///< per evaluation worker
-  int goal_every = 2;                      ///< match the goal every k-th decision (keypoints are the costliest step; the paper: 1)
+  int goal_every = 1;                      ///< match the goal every k-th decision (the paper's 1; 2 saves ~2 ms a step)
   /// After this many turns in a row (24 = a full circle) the next turn
   /// becomes MOVE_FORWARD where the Det rule's depth window is clear
   /// (0 = never): a spin breaker, not in the paper.

@@ -47,7 +47,10 @@ TEST(WayNetManifest, TheShippedManifestRoundTrips) {
   EXPECT_EQ(m.map, MpmVariant::Heat);
   EXPECT_EQ(m.channels, 7);
   EXPECT_EQ(m.held_out_homes.size(), 5u);
-  EXPECT_DOUBLE_EQ(nlohmann::json::parse(m.figures).at("pixel_error_640x480").get<double>(), 139.63841925048828);
+  EXPECT_EQ(m.preset.head, "heatmap");
+  EXPECT_EQ(m.preset.grid_cols, 20);
+  EXPECT_EQ(m.preset.grid_rows, 15);
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(m.figures).at("pixel_error_640x480").get<double>(), 132.8922681081801);
   // Written back, it is the same document, and the same text as `train feudalnav` wrote.
   EXPECT_EQ(nlohmann::json::parse(wayNetManifestText(m)), nlohmann::json::parse(text));
   EXPECT_EQ(wayNetManifestText(m), text);
