@@ -4,7 +4,7 @@
 # encoded for DEMOS), beside the shipped Cl worker and goal thresholds, so the
 # WayNet is the only difference; then each model, and the shipped one, run on
 # validation episodes made in train homes (never test homes) with the goal
-# checked every 2nd decision (the default) and every decision; the tables and
+# checked every 2nd decision and every decision (the default); the tables and
 # failure classes of all. A benchmark script (about 10 minutes a head, 3 an
 # evaluation of 60 episodes, on 2 cores).
 #
