@@ -80,12 +80,12 @@ agents::AgentInfo describeFeudalNavAgent(
     f.map = parseMapChoice(o.getChoice("mpm", "H", {"none", "H", "C", "A"}));
     f.waynet = parseWayNetInput(o.getChoice("waynet", "rgbd-m", {"rgb", "rgbd", "3rgbd", "rgbd-m", "3rgbd-m"}));
     f.worker = parseWorker(o.getChoice("worker", "cl", {"det", "cl"}));
-    f.torch_threads = static_cast<int>(o.getInt("torch_threads", 1));
+    f.torch_threads = static_cast<int>(o.getInt("torch_threads", f.torch_threads));
     f.goal_every = static_cast<int>(o.getInt("goal_every", f.goal_every));
     if (f.goal_every < 1) fail("{}: option 'goal_every' must be at least 1, got {}", o.source(), f.goal_every);
     f.max_turns = static_cast<int>(o.getInt("max_turns", f.max_turns));
     if (f.max_turns < 0) fail("{}: option 'max_turns' must be >= 0, got {}", o.source(), f.max_turns);
-    f.no_reversal = o.getBool("no_reversal", true);
+    f.no_reversal = o.getBool("no_reversal", f.no_reversal);
     if (f.torch_threads < 1) fail("{}: option 'torch_threads' must be at least 1, got {}", o.source(), f.torch_threads);
     if (wayNetUsesMap(f.waynet) != f.map.has_value())
       fail("{}: waynet '{}' {} a map, but mpm is '{}'", o.source(), wayNetInputName(f.waynet),

@@ -12,15 +12,14 @@
 #include <torch/torch.h>
 
 #include <cmath>
+#include <utility>
 
 namespace navbench::feudalnav {
 namespace {
 
-TEST(WayNet, OverfitsAHandfulOfFramesBelowTheCentreClick) {
-  torch::manual_seed(3);
-  const WayNetPreset p = wayNetPreset("quick");
-  const int n = 8, c = wayNetChannels(WayNetInput::RgbdM);
-  // Frames whose bright square marks where the click is.
+/// n frames of c channels at the preset's size whose bright square marks
+/// where the click is, and the clicks (n x 2, (u/W, v/H) in [0.1, 0.9]).
+std::pair<torch::Tensor, torch::Tensor> markedClicks(int n, int c, const WayNetPreset& p) {
   torch::Tensor x = torch::rand({n, c, p.height, p.width}) * 0.2;
   torch::Tensor y = torch::rand({n, 2}) * 0.8 + 0.1;
   for (int i = 0; i < n; ++i) {
@@ -29,6 +28,14 @@ TEST(WayNet, OverfitsAHandfulOfFramesBelowTheCentreClick) {
                   torch::indexing::Slice(std::max(0, u - 3), u + 3)},
                  1.0);
   }
+  return {x, y};
+}
+
+TEST(WayNet, OverfitsAHandfulOfFramesBelowTheCentreClick) {
+  torch::manual_seed(3);
+  const WayNetPreset p = wayNetPreset("quick");
+  const int n = 8, c = wayNetChannels(WayNetInput::RgbdM);
+  const auto [x, y] = markedClicks(n, c, p);
   const double centre = torch::mse_loss(torch::full({n, 2}, 0.5), y).item<double>();
   WayNet net(WayNetInput::RgbdM, p);
   torch::optim::Adam opt(net->parameters(), torch::optim::AdamOptions(3e-3));
@@ -83,14 +90,7 @@ TEST(WayNetHeatmap, OverfitsAHandfulOfFramesBelowTheCentreClick) {
   WayNetPreset p = wayNetPreset("quick");
   p.head = "heatmap";
   const int n = 8, c = wayNetChannels(WayNetInput::RgbdM);
-  torch::Tensor x = torch::rand({n, c, p.height, p.width}) * 0.2;
-  torch::Tensor y = torch::rand({n, 2}) * 0.8 + 0.1;
-  for (int i = 0; i < n; ++i) {
-    const int u = static_cast<int>(y[i][0].item<float>() * p.width), v = static_cast<int>(y[i][1].item<float>() * p.height);
-    x.index_put_({i, torch::indexing::Slice(), torch::indexing::Slice(std::max(0, v - 3), v + 3),
-                  torch::indexing::Slice(std::max(0, u - 3), u + 3)},
-                 1.0);
-  }
+  const auto [x, y] = markedClicks(n, c, p);
   const auto pixels = [](const torch::Tensor& a, const torch::Tensor& b) {
     return ((a - b) * torch::tensor({640.0f, 480.0f})).pow(2).sum(1).sqrt().mean().item<double>();
   };

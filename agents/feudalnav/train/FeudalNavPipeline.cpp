@@ -174,7 +174,6 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
 
   std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
   const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
-  hlmFeatures(data, hlm.string(), o.threads, o.workers);  // the maps' input: encoded here for a copied, shipped HLM
 
   // Stage 2: the WayNets.
   nlohmann::ordered_json waynets = nlohmann::ordered_json::object();

@@ -89,7 +89,8 @@ std::vector<uint8_t> mapViews(const demos::DemoFrames& data, const WayNetTrainRe
   if (!hlm_mpm) fail("{}: missing field 'config.mpm' (the map WayNet learns on)", hlm_json);
   MemoryProxyMapConfig mc = *hlm_mpm;
   mc.variant = *r.map;
-  const std::vector<float> features = learn::readFloats(hlm / "features.f32", data.size() * 128);
+  // Encoded here when the HLM carries none (a copied, shipped one).
+  const std::vector<float> features = hlmFeatures(data, r.hlm_dir, r.threads, r.render_workers);
   std::vector<float> xy;
   loadIsomapImitator(r.hlm_dir, r.threads)->project(features.data(), data.size(), xy);
   if (mc.variant == MpmVariant::Clusters && r.cluster_of.size() != data.size())
