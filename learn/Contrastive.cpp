@@ -63,6 +63,11 @@ torch::Tensor mocoLoss(const torch::Tensor& q, const torch::Tensor& k, const tor
   return F::cross_entropy(logits, torch::zeros({q.size(0)}, torch::kLong));
 }
 
+torch::Tensor batchInfoNce(const torch::Tensor& q, const torch::Tensor& k, double tau) {
+  const torch::Tensor logits = torch::mm(unit(q), unit(k.detach()).t()) / tau;
+  return F::cross_entropy(logits, torch::arange(q.size(0), torch::kLong));
+}
+
 torch::Tensor sphericalKMeans(const torch::Tensor& x, int k, int iterations) {
   torch::NoGradGuard no_grad;
   if (k < 1 || x.size(0) < k) fail("k-means: {} points cannot make {} clusters", x.size(0), k);

@@ -36,6 +36,10 @@ torch::Tensor smogLoss(const torch::Tensor& p, const torch::Tensor& groups, cons
 /// negatives; the positive of q_i is k_i. tau the temperature.
 torch::Tensor mocoLoss(const torch::Tensor& q, const torch::Tensor& k, const torch::Tensor& queue, double tau);
 
+/// InfoNCE within a batch: q and k B x D (normalised here); the positive of
+/// q_i is k_i, the other rows of k its negatives. tau the temperature.
+torch::Tensor batchInfoNce(const torch::Tensor& q, const torch::Tensor& k, double tau);
+
 /// Spherical k-means of the rows of x (N x D, N >= k): k normalised
 /// centroids after `iterations` rounds, started from k distinct rows drawn
 /// with torch's generator. An empty cluster keeps its previous centroid.

@@ -53,6 +53,7 @@ class FeudalNavState final : public agents::Agent {
   std::vector<float> encoder_frame;       // at the encoder's size
   std::vector<float> goal_feature;
   perception::Features goal;
+  cv::Mat goal_depth;                     // posecheck: the goal view's depth
   std::vector<sim::Action> pending;       // Det's second action
   long decisions = 0;                     // since reset
   bool confirming = false;                // confirm: the last check passed the stop rule
@@ -104,6 +105,9 @@ class FeudalNavModel final : public agents::AgentModel {
     } catch (const nlohmann::json::exception& e) {
       fail("'{}': malformed FeudalNav manifest: {}", o.model, e.what());
     }
+    if (o.pose_check && !(goal.pose_stop_m > 0.0))
+      fail("FeudalNav model '{}' has no goal pose_stop_m for feudalnav+posecheck: calibrate it with "
+           "scripts/recalibrate-goal.sh", o.model);
     matcher.emplace(goalMatcherConfig(goal));
     perception::KeypointMatcherConfig cc;  // the clusters' matcher: ORB at 320x240, as clusters.json was made
     cluster_matcher.emplace(cc);
@@ -239,6 +243,7 @@ void FeudalNavState::reset(const agents::EpisodeStart& start) {
   centres.clear();
   centre_ids.clear();
   goal = model.describeForGoal(start.goal.rgb);
+  if (model.options.pose_check) goal_depth = start.goal.depth.clone();
   encoder_frame.resize(static_cast<size_t>(4 * model.encoder->width() * model.encoder->height()));
   frameFromImages(start.goal.rgb, start.goal.depth, model.encoder->width(), model.encoder->height(),
                   encoder_frame.data());
@@ -388,11 +393,14 @@ FeudalNavModel::GoalCheck FeudalNavModel::checkGoal(FeudalNavState& s, const age
   FrameMemo* memo = o.memo.get();
   const GoalEvidence e = goalEvidence(*matcher, describeForGoal(o.rgb, memo), o.depth, s.goal, goal,
                                       std::min(goal.alpha_k, goal.alpha_m), memo);
-  const bool stops = goalStops(e, goal);
+  const bool stops = goalStops(e, goal) &&
+                     (!options.pose_check || goalPoseDistance(*matcher, describeForGoal(o.rgb, memo), o.depth, s.goal,
+                                                              s.goal_depth, goal, s.protocol.hfov_deg, memo) <=
+                                                 goal.pose_stop_m);
   if (options.confirm && stops && !confirming) {
     s.confirming = true;  // steer toward the match and look again next decision
-  } else if (!options.oracle_stop && stops) {
-    return GoalCheck::Stop;  // the oracle stops instead
+  } else if (!options.oracle_stop && !options.no_stop && stops) {
+    return GoalCheck::Stop;  // the oracle stops instead; nostop never
   } else if (!goalOverrides(e, goal)) {
     return GoalCheck::None;
   }

@@ -40,9 +40,11 @@ std::map<std::string, std::string> feudalNavTableColumns(const std::map<std::str
 struct FeudalNavVariant {
   bool oracle_stop = false, oracle_waypoint = false;  ///< privileged: "+oracle_stop", "+oracle_waypoint"
   bool confirm = false;                               ///< "+confirm"
+  bool no_stop = false;                               ///< "+nostop": rollouts for goal calibration
+  bool pose_check = false;                            ///< "+posecheck": a stop confirmed by the goal's pose
 };
 
-/// `variant` makes the entries "feudalnav+confirm" and the privileged
+/// `variant` makes the entries "feudalnav+confirm", "feudalnav+nostop", "feudalnav+posecheck" and the privileged
 /// component oracles "feudalnav+oracle_stop", "feudalnav+oracle_waypoint" and
 /// "feudalnav+oracle_stop+oracle_waypoint", with the same options.
 agents::AgentInfo describeFeudalNavAgent(std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load,

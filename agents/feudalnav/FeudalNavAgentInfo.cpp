@@ -60,11 +60,13 @@ agents::AgentInfo describeFeudalNavAgent(
     std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load, std::string default_model,
     FeudalNavVariant v) {
   agents::AgentInfo info;
-  info.name = std::string("feudalnav") + (v.confirm ? "+confirm" : "") + (v.oracle_stop ? "+oracle_stop" : "") +
+  info.name = std::string("feudalnav") + (v.confirm ? "+confirm" : "") + (v.no_stop ? "+nostop" : "") + (v.pose_check ? "+posecheck" : "") + (v.oracle_stop ? "+oracle_stop" : "") +
               (v.oracle_waypoint ? "+oracle_waypoint" : "");
   info.summary = "FeudalNav: memory proxy map, WayNet, Det/Cl worker, keypoint goal stop (trained, no pose)";
   info.privileged = v.oracle_stop || v.oracle_waypoint;
   if (v.confirm) info.summary += "; a stop confirmed at the next check (not in the paper)";
+  if (v.no_stop) info.summary += "; never stops (rollouts for goal calibration)";
+  if (v.pose_check) info.summary += "; a stop confirmed by the goal's estimated pose (not in the paper)";
   if (v.oracle_stop) info.summary += "; oracle stop (privileged)";
   if (v.oracle_waypoint) info.summary += "; oracle waypoints on the geodesic (privileged)";
   info.sensors = {true, true};
@@ -76,6 +78,8 @@ agents::AgentInfo describeFeudalNavAgent(
     f.oracle_stop = v.oracle_stop;
     f.oracle_waypoint = v.oracle_waypoint;
     f.confirm = v.confirm;
+    f.no_stop = v.no_stop;
+    f.pose_check = v.pose_check;
     f.model = o.getModelFile("model", default_model);
     f.map = parseMapChoice(o.getChoice("mpm", "H", {"none", "H", "C", "A"}));
     f.waynet = parseWayNetInput(o.getChoice("waynet", "rgbd-m", {"rgb", "rgbd", "3rgbd", "rgbd-m", "3rgbd-m"}));

@@ -16,7 +16,7 @@ NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WayNetPreset, name, width, heigh
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(WorkerPreset, name, depth_width, depth_height, epochs, batch, lr)
 NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE_WITH_DEFAULT(GoalConfig, alpha_k, alpha_m, psi, stop_depth_m, min_inliers, gate,
                                                 match_width, match_height, max_features, detector, filter,
-                                                inlier_saturation)
+                                                inlier_saturation, pose_stop_m)
 
 namespace {
 
@@ -155,6 +155,7 @@ nlohmann::json goalConfigJson(const GoalConfig& g) {
   if (g.detector == d.detector) j.erase("detector");
   if (g.filter == d.filter) j.erase("filter");
   if (g.inlier_saturation == d.inlier_saturation) j.erase("inlier_saturation");
+  if (g.pose_stop_m == d.pose_stop_m) j.erase("pose_stop_m");
   return j;
 }
 void checkGoalConfig(const GoalConfig& g) {
@@ -165,6 +166,7 @@ void checkGoalConfig(const GoalConfig& g) {
   perception::detectorFromName(g.detector, "goal config: detector");
   perception::matchFilterFromName(g.filter, "goal config: filter");
   if (g.inlier_saturation < 1) fail("goal config: inlier_saturation must be at least 1, got {}", g.inlier_saturation);
+  if (!(g.pose_stop_m >= 0.0)) fail("goal config: pose_stop_m must be >= 0 (0: none), got {}", g.pose_stop_m);
 }
 
 GoalConfig goalConfigFromJson(const nlohmann::json& j) {

@@ -108,6 +108,10 @@ struct GoalConfig {
   std::string detector = "orb";  ///< orb, sift or akaze (perception::Detector)
   std::string filter = "ratio";  ///< tentative matches: ratio or gms (perception::MatchFilter)
   int inlier_saturation = 50;    ///< inliers at which the count stops lowering the confidence
+  /// feudalnav+posecheck's: a stop of the rule stands only where the goal
+  /// camera's pose estimated from the match (perception/GoalPose.h) is
+  /// within this many meters; 0: none calibrated (written only when set).
+  double pose_stop_m = 0.0;
 };
 nlohmann::json goalConfigJson(const GoalConfig& g);
 GoalConfig goalConfigFromJson(const nlohmann::json& j);  ///< parsed, then checkGoalConfig
@@ -142,6 +146,19 @@ struct FeudalNavOptions {
   /// matched keypoints (the override's waypoint) and makes the next decision
   /// check the goal again, whatever goal_every says.
   bool confirm = false;
+  /// feudalnav+nostop (not privileged, never an entry of a table): the goal
+  /// check steers as always but never stops, so an episode runs to its step
+  /// limit. Its trajectories are the rollouts the goal thresholds are
+  /// calibrated on per episode (bench recognition --episode-budget): until
+  /// its first stop, FeudalNav walks exactly as this variant does.
+  bool no_stop = false;
+  /// feudalnav+posecheck (not in the paper, not privileged): where the stop
+  /// rule fires, the goal camera's pose is estimated from the same match
+  /// and the frame's depth (SLING's PnP, GoalPose.h), and the stop stands
+  /// only if the estimate is valid and within GoalConfig::pose_stop_m;
+  /// otherwise the check goes on as feudalnav+nostop's does (it steers), so
+  /// the rollouts calibrate it exactly.
+  bool pose_check = false;
 };
 
 /// Table 2's 11 rows in the paper's order, as (map, input, worker).

@@ -1,5 +1,7 @@
 #include "agents/feudalnav/GoalMatch.h"
 
+#include "perception/GoalPose.h"
+
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -38,6 +40,14 @@ GoalEvidence goalEvidence(const perception::KeypointMatcher& matcher, const perc
   cv::convexHull(m.points_a, hull);
   e.area_ratio = cv::contourArea(hull) / (static_cast<double>(size.width) * size.height);
   return e;
+}
+
+double goalPoseDistance(const perception::KeypointMatcher& matcher, const perception::Features& current,
+                        const cv::Mat& depth, const perception::Features& goal, const cv::Mat& goal_depth,
+                        const GoalConfig& config, double hfov_deg, FrameMemo* memo) {
+  const perception::PinholeCamera camera = perception::pinholeFromHfov(config.match_width, config.match_height, hfov_deg);
+  const perception::GoalPose p = perception::estimateGoalPose(matcher, current, depth, goal, goal_depth, camera, {}, memo);
+  return p.valid ? p.distance_m : std::numeric_limits<double>::infinity();
 }
 
 bool goalStops(const GoalEvidence& e, const GoalConfig& c) {

@@ -28,6 +28,15 @@ GoalEvidence goalEvidence(const perception::KeypointMatcher& matcher, const perc
                           const perception::Features& goal, const GoalConfig& config, double min_confidence = 0.0,
                           FrameMemo* memo = nullptr);
 
+/// The goal camera's floor-plane distance estimated from the match
+/// (perception/GoalPose.h: PnP on the current frame's depth, its inliers
+/// checked against the goal's depth; SLING's settings), or +inf without a
+/// valid estimate. `current` and `goal` are at config's match size; the
+/// camera is the protocol's (`hfov_deg`). feudalnav+posecheck's test.
+double goalPoseDistance(const perception::KeypointMatcher& matcher, const perception::Features& current,
+                        const cv::Mat& depth, const perception::Features& goal, const cv::Mat& goal_depth,
+                        const GoalConfig& config, double hfov_deg, FrameMemo* memo = nullptr);
+
 /// The stop rule: confidence >= alpha_m and (median depth <= stop_depth_m
 /// or area ratio >= psi).
 bool goalStops(const GoalEvidence& e, const GoalConfig& config);

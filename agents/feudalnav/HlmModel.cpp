@@ -56,7 +56,7 @@ HlmPreset hlmPreset(const std::string& name) {
 }
 
 nlohmann::json hlmPresetJson(const HlmPreset& p) {
-  return {{"preset", p.name},
+  nlohmann::json j = {{"preset", p.name},
           {"input", {p.width, p.height}},
           {"resnet_width", p.resnet_width},
           {"hidden", p.hidden},
@@ -72,6 +72,9 @@ nlohmann::json hlmPresetJson(const HlmPreset& p) {
           {"imitator_lr", p.imitator_lr},
           {"isomap_landmarks", p.isomap_landmarks},
           {"isomap_neighbours", p.isomap_neighbours}};
+  if (p.instance_weight != 0.0) j["instance_weight"] = p.instance_weight;  // off: as before the levers
+  if (p.temporal_window != 0) j["temporal_window"] = p.temporal_window;
+  return j;
 }
 
 HlmPreset hlmPresetFromJson(const nlohmann::json& j) {
@@ -98,6 +101,11 @@ HlmPreset hlmPresetFromJson(const nlohmann::json& j) {
   get("imitator_lr", p.imitator_lr);
   get("isomap_landmarks", p.isomap_landmarks);
   get("isomap_neighbours", p.isomap_neighbours);
+  if (j.contains("instance_weight")) get("instance_weight", p.instance_weight);
+  if (j.contains("temporal_window")) get("temporal_window", p.temporal_window);
+  if (!(p.instance_weight >= 0.0)) fail("model config: field 'instance_weight' = {} (want >= 0)", p.instance_weight);
+  if (p.temporal_window < 0 || p.temporal_window == 1)
+    fail("model config: field 'temporal_window' = {} (want 0 = off, or >= 2 decisions)", p.temporal_window);
   return p;
 }
 

@@ -39,6 +39,13 @@ struct HlmPreset {
   int imitator_epochs = 2000, imitator_batch = 32;
   double imitator_lr = 1e-4;
   int isomap_landmarks = 2000, isomap_neighbours = 10;
+  /// Map levers, not in the paper (0: off; written to a manifest only when on):
+  /// SMoG's loss gains instance_weight x InfoNCE(p, z') over the batch
+  /// (learn::batchInfoNce), and with temporal_window > 0 every training
+  /// trajectory's consecutive runs of that many decisions are positives
+  /// beside the keypoint clusters (pose-free: only the step order is read).
+  double instance_weight = 0.0;
+  int temporal_window = 0;
 };
 
 /// "quick" (tests: minutes), "cpu" (2 cores, sized in the README) or

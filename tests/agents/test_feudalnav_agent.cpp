@@ -110,6 +110,40 @@ TEST(FeudalNavConfirm, NeverStopsWhereTheRuleFirstPasses) {
   EXPECT_GT(stopped, 0);
 }
 
+// feudalnav+nostop walks exactly as FeudalNav until FeudalNav's first stop
+// and never stops: the rollouts the goal thresholds are calibrated on per
+// episode. Where FeudalNav came within the success distance, nostop came
+// there at the same step; where FeudalNav stopped, nostop walks on.
+TEST(FeudalNavNoStop, WalksAsFeudalNavAndNeverStops) {
+  const auto plain = testing::episodeRecords(kModel + "/quick_records.jsonl");
+  const fs::path out = fs::path(::testing::TempDir()) / "feudalnav_nostop";
+  fs::remove_all(out);
+  const testing::CliResult r = testing::runCli("eval --agent feudalnav+nostop --episodes " + kData +
+                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 2 --out " +
+                                               out.string() + " --progress quiet --threads 2 --batch 4");
+  ASSERT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(testing::fileBytes(out / "config.yaml").find("privileged: false"), std::string::npos);
+  const auto rollouts = testing::episodeRecords(out / "episodes.jsonl");
+  ASSERT_EQ(rollouts.size(), plain.size());
+  int stopped = 0, came = 0;
+  for (const auto& [key, rec] : plain) {
+    ASSERT_TRUE(rollouts.count(key)) << key;
+    const auto& n = rollouts.at(key);
+    EXPECT_FALSE(n.at("stop_called").get<bool>()) << key;
+    EXPECT_GE(n.at("steps").get<int>(), rec.at("steps").get<int>()) << key;
+    if (rec.at("stop_called").get<bool>()) {
+      ++stopped;
+      EXPECT_GT(n.at("steps").get<int>(), rec.at("steps").get<int>()) << key;
+    }
+    if (!rec.at("first_step_within_success").is_null()) {
+      ++came;
+      EXPECT_EQ(n.at("first_step_within_success"), rec.at("first_step_within_success")) << key;
+    }
+  }
+  EXPECT_GT(stopped, 0);
+  EXPECT_GT(came, 0);
+}
+
 TEST(FeudalNavShipped, AMissingWayNetIsAClearError) {
   const fs::path cfg = fs::path(::testing::TempDir()) / "feudalnav_c.yaml";
   std::ofstream(cfg) << "mpm: C\nwaynet: rgbd-m\nworker: det\n";

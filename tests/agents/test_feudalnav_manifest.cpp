@@ -42,6 +42,7 @@ TEST(FeudalNavManifest, ANewManifestRoundTrips) {
   m.preset = "quick";
   m.goal.alpha_m = 0.42;
   m.goal.psi = 0.2;
+  m.goal.pose_stop_m = 0.8;
   m.demos = "quick";
   m.held_out_homes = {"train_009.glb"};
   m.waynets["waynet-H-rgbd-m"] = {{"pixel_error_640x480", 12.5}};
@@ -49,6 +50,7 @@ TEST(FeudalNavManifest, ANewManifestRoundTrips) {
   EXPECT_EQ(back.preset, "quick");
   EXPECT_DOUBLE_EQ(back.goal.alpha_m, 0.42);
   EXPECT_DOUBLE_EQ(back.goal.psi, 0.2);
+  EXPECT_DOUBLE_EQ(back.goal.pose_stop_m, 0.8);  // written when set (the shipped manifest has none: the test above)
   EXPECT_EQ(back.held_out_homes, m.held_out_homes);
   EXPECT_EQ(back.waynets, m.waynets);
   EXPECT_EQ(feudalNavManifestText(back), feudalNavManifestText(m));

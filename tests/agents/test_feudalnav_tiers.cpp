@@ -58,6 +58,15 @@ TEST(FeudalNavConfig, PresetsAndGoalConfigRoundTripAndRejectBadFields) {
   EXPECT_THROW(goalConfigFromJson(bad), Error);
   bad["psi"] = "high";
   EXPECT_THROW(goalConfigFromJson(bad), Error);
+  EXPECT_FALSE(goalConfigJson(g).contains("pose_stop_m"));  // none calibrated: as before it existed
+  nlohmann::json pose = goalConfigJson(g);
+  pose["pose_stop_m"] = -0.5;
+  try {
+    goalConfigFromJson(pose);
+    ADD_FAILURE() << "a negative pose_stop_m was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("pose_stop_m"), std::string::npos) << e.what();
+  }
   EXPECT_THROW(wayNetPreset("gpu"), Error);
 }
 

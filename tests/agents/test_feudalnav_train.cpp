@@ -12,6 +12,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <fstream>
 #include <string>
 #include <vector>
@@ -107,6 +109,42 @@ TEST(GoalSamples, FromRecordedTrajectoriesEveryNthPose) {
     EXPECT_NE(std::string(err.what()).find("scene_id"), std::string::npos) << err.what();
     EXPECT_NE(std::string(err.what()).find("c.json"), std::string::npos) << err.what();
   }
+}
+
+// With goal_pose, a frame that matches its goal carries the goal camera's
+// distance estimated from the match (GoalPose.h): 0 at the goal's own
+// pose, the step back from 0.3 m behind it; without goal_pose, none.
+TEST(GoalSamples, CarryTheGoalsEstimatedDistance) {
+  testing::ScratchDir dir("goal_samples_pose");
+  const scenes::SceneSetEntry e = scenes::sceneSet("train", 1).front();
+  std::filesystem::create_directories(dir.path() / "homes");
+  scenes::writeGlb(scenes::generateHome(e.seed, e.name).scene, (dir.path() / "homes" / (e.name + ".glb")).string());
+  std::filesystem::create_directories(dir.path() / "traj" / "straight_easy");
+  // The goal at (1, 0, 1) looks along -Z (yaw 0); 0.3 m behind it is +Z.
+  std::ofstream(dir.path() / "traj" / "straight_easy" / "a.json")
+      << "{\"episode_id\":\"x\",\"scene_id\":\"" << e.name << ".glb\",\"goal\":{\"position\":[1,0,1],\"yaw_deg\":0},"
+      << "\"steps\":[{\"step\":0,\"position\":[1,0,1],\"yaw_deg\":0,\"action\":null,\"collided\":false},"
+      << "{\"step\":1,\"position\":[1,0,1.3],\"yaw_deg\":0,\"action\":null,\"collided\":false}]}\n";
+  std::ofstream(dir.path() / "traj" / "straight_easy" / "b.json")  // a second walk: the sampler needs two
+      << "{\"episode_id\":\"y\",\"scene_id\":\"" << e.name << ".glb\",\"goal\":{\"position\":[1,0,1],\"yaw_deg\":0},"
+      << "\"steps\":[{\"step\":0,\"position\":[1,0,1],\"yaw_deg\":0,\"action\":null,\"collided\":false}]}\n";
+  GoalSampleRequest q;
+  q.scenes = (dir.path() / "homes").string();
+  q.hlm_dir = NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/hlm";
+  q.homes = 1;
+  q.threads = 1;
+  q.trajectories = (dir.path() / "traj").string();
+  q.every = 1;
+  const GoalSampleSet without = collectGoalSamples(q);
+  ASSERT_EQ(without.samples.size(), 3u);
+  for (const GoalSample& smp : without.samples) EXPECT_TRUE(std::isinf(smp.pose_distance));
+  q.goal_pose = true;
+  const GoalSampleSet set = collectGoalSamples(q);
+  ASSERT_EQ(set.samples.size(), 3u);
+  ASSERT_GT(set.samples[0].own.inliers, 0);  // the goal's own view
+  EXPECT_LT(set.samples[0].pose_distance, 0.1);
+  ASSERT_GT(set.samples[1].own.inliers, 0);
+  EXPECT_NEAR(set.samples[1].pose_distance, 0.3, 0.15);
 }
 
 }  // namespace

@@ -68,6 +68,25 @@ TEST(HlmManifest, ExtrasAndANullR2RoundTrip) {
   EXPECT_EQ(nlohmann::json::parse(hlmManifestText(changed)).at("clusters").at("alpha"), 0.5);
 }
 
+TEST(HlmManifest, TheMapLeversAreWrittenOnlyWhenOn) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(fileText(kShipped));
+  EXPECT_FALSE(j.at("config").contains("instance_weight"));  // off: the shipped text is unchanged (test above)
+  j["config"]["instance_weight"] = 0.25;
+  j["config"]["temporal_window"] = 4;
+  const HlmManifest m = parseHlmManifest(j.dump(), "m.json");
+  EXPECT_DOUBLE_EQ(m.preset.instance_weight, 0.25);
+  EXPECT_EQ(m.preset.temporal_window, 4);
+  const nlohmann::json back = nlohmann::json::parse(hlmManifestText(m)).at("config");
+  EXPECT_EQ(back.at("instance_weight"), 0.25);
+  EXPECT_EQ(back.at("temporal_window"), 4);
+  for (const auto& [key, value] : {std::pair<const char*, double>{"instance_weight", -1.0}, {"temporal_window", 1.0}}) {
+    nlohmann::ordered_json bad = j;
+    bad["config"][key] = value;
+    const std::string e = parseError(bad.dump());
+    EXPECT_NE(e.find(key), std::string::npos) << e;
+  }
+}
+
 TEST(HlmManifest, BadFieldsAreNamedWithTheFile) {
   const nlohmann::ordered_json shipped = nlohmann::ordered_json::parse(fileText(kShipped));
   auto with = [&](auto edit) {

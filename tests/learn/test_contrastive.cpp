@@ -57,6 +57,21 @@ TEST_F(Contrastive, SmogLossIsTheGroupCrossEntropyAndOnlyTheOnlineSideLearns) {
   EXPECT_FALSE(groups.grad().defined());  // the groups are detached
 }
 
+TEST_F(Contrastive, BatchInfoNceTakesTheOtherRowsAsNegatives) {
+  // q = (2,0), (0,1); k = (1,0), (0,3), normalised: cosines [[1,0],[0,1]].
+  // tau 0.5: each row's logits (2, 0) with the positive first:
+  // log(1 + e^-2) for both, and the keys get no gradient.
+  torch::Tensor q = rows({{2, 0}, {0, 1}}).requires_grad_(true);
+  torch::Tensor k = rows({{1, 0}, {0, 3}}).requires_grad_(true);
+  const torch::Tensor loss = batchInfoNce(q, k, 0.5);
+  EXPECT_NEAR(loss.item<double>(), std::log(1.0 + std::exp(-2.0)), 1e-6);
+  loss.backward();
+  EXPECT_GT(q.grad().abs().sum().item<float>(), 0.0f);
+  EXPECT_FALSE(k.grad().defined());
+  // Swapped keys: each positive is now the orthogonal one: log(1 + e^2).
+  EXPECT_NEAR(batchInfoNce(q.detach(), rows({{0, 3}, {1, 0}}), 0.5).item<double>(), std::log(1.0 + std::exp(2.0)), 1e-6);
+}
+
 TEST_F(Contrastive, MocoLossIsInfoNceAgainstTheQueue) {
   // Positive logit cos(q, k) = 0, one negative at cos 1, tau 1: log(1 + e).
   const torch::Tensor loss = mocoLoss(rows({{2, 0}}), rows({{0, 5}}), rows({{1, 0}}), 1.0);
@@ -110,6 +125,18 @@ TEST_F(Contrastive, SmogStateKeepsTheLastFeaturesInItsBank) {
   EXPECT_FLOAT_EQ(s->bank[0][0].item<float>(), 3.0f);
   EXPECT_FLOAT_EQ(s->bank[1][1].item<float>(), 1.0f);
   EXPECT_THROW(SmogState(4, 2, 3), Error);  // a bank smaller than the groups
+}
+
+TEST(TemporalRuns, WindowsOfConsecutiveTrainingDecisionsPerTrajectory) {
+  // Trajectory 0: decisions 0-6; trajectory 1: 7-9, of which 8 is held out.
+  const std::vector<size_t> trajectory_of = {0, 0, 0, 0, 0, 0, 0, 1, 1, 1};
+  const std::vector<char> train = {1, 1, 1, 1, 1, 1, 1, 1, 0, 1};
+  const std::vector<std::vector<size_t>> want = {{0, 1, 2}, {3, 4, 5}, {7, 9}};  // {6} alone is dropped
+  EXPECT_EQ(feudalnav::temporalRuns(trajectory_of, train, 3), want);
+  // Windows of 2: 6 is alone, 7-8 keeps only 7, 9 is alone.
+  const std::vector<std::vector<size_t>> twos = {{0, 1}, {2, 3}, {4, 5}};
+  EXPECT_EQ(feudalnav::temporalRuns(trajectory_of, train, 2), twos);
+  EXPECT_THROW(feudalnav::temporalRuns(trajectory_of, train, 1), Error);
 }
 
 TEST(PairBatches, EveryMemberIsAnAnchorOnceBesideAnotherMemberOfItsCluster) {

@@ -36,6 +36,11 @@ void trainHlmModel(const TrainHlmOptions& o) {
   if (o.groups < 0 || o.smog_epochs < 0) fail("--groups and --smog-epochs must be positive (0 = the preset's)");
   if (o.groups > 0) r.preset.groups = o.groups;
   if (o.smog_epochs > 0) r.preset.smog_epochs = o.smog_epochs;
+  if (o.isomap_neighbours < 0) fail("--isomap-neighbours must be positive (0 = the preset's)");
+  if (o.isomap_neighbours > 0) r.preset.isomap_neighbours = o.isomap_neighbours;
+  r.preset.instance_weight = o.instance_weight;
+  r.preset.temporal_window = o.temporal_window;
+  hlmPresetFromJson(hlmPresetJson(r.preset));  // the levers' range checks
   if (o.hold_out_every < 2) fail("--hold-out-every must be at least 2, got {}", o.hold_out_every);
   r.demos_dir = o.demos;
   r.out = o.out;

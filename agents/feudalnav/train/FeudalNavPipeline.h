@@ -18,6 +18,9 @@ namespace navbench::feudalnav {
 struct TrainHlmOptions {
   std::string demos, scenes, out, preset = "quick";
   int threads = 0, workers = 1, hold_out_every = 10, groups = 0, smog_epochs = 0;
+  double instance_weight = 0.0;  ///< HlmPreset's map levers (0: off)
+  int temporal_window = 0;
+  int isomap_neighbours = 0;     ///< 0: the preset's
   uint64_t seed = 0;
   bool resume = false, baselines = false;
   nlohmann::json provenance = nlohmann::json::object();  ///< recorded in the manifest

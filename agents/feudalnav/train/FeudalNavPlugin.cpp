@@ -17,9 +17,13 @@
 namespace navbench::feudalnav {
 
 void registerFeudalNavPlugin(agents::PluginRegistry& r) {
-  // FeudalNav, its confirmed stop, then its component oracles (privileged:
-  // the bounds of its stop and waypoint tiers).
-  const FeudalNavVariant kVariants[] = {{}, {false, false, true}, {true, false}, {false, true}, {true, true}};
+  // FeudalNav, its confirmed stop, its calibration rollouts, then its
+  // component oracles (privileged: the bounds of its stop and waypoint tiers).
+  FeudalNavVariant confirm, no_stop, pose_check;
+  confirm.confirm = true;
+  no_stop.no_stop = true;
+  pose_check.pose_check = true;
+  const FeudalNavVariant kVariants[] = {{}, confirm, no_stop, pose_check, {true, false}, {false, true}, {true, true}};
   for (const FeudalNavVariant& v : kVariants)
     r.agents.add(describeFeudalNavAgent(&loadFeudalNavModel, NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/model.json", v));
   const auto provenance = r.provenance_json;
@@ -37,6 +41,14 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
             ->capture_default_str();
         cmd->add_option("--groups", o->groups, "SMoG's K (0 = the preset's)")->capture_default_str();
         cmd->add_option("--smog-epochs", o->smog_epochs, "SMoG epochs (0 = the preset's)")->capture_default_str();
+        cmd->add_option("--instance-weight", o->instance_weight,
+                        "map lever: SMoG's loss gains this x InfoNCE over the batch (0 = off, the paper's)")
+            ->capture_default_str();
+        cmd->add_option("--isomap-neighbours", o->isomap_neighbours, "map lever: Isomap's k (0 = the preset's)")
+            ->capture_default_str();
+        cmd->add_option("--temporal-window", o->temporal_window,
+                        "map lever: runs of N consecutive decisions are positives too (0 = off, the paper's)")
+            ->capture_default_str();
         cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
         cmd->add_option("--threads", o->threads, "torch and matching threads (0 = one per core)")->capture_default_str();
         cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();
@@ -95,7 +107,7 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
       }));
   r.commands.push_back(agents::cliCommand(
       "bench", "recognition", "the goal recogniser as a classifier on train-home validation frames: precision, recall, bands, aliasing",
-      [](CLI::App& app) {
+      [provenance](CLI::App& app) {
         auto o = std::make_shared<RecognitionBenchOptions>();
         CLI::App* cmd = &app;
         cmd->add_option("--scenes", o->scenes, "train homes (.glb; test homes are refused)")->required();
@@ -116,7 +128,15 @@ void registerFeudalNavPlugin(agents::PluginRegistry& r) {
         cmd->add_option("--trajectories", o->trajectories,
                         "frames at the poses of RUN_DIR/trajectories (eval --trajectories on train-home episodes)");
         cmd->add_option("--every", o->every, "with --trajectories: every N-th pose")->capture_default_str();
-        cmd->callback([o] { benchRecognition(*o); });
+        cmd->add_option("--episode-budget", o->episode_budget,
+                        "with --trajectories of feudalnav+nostop: replay the stop rule per episode and choose "
+                        "feudalnav+posecheck's pose_stop_m, first stops beyond 1 m in at most this fraction of the episodes");
+        cmd->add_option("--write-model", o->write_model,
+                        "with --episode-budget: write the model's model.json with that pose_stop_m here");
+        cmd->callback([o, provenance] {
+          o->provenance = nlohmann::json::parse(provenance());
+          benchRecognition(*o);
+        });
       }));
   registerHlmFigureCommands(r);
 }

@@ -7,6 +7,7 @@
 #include "learn/LatentEncoder.h"
 #include "core/Error.h"
 #include "core/Json.h"
+#include "core/Protocol.h"
 #include "episodes/TrajectoryRecord.h"
 #include "demos/TrainHomes.h"
 #include "demos/Trajectory.h"
@@ -160,6 +161,7 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
   out.homes = files.size();
   std::vector<perception::Features> goals(eps.size());
   std::vector<std::vector<float>> goal_features(eps.size());
+  std::vector<cv::Mat> goal_depths(eps.size());  // goal_pose only
   std::map<std::string, std::unique_ptr<sim::Simulator>> sims;
   auto simOf = [&](const std::string& scene_id) -> sim::Simulator& {
     auto& s = sims[scene_id];
@@ -174,6 +176,7 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
     const sim::Observation g = s.renderAt(eps[e].goal);
     goals[e] = describe(g.rgb);
     goal_features[e] = encode(g);
+    if (r.goal_pose) goal_depths[e] = g.depth.clone();
   }
   // The next episode (cyclically) made in another home, for cross-home negatives; -1: one home only.
   std::vector<long> elsewhere(eps.size(), -1);
@@ -200,6 +203,8 @@ GoalSampleSet collectGoalSamples(const GoalSampleRequest& r) {
       const auto c0 = std::chrono::steady_clock::now();
       const perception::Features cur = describe(o.rgb);
       smp.own = goalEvidence(matcher, cur, o.depth, goals[e], r.match);
+      if (r.goal_pose && smp.own.inliers > 0)
+        smp.pose_distance = goalPoseDistance(matcher, cur, o.depth, goals[e], goal_depths[e], r.match, kProtocol.hfov_deg);
       check_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - c0).count();
       smp.foreign_same_home = eps[other].scene_id == ep.scene_id;
       if (!smp.foreign_same_home || metrics::euclideanDistance(here, point3(eps[other].goal.position)) > 3.0)

@@ -43,6 +43,9 @@ struct GoalSampleRequest {
   /// `every`-th one (the agent's goal_every).
   std::string trajectories;
   int every = 2;
+  /// Also estimate the goal camera's distance on every frame that matches
+  /// its goal (GoalSample::pose_distance, goalPoseDistance).
+  bool goal_pose = false;
 };
 
 struct GoalSampleSet {

@@ -83,6 +83,27 @@ std::vector<std::vector<size_t>> positiveClusters(const std::vector<int>& cluste
 
 }  // namespace
 
+std::vector<std::vector<size_t>> temporalRuns(const std::vector<size_t>& trajectory_of, const std::vector<char>& train,
+                                              int window) {
+  if (window < 2) fail("temporal positives: a run of {} decisions (want >= 2)", window);
+  std::vector<std::vector<size_t>> out;
+  std::vector<size_t> run;
+  size_t run_start = 0;  // the decision the run's window starts at
+  auto close = [&] {
+    if (run.size() >= 2) out.push_back(run);
+    run.clear();
+  };
+  for (size_t i = 0; i < trajectory_of.size(); ++i) {
+    if (i > 0 && (trajectory_of[i] != trajectory_of[i - 1] || i - run_start == static_cast<size_t>(window))) {
+      close();
+      run_start = i;
+    }
+    if (train[i]) run.push_back(i);
+  }
+  close();
+  return out;
+}
+
 std::vector<std::vector<size_t>> planPairBatches(const std::vector<std::vector<size_t>>& clusters, size_t pairs,
                                                  std::mt19937_64& rng) {
   if (pairs < 2) fail("pair batches: need at least 2 pairs per batch, got {}", pairs);
@@ -195,6 +216,7 @@ nlohmann::json trainContrastive(const demos::DemoFrames& data, const std::vector
       const torch::Tensor a = learn::assignGroups(z1, state->groups);
       const torch::Tensor g = learn::updatedGroups(state->groups, z0, kGroupBeta);
       loss = learn::smogLoss(p0, g, a, kSmogTau);
+      if (p.instance_weight > 0.0) loss = loss + p.instance_weight * learn::batchInfoNce(p0, z1, kMocoTau);
       {
         torch::NoGradGuard no_grad;
         state->groups.copy_(g);
@@ -434,8 +456,17 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& r)
     fail("'{}' already holds a trained HLM: pass --resume to reuse it, or pick another directory", r.out);
   HlmTrainResult result;
   const std::vector<char> train = trainMask(data, r.held_out_homes);
-  const std::vector<std::vector<size_t>> clusters = positiveClusters(r.cluster_of, train);
+  std::vector<std::vector<size_t>> clusters = positiveClusters(r.cluster_of, train);
   if (clusters.empty()) fail("train hlm: no keypoint cluster holds two training frames: nothing to contrast");
+  if (p.temporal_window > 0) {
+    std::vector<size_t> trajectory_of(data.size());
+    for (size_t i = 1; i < data.size(); ++i)  // a trajectory's decisions are consecutive
+      trajectory_of[i] = trajectory_of[i - 1] + (&data.trajectoryOf(i) != &data.trajectoryOf(i - 1) ? 1 : 0);
+    const std::vector<std::vector<size_t>> runs = temporalRuns(trajectory_of, train, p.temporal_window);
+    std::fprintf(stderr, "train hlm: %zu keypoint clusters and %zu runs of %d decisions as positives\n", clusters.size(),
+                 runs.size(), p.temporal_window);
+    clusters.insert(clusters.end(), runs.begin(), runs.end());
+  }
 
   // SMoG (and MoCo).
   result.stages["smog"] = trainContrastive(data, clusters, r, true, out / "smog");

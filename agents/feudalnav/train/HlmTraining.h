@@ -32,6 +32,14 @@ HlmTrainResult trainHlm(const demos::DemoFrames& data, const HlmTrainRequest& re
 /// features: they belong to a demonstration set).
 std::vector<float> hlmFeatures(const demos::DemoFrames& data, const std::string& hlm_dir, int threads, int workers);
 
+/// HlmPreset::temporal_window's positives: per decision its trajectory
+/// (consecutive decisions of a trajectory share it), cut into windows of
+/// `window` consecutive decisions (a trajectory's last may be shorter), each
+/// window's training decisions (`train`) one positive group; groups of fewer
+/// than two are dropped. Throws navbench::Error for window < 2.
+std::vector<std::vector<size_t>> temporalRuns(const std::vector<size_t>& trajectory_of, const std::vector<char>& train,
+                                              int window);
+
 /// One epoch of positive-pair batches: every member of every cluster (each
 /// with >= 2 members) is an anchor once, in shuffled order, beside a random
 /// other member of its cluster; a batch holds `pairs` pairs of distinct

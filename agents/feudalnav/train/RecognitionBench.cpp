@@ -162,21 +162,11 @@ nlohmann::ordered_json recognitionFigures(const std::vector<GoalSample>& samples
   j["pr_curve"] = curve;
   // Walks: whether the rule's first stop of each walk (every frame checked)
   // falls within the radius, beyond it, or never comes.
-  std::map<size_t, int> first;  // walk -> 1 at the goal, -1 away, 0 never
-  for (const GoalSample& s : samples) {
-    int& f = first[s.episode];
-    if (f == 0 && stops(s.own, s.latent, g)) f = s.distance <= kRadius ? 1 : -1;
-  }
-  int at_goal = 0, away = 0;
-  for (const auto& [walk, f] : first) {
-    at_goal += f > 0 ? 1 : 0;
-    away += f < 0 ? 1 : 0;
-  }
-  const double walks = static_cast<double>(first.size());
-  j["walks"] = {{"walks", first.size()},
-                {"first_stop_within_radius", walks ? number(at_goal / walks) : nullptr},
-                {"first_stop_beyond_radius", walks ? number(away / walks) : nullptr},
-                {"never_stops", walks ? number((walks - at_goal - away) / walks) : nullptr}};
+  const WalkOutcomes w = firstStops(samples, g);
+  j["walks"] = {{"walks", w.walks},
+                {"first_stop_within_radius", w.walks ? number(w.withinRate()) : nullptr},
+                {"first_stop_beyond_radius", w.walks ? number(w.beyondRate()) : nullptr},
+                {"never_stops", w.walks ? number(1.0 - w.withinRate() - w.beyondRate()) : nullptr}};
   return j;
 }
 
@@ -226,9 +216,39 @@ GoalConfig benchMatcher(const GoalConfig& model, const RecognitionBenchOptions& 
   return g;
 }
 
+/// Writes `m` with feudalnav+posecheck's pose_stop_m chosen per episode to
+/// o.write_model (the stop rule's own thresholds unchanged), noting the
+/// previous value and how it was chosen.
+void writeRecalibratedModel(const RecognitionBenchOptions& o, FeudalNavManifest m, const GoalThresholds& chosen) {
+  const fs::path dir = fs::path(o.write_model).parent_path();
+  for (const std::string& part : {m.hlm, m.worker})
+    if (!fs::exists(dir / part))
+      fail("bench recognition: --write-model '{}' has no '{}' beside it (copy the model directory first)", o.write_model, part);
+  nlohmann::ordered_json note;
+  if (!chosen.report.at("found_within_budget").get<bool>())
+    fail("bench recognition: no pose_stop_m keeps first stops beyond 1 m within the budget {}; '{}' not written",
+         o.episode_budget, o.write_model);
+  note["why"] = "feudalnav+posecheck's pose_stop_m chosen per episode on the agent's own rollouts in train homes "
+                "(feudalnav+nostop), with at most the budget of the episodes stopping first beyond 1 m";
+  note["previous"] = {{"pose_stop_m", m.goal.pose_stop_m}};
+  note["budget"] = o.episode_budget;
+  note["rollouts_without_pose_check"] = chosen.report.at("without_pose_check");
+  note["rollouts_chosen"] = chosen.report.at("chosen");
+  note["git_revision"] = o.provenance.value("git_revision", std::string("unknown"));
+  note["command"] = o.provenance.value("command_line", nlohmann::json()).dump();
+  note["date_utc"] = o.provenance.value("started_utc", std::string());
+  m.goal = chosen.config;
+  m.extras["goal_pose_stop"] = note;
+  writeFeudalNavManifest(o.write_model, m);
+}
+
 }  // namespace
 
 void benchRecognition(const RecognitionBenchOptions& o) {
+  if (o.episode_budget >= 0.0 && o.trajectories.empty())
+    fail("bench recognition: --episode-budget needs --trajectories (the rollouts of feudalnav+nostop)");
+  if (!o.write_model.empty() && o.episode_budget < 0.0)
+    fail("bench recognition: --write-model '{}' needs --episode-budget", o.write_model);
   const FeudalNavManifest m = readFeudalNavManifest(o.model);
   GoalSampleRequest q;
   q.scenes = o.scenes;
@@ -251,6 +271,7 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   q.other_home_negatives = true;
   q.trajectories = o.trajectories;
   q.every = o.every;
+  q.goal_pose = o.episode_budget >= 0.0;
   const GoalSampleSet set = collectGoalSamples(q);
   nlohmann::ordered_json j = recognitionFigures(set.samples, q.match);
   j["matcher"] = {{"detector", q.match.detector}, {"filter", q.match.filter}, {"max_features", q.match.max_features},
@@ -259,6 +280,12 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   j["frames_from"] = o.trajectories.empty() ? fmt::format("shortest-path walks, seed {}", o.seed)
                                             : fmt::format("recorded trajectories, every {} steps", o.every);
   if (o.recalibrate) j["calibration"] = calibration;
+  if (o.episode_budget >= 0.0) {
+    j["episode_calibration"] = chooseEpisodeThresholds(set.samples, q.match, o.episode_budget).report;
+    const GoalThresholds pose = choosePoseStop(set.samples, q.match, o.episode_budget);
+    j["pose_calibration"] = pose.report;
+    if (!o.write_model.empty()) writeRecalibratedModel(o, m, pose);
+  }
   j["check_ms"] = set.check_ms;
   j["episodes"] = set.episodes;
   j["homes"] = set.homes;
@@ -285,6 +312,24 @@ void benchRecognition(const RecognitionBenchOptions& o) {
   std::printf("  walks: first stop within 1 m %.3f, beyond %.3f, never %.3f\n",
               w["first_stop_within_radius"].get<double>(), w["first_stop_beyond_radius"].get<double>(),
               w["never_stops"].get<double>());
+  if (j.contains("episode_calibration")) {
+    const auto& c = j["episode_calibration"];
+    std::printf("  per episode (budget %.3f): alpha_m %.2f, psi %.2f: first stop within 1 m %.3f, beyond %.3f "
+                "(the model's alpha_m %.2f, psi %.2f: %.3f, %.3f)%s\n",
+                o.episode_budget, c["thresholds"]["alpha_m"].get<double>(), c["thresholds"]["psi"].get<double>(),
+                c["chosen"]["first_stop_within_1m"].get<double>(), c["chosen"]["first_stop_beyond_1m"].get<double>(),
+                q.match.alpha_m, q.match.psi, c["before"]["first_stop_within_1m"].get<double>(),
+                c["before"]["first_stop_beyond_1m"].get<double>(),
+                c["found_within_budget"].get<bool>() ? "" : "; nothing within the budget: thresholds kept");
+    const auto& p = j["pose_calibration"];
+    if (p["found_within_budget"].get<bool>())
+      std::printf("  posecheck (budget %.3f): pose_stop_m %.1f: first stop within 1 m %.3f, beyond %.3f\n",
+                  o.episode_budget, p["pose_stop_m"].get<double>(), p["chosen"]["first_stop_within_1m"].get<double>(),
+                  p["chosen"]["first_stop_beyond_1m"].get<double>());
+    else
+      std::printf("  posecheck (budget %.3f): no pose_stop_m within the budget\n", o.episode_budget);
+    if (!o.write_model.empty()) std::printf("wrote %s\n", o.write_model.c_str());
+  }
   std::printf("wrote %s and recognition_pr.png\n", (fs::path(o.out) / "recognition.json").string().c_str());
 }
 

@@ -54,6 +54,17 @@ struct RecognitionBenchOptions {
   /// rather than shortest-path walks.
   std::string trajectories;
   int every = 2;
+  /// >= 0 (with --trajectories of feudalnav+nostop, every pose): the stop
+  /// rule replayed per episode on the rollouts: alpha_m and psi chosen with
+  /// first stops beyond 1 m in at most this fraction of the walks
+  /// (chooseEpisodeThresholds, reported), and feudalnav+posecheck's
+  /// pose_stop_m (choosePoseStop).
+  double episode_budget = -1.0;
+  /// Not empty (with episode_budget): writes --model's manifest there with
+  /// that pose_stop_m and a note of how it was chosen (a model.json in a
+  /// directory holding the same parts: the model's own, or a copy).
+  std::string write_model;
+  nlohmann::json provenance;  ///< this process's (git revision, command line, time): for that note
 };
 
 /// Runs the bench and prints its figures. Throws navbench::Error for missing
