@@ -1,23 +1,25 @@
 #!/usr/bin/env bash
 # FeudalNav's stop thresholds chosen per episode on its own rollouts, in
-# train homes only (results/feudalnav/README.md, "Goal thresholds per
-# episode"): episodes generated in TRAIN_SCENES (medium preset, every 5th of
+# train homes only (results/feudalnav/README.md, "False stops: the stop
+# rule replayed"): episodes generated in TRAIN_SCENES (medium preset, every 5th of
 # each split: 20 per split spread over the homes), run by feudalnav+nostop
 # (the agent that never stops: until its first stop FeudalNav walks exactly
 # so) with trajectories, then `bench recognition --episode-budget` replays the
-# stop rule on every pose and writes MODEL_DIR/model.json with the alpha_m and
-# psi that stop first within 1 m in the most episodes while stopping first
-# beyond 1 m in at most BUDGET of them. A benchmark script (about 25 minutes
-# for 120 episodes on 2 cores), not part of ctest. Interrupted runs resume.
+# stop rule on every pose (OUT_DIR/bench/recognition.json: where each episode
+# first stops, the alpha_m/psi frontier) and writes into MODEL_DIR/model.json
+# the goal.pose_stop_m of feudalnav+posecheck that stops first within 1 m in
+# the most episodes while stopping first beyond 1 m in at most BUDGET of them
+# (1: no cap, the most successes). A benchmark script (about 25 minutes for
+# 120 episodes on 2 cores), not part of ctest. Interrupted runs resume.
 #
-# Usage: scripts/recalibrate-goal.sh MODEL_DIR TRAIN_SCENES OUT_DIR [BUDGET=0.08] [SEED=21] [THREADS=2]
+# Usage: scripts/recalibrate-goal.sh MODEL_DIR TRAIN_SCENES OUT_DIR [BUDGET=1] [SEED=21] [THREADS=2]
 #   MODEL_DIR: a FeudalNav model directory, changed in place (copy it first to compare)
 #   TRAIN_SCENES: train homes (test homes are refused), e.g. the 11th-50th train homes
 set -euo pipefail
-[ $# -ge 3 ] || { sed -n '2,15p' "$0" >&2; exit 2; }
+[ $# -ge 3 ] || { sed -n '2,17p' "$0" >&2; exit 2; }
 root=$(cd "$(dirname "$0")/.." && pwd)
 navbench=${NAVBENCH:-$root/build/apps/navbench}
-model=$1 scenes=$2 out=$3 budget=${4:-0.08} seed=${5:-21} threads=${6:-2}
+model=$1 scenes=$2 out=$3 budget=${4:-1} seed=${5:-21} threads=${6:-2}
 homes=$(ls "$scenes"/*.glb | wc -l)
 mkdir -p "$out"
 if [ ! -f "$out/episodes/generation.json" ]; then

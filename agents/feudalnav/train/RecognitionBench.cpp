@@ -249,6 +249,10 @@ void benchRecognition(const RecognitionBenchOptions& o) {
     fail("bench recognition: --episode-budget needs --trajectories (the rollouts of feudalnav+nostop)");
   if (!o.write_model.empty() && o.episode_budget < 0.0)
     fail("bench recognition: --write-model '{}' needs --episode-budget", o.write_model);
+  if (!o.write_model.empty() &&
+      (o.recalibrate || !o.detector.empty() || !o.filter.empty() || o.max_features > 0 || o.inlier_saturation > 0))
+    fail("bench recognition: --write-model '{}' writes the model's own matcher and thresholds: drop --recalibrate, "
+         "--detector, --filter, --features and --saturation", o.write_model);
   const FeudalNavManifest m = readFeudalNavManifest(o.model);
   GoalSampleRequest q;
   q.scenes = o.scenes;
