@@ -152,7 +152,6 @@ GoalThresholds choosePoseStop(const std::vector<GoalSample>& samples, const Goal
 
 GoalThresholds chooseEpisodeThresholds(const std::vector<GoalSample>& samples, const GoalConfig& current, double budget) {
   checkEpisodeInputs(samples, budget);
-  const auto json = outcomesJson;
   GoalConfig best = current;
   WalkOutcomes best_w;
   bool found = false;
@@ -181,10 +180,10 @@ GoalThresholds chooseEpisodeThresholds(const std::vector<GoalSample>& samples, c
   j["frames"] = samples.size();
   j["thresholds"] = goalConfigJson(best);
   j["found_within_budget"] = found;
-  j["before"] = json(firstStops(samples, current));
+  j["before"] = outcomesJson(firstStops(samples, current));
   j["before"]["alpha_m"] = current.alpha_m;
   j["before"]["psi"] = current.psi;
-  j["chosen"] = json(best_w);
+  j["chosen"] = outcomesJson(best_w);
   nlohmann::ordered_json points = nlohmann::ordered_json::array();
   size_t most = 0;
   for (const auto& [beyond, f] : frontier) {  // false stops ascending: keep each that adds successes
