@@ -60,7 +60,8 @@ agents::AgentInfo describeFeudalNavAgent(
     std::function<std::shared_ptr<const agents::AgentModel>(const FeudalNavOptions&)> load, std::string default_model,
     FeudalNavVariant v) {
   agents::AgentInfo info;
-  info.name = std::string("feudalnav") + (v.confirm ? "+confirm" : "") + (v.no_stop ? "+nostop" : "") + (v.pose_check ? "+posecheck" : "") + (v.oracle_stop ? "+oracle_stop" : "") +
+  info.name = std::string("feudalnav") + (v.confirm ? "+confirm" : "") + (v.no_stop ? "+nostop" : "") +
+              (v.pose_check ? "+posecheck" : "") + (v.oracle_stop ? "+oracle_stop" : "") +
               (v.oracle_waypoint ? "+oracle_waypoint" : "");
   info.summary = "FeudalNav: memory proxy map, WayNet, Det/Cl worker, keypoint goal stop (trained, no pose)";
   info.privileged = v.oracle_stop || v.oracle_waypoint;

@@ -103,10 +103,14 @@ HlmPreset hlmPresetFromJson(const nlohmann::json& j) {
   get("isomap_neighbours", p.isomap_neighbours);
   if (j.contains("instance_weight")) get("instance_weight", p.instance_weight);
   if (j.contains("temporal_window")) get("temporal_window", p.temporal_window);
+  checkHlmLevers(p);
+  return p;
+}
+
+void checkHlmLevers(const HlmPreset& p) {
   if (!(p.instance_weight >= 0.0)) fail("model config: field 'instance_weight' = {} (want >= 0)", p.instance_weight);
   if (p.temporal_window < 0 || p.temporal_window == 1)
     fail("model config: field 'temporal_window' = {} (want 0 = off, or >= 2 decisions)", p.temporal_window);
-  return p;
 }
 
 learn::LatentEncoderManifest hlmEncoderManifest(const HlmPreset& preset, uint64_t seed, bool smog) {

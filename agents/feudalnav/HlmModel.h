@@ -56,6 +56,8 @@ nlohmann::json hlmPresetJson(const HlmPreset& preset);
 /// Back from hlmPresetJson's JSON; throws navbench::Error naming a missing
 /// or mistyped field.
 HlmPreset hlmPresetFromJson(const nlohmann::json& config);
+/// Throws navbench::Error naming the field for a map lever out of range.
+void checkHlmLevers(const HlmPreset& preset);
 
 struct HlmTrainRequest {
   std::string demos_dir, out;

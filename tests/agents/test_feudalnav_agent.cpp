@@ -85,20 +85,26 @@ TEST(FeudalNavOracles, TheOracleStopSucceedsExactlyWhereTheAgentCameWithinTheRad
   }
 }
 
+// `agent`'s records on the quick episodes (2 per split, batches of 4), run
+// into TempDir/`dir`; its run directory must say it read nothing privileged.
+std::map<std::string, nlohmann::json> unprivilegedVariantRecords(const std::string& agent, const std::string& dir) {
+  const fs::path out = fs::path(::testing::TempDir()) / dir;
+  fs::remove_all(out);
+  const testing::CliResult r = testing::runCli("eval --agent " + agent + " --episodes " + kData +
+                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 2 --out " +
+                                               out.string() + " --progress quiet --threads 2 --batch 4");
+  EXPECT_EQ(r.code, 0) << r.output;
+  EXPECT_NE(testing::fileBytes(out / "config.yaml").find("privileged: false"), std::string::npos);
+  return testing::episodeRecords(out / "episodes.jsonl");
+}
+
 // feudalnav+confirm walks exactly as FeudalNav until the stop rule first
 // passes; there it steers toward the match and checks again instead of
 // stopping, so wherever FeudalNav stopped, the confirmed agent is still
 // walking at that step. It reads nothing privileged.
 TEST(FeudalNavConfirm, NeverStopsWhereTheRuleFirstPasses) {
   const auto plain = testing::episodeRecords(kModel + "/quick_records.jsonl");
-  const fs::path out = fs::path(::testing::TempDir()) / "feudalnav_confirm";
-  fs::remove_all(out);
-  const testing::CliResult r = testing::runCli("eval --agent feudalnav+confirm --episodes " + kData +
-                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 2 --out " +
-                                               out.string() + " --progress quiet --threads 2 --batch 4");
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(testing::fileBytes(out / "config.yaml").find("privileged: false"), std::string::npos);
-  const auto confirmed = testing::episodeRecords(out / "episodes.jsonl");
+  const auto confirmed = unprivilegedVariantRecords("feudalnav+confirm", "feudalnav_confirm");
   ASSERT_EQ(confirmed.size(), plain.size());
   int stopped = 0;
   for (const auto& [key, rec] : plain) {
@@ -116,14 +122,7 @@ TEST(FeudalNavConfirm, NeverStopsWhereTheRuleFirstPasses) {
 // there at the same step; where FeudalNav stopped, nostop walks on.
 TEST(FeudalNavNoStop, WalksAsFeudalNavAndNeverStops) {
   const auto plain = testing::episodeRecords(kModel + "/quick_records.jsonl");
-  const fs::path out = fs::path(::testing::TempDir()) / "feudalnav_nostop";
-  fs::remove_all(out);
-  const testing::CliResult r = testing::runCli("eval --agent feudalnav+nostop --episodes " + kData +
-                                               "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 2 --out " +
-                                               out.string() + " --progress quiet --threads 2 --batch 4");
-  ASSERT_EQ(r.code, 0) << r.output;
-  EXPECT_NE(testing::fileBytes(out / "config.yaml").find("privileged: false"), std::string::npos);
-  const auto rollouts = testing::episodeRecords(out / "episodes.jsonl");
+  const auto rollouts = unprivilegedVariantRecords("feudalnav+nostop", "feudalnav_nostop");
   ASSERT_EQ(rollouts.size(), plain.size());
   int stopped = 0, came = 0;
   for (const auto& [key, rec] : plain) {

@@ -64,14 +64,29 @@ TEST(GoalCalibration, RefusesATestHomeWhateverItsName) {
   EXPECT_FALSE(std::filesystem::exists(r.out));
 }
 
+// The first train home written into DIR/homes, and a sample request over
+// the trajectories under DIR/traj (one torch thread, every `every`-th pose).
+GoalSampleRequest recordedRequest(const testing::ScratchDir& dir, const scenes::SceneSetEntry& home, int every) {
+  std::filesystem::create_directories(dir.path() / "homes");
+  scenes::writeGlb(scenes::generateHome(home.seed, home.name).scene,
+                   (dir.path() / "homes" / (home.name + ".glb")).string());
+  GoalSampleRequest q;
+  q.scenes = (dir.path() / "homes").string();
+  q.hlm_dir = NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/hlm";
+  q.homes = 1;
+  q.threads = 1;
+  q.trajectories = (dir.path() / "traj").string();
+  q.every = every;
+  return q;
+}
+
 // Frames at the poses of recorded trajectories (`eval --trajectories`'
 // JSON): every `every`-th pose, labelled by its distance and heading to the
 // trajectory's goal; a trajectory of a home not given is refused by name.
 TEST(GoalSamples, FromRecordedTrajectoriesEveryNthPose) {
   testing::ScratchDir dir("goal_samples_recorded");
   const scenes::SceneSetEntry e = scenes::sceneSet("train", 1).front();
-  std::filesystem::create_directories(dir.path() / "homes");
-  scenes::writeGlb(scenes::generateHome(e.seed, e.name).scene, (dir.path() / "homes" / (e.name + ".glb")).string());
+  const GoalSampleRequest q = recordedRequest(dir, e, 2);
   const auto trajectory = [&](const std::string& scene, const std::string& file) {
     // Goal at (1, 0, 1) facing yaw 0; poses 1 m east-north of it (0.6, 0.8),
     // 2 m, 3 m and 4 m along the same line, each turned 30 degrees.
@@ -87,13 +102,6 @@ TEST(GoalSamples, FromRecordedTrajectoriesEveryNthPose) {
   };
   trajectory(e.name + ".glb", "a.json");
   trajectory(e.name + ".glb", "b.json");
-  GoalSampleRequest q;
-  q.scenes = (dir.path() / "homes").string();
-  q.hlm_dir = NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/hlm";
-  q.homes = 1;
-  q.threads = 1;
-  q.trajectories = (dir.path() / "traj").string();
-  q.every = 2;
   const GoalSampleSet set = collectGoalSamples(q);
   ASSERT_EQ(set.samples.size(), 4u);  // poses 1 and 3 of each
   for (size_t i = 0; i < 4; ++i) {
@@ -117,8 +125,7 @@ TEST(GoalSamples, FromRecordedTrajectoriesEveryNthPose) {
 TEST(GoalSamples, CarryTheGoalsEstimatedDistance) {
   testing::ScratchDir dir("goal_samples_pose");
   const scenes::SceneSetEntry e = scenes::sceneSet("train", 1).front();
-  std::filesystem::create_directories(dir.path() / "homes");
-  scenes::writeGlb(scenes::generateHome(e.seed, e.name).scene, (dir.path() / "homes" / (e.name + ".glb")).string());
+  GoalSampleRequest q = recordedRequest(dir, e, 1);
   std::filesystem::create_directories(dir.path() / "traj" / "straight_easy");
   // The goal at (1, 0, 1) looks along -Z (yaw 0); 0.3 m behind it is +Z.
   std::ofstream(dir.path() / "traj" / "straight_easy" / "a.json")
@@ -128,13 +135,6 @@ TEST(GoalSamples, CarryTheGoalsEstimatedDistance) {
   std::ofstream(dir.path() / "traj" / "straight_easy" / "b.json")  // a second walk: the sampler needs two
       << "{\"episode_id\":\"y\",\"scene_id\":\"" << e.name << ".glb\",\"goal\":{\"position\":[1,0,1],\"yaw_deg\":0},"
       << "\"steps\":[{\"step\":0,\"position\":[1,0,1],\"yaw_deg\":0,\"action\":null,\"collided\":false}]}\n";
-  GoalSampleRequest q;
-  q.scenes = (dir.path() / "homes").string();
-  q.hlm_dir = NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/hlm";
-  q.homes = 1;
-  q.threads = 1;
-  q.trajectories = (dir.path() / "traj").string();
-  q.every = 1;
   const GoalSampleSet without = collectGoalSamples(q);
   ASSERT_EQ(without.samples.size(), 3u);
   for (const GoalSample& smp : without.samples) EXPECT_TRUE(std::isinf(smp.pose_distance));

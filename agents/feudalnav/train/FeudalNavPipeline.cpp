@@ -40,7 +40,7 @@ void trainHlmModel(const TrainHlmOptions& o) {
   if (o.isomap_neighbours > 0) r.preset.isomap_neighbours = o.isomap_neighbours;
   r.preset.instance_weight = o.instance_weight;
   r.preset.temporal_window = o.temporal_window;
-  hlmPresetFromJson(hlmPresetJson(r.preset));  // the levers' range checks
+  checkHlmLevers(r.preset);
   if (o.hold_out_every < 2) fail("--hold-out-every must be at least 2, got {}", o.hold_out_every);
   r.demos_dir = o.demos;
   r.out = o.out;

@@ -224,10 +224,10 @@ void writeRecalibratedModel(const RecognitionBenchOptions& o, FeudalNavManifest 
   for (const std::string& part : {m.hlm, m.worker})
     if (!fs::exists(dir / part))
       fail("bench recognition: --write-model '{}' has no '{}' beside it (copy the model directory first)", o.write_model, part);
-  nlohmann::ordered_json note;
   if (!chosen.report.at("found_within_budget").get<bool>())
     fail("bench recognition: no pose_stop_m keeps first stops beyond 1 m within the budget {}; '{}' not written",
          o.episode_budget, o.write_model);
+  nlohmann::ordered_json note;
   note["why"] = "feudalnav+posecheck's pose_stop_m chosen per episode on the agent's own rollouts in train homes "
                 "(feudalnav+nostop), with at most the budget of the episodes stopping first beyond 1 m";
   note["previous"] = {{"pose_stop_m", m.goal.pose_stop_m}};
