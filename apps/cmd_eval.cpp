@@ -1,5 +1,6 @@
 // `navbench eval --agent NAME [--agent-config FILE] --episodes DIR --scenes DIR
-//  --out RUN_DIR [--threads K] [--batch B] [--limit N] [--resume] [--trajectories] [--mpi]`: runs one agent
+//  --out RUN_DIR [--threads K] [--batch B] [--limit N] [--resume] [--trajectories] [--sim-config FILE] [--mpi]`:
+// runs one agent
 // through an episode dataset under the NRNS protocol into a run directory
 // (with --mpi under `mpirun -np N`: shared by N ranks, rank 0 merging).
 #include "apps/AgentCatalog.h"
@@ -23,6 +24,7 @@ void registerEvalCommand(CLI::App& app) {
   auto progress = std::make_shared<std::string>("auto");
   auto json = std::make_shared<bool>(false);
   auto mpi = std::make_shared<bool>(false);
+  auto simConfig = std::make_shared<std::string>();
   opts->threads = hardwareThreads();
   opts->registry = &agentCatalog();
   CLI::App* cmd = app.add_subcommand("eval", "run an agent through an episode dataset into a run directory");
@@ -47,10 +49,13 @@ void registerEvalCommand(CLI::App& app) {
   cmd->add_option("--up", opts->up, "up axis of the scene files: y or z")->capture_default_str();
   cmd->add_option("--progress", *progress, "auto (live on a terminal), live, log or quiet")
       ->capture_default_str();
+  cmd->add_option("--sim-config", *simConfig,
+                  "YAML of sliding, actuation noise and pose noise (eval/SimSettings.h; configs/sim/)");
   cmd->add_flag("--json", *json, "print summary.json instead of the table");
   cmd->add_flag("--mpi", *mpi, "under mpirun: the ranks share the episodes; rank 0 merges and prints the table");
-  cmd->callback([opts, progress, json, mpi] { runOnRanks(*mpi, [&] {
+  cmd->callback([opts, progress, json, mpi, simConfig] { runOnRanks(*mpi, [&] {
     opts->progress = parseProgressStyle(*progress);
+    if (!simConfig->empty()) opts->sim_settings = readSimSettings(*simConfig);
     if (*mpi) opts->shard = mpiShard();
     const EvalRunOutcome outcome = runEvalToDirectory(*opts);
     if (opts->shard.rank != 0) return;  // rank 0 speaks for the run

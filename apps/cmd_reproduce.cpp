@@ -59,6 +59,8 @@ struct ReproduceOptions {
   int limit = 0;       ///< episodes per split (0 = the preset's all)
   std::vector<std::string> agents;  ///< Table 1's agents (empty: configs/table1.yaml's); py:module:Class too
   bool mpi = false;                 ///< under mpirun: every run shared by the ranks (eval/EvalRun.h)
+  std::string sim_config;           ///< --sim-config: sliding and noise for every run ("" = the defaults)
+  SimSettings sim_settings;         ///< read from sim_config
 };
 
 /// One run of reproduce: an agent, its options file, its run directory name.
@@ -203,6 +205,7 @@ EvalRunOptions evalOptions(const RunContext& c, const ReproduceRun& run) {
   e.progress = c.style;
   e.cache = c.cache;
   e.shard = c.shard;
+  e.sim_settings = o.sim_settings;
   return e;
 }
 
@@ -257,8 +260,11 @@ void writeAndPrintTable(const ReproduceOptions& o, const fs::path& out, const Re
   auto rows = metrics::aggregate(results.all);
   for (auto& row : rows)
     if (const agents::AgentInfo* info = agentCatalog().find(row.agent)) {
-      if (info->uses_pose) row.agent += metrics::kUsesPoseMark;
-      if (info->privileged) row.agent += metrics::kPrivilegedMark;
+      RunConfig config;
+      config.uses_pose = info->uses_pose;
+      config.privileged = info->privileged;
+      config.sim_label = simSettingsLabel(o.sim_settings);
+      row.agent = rowLabel(row.agent, config);
     }
   writeTables(out, rows);
   auto withPaper = rows;
@@ -322,7 +328,11 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_flag("--mpi", o->mpi, "under mpirun: each run's episodes shared by the ranks; rank 0 writes the tables");
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
       ->delimiter(',');
-  cmd->callback([o] { runOnRanks(o->mpi, [&] { reproduce(*o); }); });
+  cmd->add_option("--sim-config", o->sim_config, "YAML of sliding, actuation noise and pose noise for every run (configs/sim/)");
+  cmd->callback([o] { runOnRanks(o->mpi, [&] {
+    if (!o->sim_config.empty()) o->sim_settings = readSimSettings(o->sim_config);
+    reproduce(*o);
+  }); });
 }
 
 }  // namespace navbench::app

@@ -54,8 +54,7 @@ RunRows rowsOfRuns(const std::vector<std::string>& run_dirs) {
     eval::RunConfig config;  // none: an unmarked row
     if (std::filesystem::exists(std::filesystem::path(dir) / eval::kRunConfigFileName)) config = eval::readRunConfig(dir);
     for (metrics::TableRow& row : metrics::aggregate(log.records)) {
-      if (config.uses_pose) row.agent += metrics::kUsesPoseMark;
-      if (config.privileged) row.agent += metrics::kPrivilegedMark;
+      row.agent = eval::rowLabel(row.agent, config);
       int invalid = 0;
       for (auto p : kPathTypes) {
         for (auto d : kDifficulties) invalid += row.at(p, metrics::columnOf(d)).invalid;

@@ -3,6 +3,7 @@
 // std::mt19937_64 is specified bit-exactly by the standard, and the mappings
 // below (unlike std::uniform_*_distribution) are our own, so the same seed
 // gives byte-identical homes and textures everywhere.
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -37,6 +38,13 @@ class SeededRng {
   bool chance(double p) { return unit() < p; }
   /// A fresh sub-seed (for independent streams: one texture, one room).
   uint64_t fork() { return mixSeed(engine_()); }
+  /// Standard normal sample (Box-Muller on our own uniforms, so it is the same
+  /// on every platform, unlike std::normal_distribution). Two draws a call.
+  double normal() {
+    const double u1 = 1.0 - unit();  // (0, 1]: log is finite
+    const double u2 = unit();
+    return std::sqrt(-2.0 * std::log(u1)) * std::cos(6.283185307179586 * u2);
+  }
 
  private:
   std::mt19937_64 engine_;

@@ -83,6 +83,10 @@ YAML::Node resolvedConfig(const EvalRunOptions& o, const agents::AgentSpec& spec
   p["camera_height_px"] = req.sim.camera.height;
   p["camera_hfov_deg"] = tidy(req.sim.camera.hfov_deg);
   c["protocol"] = p;
+  if (!o.sim_settings.isDefault()) {
+    c["sim_settings"] = simSettingsNode(o.sim_settings);
+    c["sim_label"] = simSettingsLabel(o.sim_settings);
+  }
   c["episode_seed"] = "splitmix64(fnv1a64(\"path_type/difficulty/scene_id/episode_id\"))";
   c["threads"] = req.threads;  // volatile: does not change results
   c["batch"] = req.batch;      // volatile: does not change results
@@ -191,6 +195,9 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   req.up = scenes::parseUpAxis(o.up);
   req.sim.camera.width = o.width;
   req.sim.camera.height = o.height;
+  req.sim.sliding = o.sim_settings.sliding;
+  req.sim.actuation = o.sim_settings.actuation;
+  req.pose_noise = o.sim_settings.pose;
   const YAML::Node config = resolvedConfig(o, spec, req, req.episodes);
 
   const EvalRunOptions::Shard& shard = o.shard;
@@ -275,6 +282,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
     std::getline(stamp, line);
     session.dataset_generation = line;
   }
+  if (!o.sim_settings.isDefault()) session.sim_settings_json = simSettingsJson(o.sim_settings);
   session.ranks = shard.ranks;
   if (lead) dir.writeProvenance(session);
 
@@ -295,10 +303,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);
-  for (auto& row : outcome.table) {
-    if (spec.usesPose()) row.agent += metrics::kUsesPoseMark;
-    if (spec.privileged()) row.agent += metrics::kPrivilegedMark;
-  }
+  for (auto& row : outcome.table) row.agent = rowLabel(row.agent, readRunConfig(dir.path()));
   metrics::writeSummary(dir.path(), outcome.records);
   writeTables(dir.path(), outcome.table);
   return outcome;

@@ -4,6 +4,7 @@
 // (agent, options, dataset, scenes), so bad input never costs results.
 // Shared by `navbench eval`, `navbench reproduce` and `navbench bench eval`.
 #include "eval/Evaluator.h"
+#include "eval/SimSettings.h"
 #include "core/Progress.h"
 #include "core/Protocol.h"
 #include "metrics/Aggregate.h"
@@ -32,6 +33,9 @@ struct EvalRunOptions {
   int width = kProtocol.width;    ///< render size (the protocol's: 640x480)
   int height = kProtocol.height;
   std::string up = "y";       ///< scene files' up axis
+  /// Sliding, actuation and pose noise (--sim-config); the defaults write
+  /// nothing to config.yaml, so earlier run directories still resume.
+  SimSettings sim_settings;
   Progress::Style progress = Progress::Style::Auto;
   bool fsync_each = true;     ///< fsync every record (see metrics::RunLog)
   /// Write RUN_DIR/trajectories/<path_type>_<difficulty>/<episode_id>.png for

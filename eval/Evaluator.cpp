@@ -57,11 +57,19 @@ class EpisodePrivileged final : public agents::PrivilegedInfo {
   nav::ShortestPathFollower follower_;
 };
 
-/// The pose sensor of agents that use pose: the slot's simulator, read live.
+/// The pose sensor of agents that use pose: the slot's simulator read live,
+/// or, with pose noise, odometry advanced after every step.
 struct SimulatorPose final : agents::PoseSensor {
   const sim::Simulator* sim = nullptr;
-  sim::Pose pose() const override { return sim->pose(); }
+  bool noisy = false;
+  sim::PoseOdometry odometry;
+  sim::Pose pose() const override { return noisy ? odometry.estimate() : sim->pose(); }
 };
+
+// Salts of the per-episode noise streams: independent of the agent's seed
+// and of each other.
+constexpr uint64_t kActuationSalt = 0x61637475617465ull;  // "actuate"
+constexpr uint64_t kPoseSalt = 0x706f7365ull;             // "pose"
 
 /// One episode slot of a worker: a simulator for the scene it is on, the
 /// agent's per-episode state and the running episode.
@@ -142,6 +150,7 @@ class Worker {
           slot.agent = model_->newAgent();
         } else {
           over = slot.run.step(actions[i]);
+          if (slot.pose && slot.pose->noisy) slot.pose->odometry.advance(slot.sim->pose());
           if (!request_.trajectories_dir.empty()) {
             const bool moved = actions[i] != sim::Action::Stop;
             slot.trace.push_back({slot.sim->pose(), true, actions[i], moved && slot.run.observation().collided});
@@ -181,6 +190,7 @@ class Worker {
     const SceneResources& res = *slot.resources;
     if (const std::string why = startProblem(ep, *res.space, item.scene_path); !why.empty()) return invalid(ep, why);
     const sim::Observation goalObs = slot.run.start(*slot.sim, ep, request_.max_steps);
+    slot.sim->seedNoise(mixSeed(episodeSeed(ep) ^ kActuationSalt));
     slot.privileged.reset();
     if (spec_.privileged()) {
       slot.privileged = std::make_unique<EpisodePrivileged>(*slot.sim, slot.run, *res.geodesic, ep, request_.sim.forward_step,
@@ -198,6 +208,8 @@ class Worker {
       if (spec_.usesPose()) {
         if (!slot.pose) slot.pose = std::make_unique<SimulatorPose>();
         slot.pose->sim = slot.sim.get();
+        slot.pose->noisy = request_.pose_noise.active();
+        if (slot.pose->noisy) slot.pose->odometry.reset(request_.pose_noise, slot.sim->pose(), mixSeed(episodeSeed(ep) ^ kPoseSalt));
         es.pose = slot.pose.get();
       }
       slot.agent->reset(es);

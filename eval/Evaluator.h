@@ -48,8 +48,11 @@ struct EvalRequest {
   /// cores / K (core/ThreadBudget.h).
   int compute_threads = 0;
   int max_steps = 500;    ///< NRNS: an episode ends after 500 actions
-  /// Simulator settings (camera 640x480 HFOV 120 by default; agent 1.5 m x 0.1 m).
+  /// Simulator settings (camera 640x480 HFOV 120 by default; agent 1.5 m x
+  /// 0.1 m; sliding, no actuation noise). Actuation noise is seeded per episode.
   sim::SimulatorConfig sim;
+  /// Odometry noise of the pose that uses_pose agents read (off: the true pose).
+  sim::PoseNoise pose_noise;
   scenes::UpAxis up = scenes::UpAxis::Y;  ///< up axis of the scene files
   /// Load every scene before the clock starts (benchmarks): wall_seconds
   /// then covers episodes only.

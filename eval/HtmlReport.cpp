@@ -409,8 +409,7 @@ std::string htmlReport(const ReportRequest& request) {
       a.dir = dir;
       for (const auto& r : log.records)
         if (r.agent == row.agent) a.records.push_back(r);
-      if (run.has_config && run.config.uses_pose) row.agent += metrics::kUsesPoseMark;
-      if (run.has_config && run.config.privileged) row.agent += metrics::kPrivilegedMark;
+      if (run.has_config) row.agent = rowLabel(row.agent, run.config);
       a.label = row.agent;
       a.row = std::move(row);
       agents.push_back(std::move(a));

@@ -287,6 +287,10 @@ RunConfig readRunConfig(const fs::path& run_dir) {
     const std::string key = option.first.IsScalar() ? option.first.Scalar() : flowText(option.first);
     config.agent_options[key] = option.second.IsScalar() ? option.second.Scalar() : flowText(option.second);
   }
+  if (const YAML::Node label = root["sim_label"]) {
+    if (!label.IsScalar()) fail("{}: 'sim_label' must be text, got {}", file.string(), flowText(label));
+    config.sim_label = label.Scalar();
+  }
   if (const YAML::Node columns = root["table_columns"]) {
     if (!columns.IsMap()) fail("{}: 'table_columns' must be a mapping, got {}", file.string(), flowText(columns));
     for (const auto& c : columns) {
@@ -312,6 +316,7 @@ void RunDirectory::writeProvenance(const SessionProvenance& s) const {
   session["episode_seed"] = s.episode_seed;
   if (s.agent_seed) session["agent_seed"] = *s.agent_seed;
   if (s.dataset_generation) session["dataset_generation"] = *s.dataset_generation;
+  if (s.sim_settings_json) session["sim_settings"] = nlohmann::json::parse(*s.sim_settings_json);
   const fs::path path = dir_ / kProvenanceFile;
   nlohmann::ordered_json doc;
   if (resumed_ && fs::exists(path)) {
@@ -394,6 +399,14 @@ void RunDirectory::updateProvenance(const EvalStats& stats, const std::vector<Ev
 
 void RunDirectory::writeFile(const std::string& name, const std::string& text) const {
   writeFileAtomic(dir_ / name, text);
+}
+
+std::string rowLabel(const std::string& agent, const RunConfig& config) {
+  std::string label = agent;
+  if (!config.sim_label.empty()) label += " (" + config.sim_label + ")";
+  if (config.uses_pose) label += metrics::kUsesPoseMark;
+  if (config.privileged) label += metrics::kPrivilegedMark;
+  return label;
 }
 
 }  // namespace navbench::eval

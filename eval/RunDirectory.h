@@ -43,6 +43,9 @@ struct SessionProvenance {
   /// First line of the dataset's COMPLETE stamp (preset and seed of a
   /// generated dataset), when it has one.
   std::optional<std::string> dataset_generation;
+  /// The non-default sim settings (sliding, actuation and pose noise) as
+  /// config.yaml's `sim_settings` holds them, in JSON; none for the defaults.
+  std::optional<std::string> sim_settings_json;
 };
 
 /// This process's provenance as a JSON object (navbench version, git
@@ -109,7 +112,13 @@ struct RunConfig {
   /// `table_columns`: Table 2's module columns as the agent labelled them
   /// (AgentInfo::table_columns; "mpm", "waynet", "llw"); empty when it has none.
   std::map<std::string, std::string> table_columns;
+  /// `sim_label`: the non-default sim settings it ran under ("" = defaults).
+  std::string sim_label;
 };
+
+/// A table row's agent label for a run: the agent, "(sim label)" when its
+/// sim settings are not the defaults, then the pose and privileged marks.
+std::string rowLabel(const std::string& agent, const RunConfig& config);
 
 /// Reads RUN_DIR/config.yaml. Throws navbench::Error naming the file when it
 /// is missing, not YAML, not a mapping, or lacks a string `agent` or an

@@ -7,6 +7,7 @@ add_library(navbench_sim
   EglContext.cpp
   Renderer.cpp
   CollisionWorld.cpp
+  MotionNoise.cpp
   Simulator.cpp
 )
 navbench_include_root(navbench_sim sim)

@@ -286,7 +286,7 @@ float CollisionWorld::raycast(const Eigen::Vector3f& origin, const Eigen::Vector
   return f ? *f * max_distance : kInf;
 }
 
-MoveResult CollisionWorld::move(const Eigen::Vector3f& feet, const Eigen::Vector3f& displacement) const {
+MoveResult CollisionWorld::move(const Eigen::Vector3f& feet, const Eigen::Vector3f& displacement, bool slide) const {
   const Impl& m = *impl_;
   MoveResult stay;
   stay.position = feet;
@@ -324,8 +324,9 @@ MoveResult CollisionWorld::move(const Eigen::Vector3f& feet, const Eigen::Vector
         continue;
       }
     }
-    // A wall: slide the rest along it (its horizontal plane).
+    // A wall: slide the rest along it (its horizontal plane), or stop here.
     collided = true;
+    if (!slide) break;
     const Eigen::Vector3f nh = horizontal(n);
     if (nh.norm() < 1e-3f) break;
     const Eigen::Vector3f wallN = nh.normalized();

@@ -53,8 +53,9 @@ class CollisionWorld {
   /// Habitat's agent moves: a swept body test that stops before contact and
   /// slides the remainder along the wall, never penetrating geometry, then
   /// settles the feet on the floor below (within max_climb). If no floor is
-  /// found the agent does not move.
-  MoveResult move(const Eigen::Vector3f& feet, const Eigen::Vector3f& displacement) const;
+  /// found the agent does not move. `slide` false (Habitat's allow_sliding
+  /// off): the move ends at the first wall contact instead.
+  MoveResult move(const Eigen::Vector3f& feet, const Eigen::Vector3f& displacement, bool slide = true) const;
 
  private:
   struct Impl;

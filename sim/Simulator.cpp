@@ -23,24 +23,42 @@ const Observation& Simulator::reset(const Pose& pose) {
   return obs_;
 }
 
+void Simulator::seedNoise(uint64_t seed) { noise_ = SeededRng(seed); }
+
 const Observation& Simulator::step(Action action) {
   obs_.collided = false;
   obs_.moved = 0.0f;
+  const ActuationNoise& n = config_.actuation;
+  // Noise terms are drawn in a fixed order, and only where their spread is
+  // set: without noise the motion is the ideal agent's, bit for bit.
+  const auto draw = [&](float mean, float std) { return truncatedGaussian(noise_, mean, std); };
+  const auto moveBy = [&](const Eigen::Vector3f& displacement) {
+    const MoveResult r = collision_->move(obs_.pose.position, displacement, config_.sliding);
+    obs_.moved = (r.position - obs_.pose.position).norm();
+    obs_.pose.position = r.position;
+    obs_.collided = r.collided;
+  };
+  const Eigen::Vector3f f = obs_.pose.forward();
+  const Eigen::Vector3f right(-f.z(), 0.0f, f.x());  // the agent's right, on the floor
   switch (action) {
     case Action::MoveForward: {
-      const MoveResult r =
-          collision_->move(obs_.pose.position, obs_.pose.forward() * config_.forward_step);
-      obs_.moved = (r.position - obs_.pose.position).norm();
-      obs_.pose.position = r.position;
-      obs_.collided = r.collided;
+      const float ahead = config_.forward_step + draw(n.forward_mean_m, n.forward_std_m);
+      const float aside = draw(n.lateral_mean_m, n.lateral_std_m);
+      const float yaw = draw(n.forward_yaw_mean_deg, n.forward_yaw_std_deg);
+      moveBy(aside == 0.0f ? Eigen::Vector3f(f * ahead) : Eigen::Vector3f(f * ahead + right * aside));
+      if (yaw != 0.0f) obs_.pose.yaw = wrapAngle(obs_.pose.yaw + degToRad(yaw));
       break;
     }
     case Action::TurnLeft:
-      obs_.pose.yaw = wrapAngle(obs_.pose.yaw + degToRad(config_.turn_deg));
+    case Action::TurnRight: {
+      const float sign = action == Action::TurnLeft ? 1.0f : -1.0f;
+      const float angle = config_.turn_deg + draw(n.turn_mean_deg, n.turn_std_deg);
+      const float ahead = draw(0.0f, n.turn_translation_std_m);
+      const float aside = draw(0.0f, n.turn_translation_std_m);
+      obs_.pose.yaw = wrapAngle(obs_.pose.yaw + sign * degToRad(angle));
+      if (ahead != 0.0f || aside != 0.0f) moveBy(f * ahead + right * aside);
       break;
-    case Action::TurnRight:
-      obs_.pose.yaw = wrapAngle(obs_.pose.yaw - degToRad(config_.turn_deg));
-      break;
+    }
     case Action::Stop:
       return obs_;
   }

@@ -3,6 +3,7 @@
 // mutable state (pose, renderer, buffers); shares the immutable Scene and
 // CollisionWorld with other simulators. Use a Simulator from one thread only.
 #include "sim/CollisionWorld.h"
+#include "sim/MotionNoise.h"
 #include "sim/Observation.h"
 #include "sim/Renderer.h"
 #include "sim/Scene.h"
@@ -20,6 +21,10 @@ struct SimulatorConfig {
   bool render = true;                ///< false: motion only, no EGL context, empty rgb/depth
   bool rgb = true;                   ///< render the RGB sensor (when render is true)
   bool depth = true;                 ///< render the depth sensor (when render is true)
+  /// Habitat's allow_sliding: true slides a blocked move along the wall;
+  /// false stops it at first contact.
+  bool sliding = true;
+  ActuationNoise actuation;          ///< off by default (seedNoise picks the stream)
 };
 
 /// The protocol a simulator with `config` runs (the success radius is the
@@ -46,7 +51,10 @@ class Simulator {
   /// Places the agent (feet at pose.position) and renders. Throws
   /// navbench::Error for a non-finite pose.
   const Observation& reset(const Pose& pose);
-  /// Applies one action. STOP changes nothing. The returned reference stays
+  /// Restarts the actuation noise's random stream (the evaluator seeds it
+  /// per episode). No effect on a simulator without actuation noise.
+  void seedNoise(uint64_t seed);
+  /// Applies one action, perturbed by the actuation noise. STOP changes nothing. The returned reference stays
   /// valid (and its buffers are reused) until the next call.
   const Observation& step(Action action);
   /// Renders from any pose without moving the agent (goal images). Allocates.
@@ -67,6 +75,7 @@ class Simulator {
   SimulatorConfig config_;
   std::unique_ptr<Renderer> renderer_;
   Observation obs_;
+  SeededRng noise_{0};
 };
 
 }  // namespace navbench::sim

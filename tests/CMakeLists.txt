@@ -50,6 +50,7 @@ target_compile_definitions(test_committed_files PRIVATE NAVBENCH_SOURCE_DIR="${P
 navbench_add_test(test_pose sim/test_pose.cpp LIBS navbench_sim)
 navbench_add_test(test_collision_world sim/test_collision_world.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_simulator_motion sim/test_simulator_motion.cpp LIBS navbench_sim navbench_scenes)
+navbench_add_test(test_motion_noise sim/test_motion_noise.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_cmd_render CLI sim/test_cmd_render.cpp LIBS navbench_sim)
 navbench_add_test(test_renderer sim/test_renderer.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_mesh_loader scenes/test_mesh_loader.cpp LIBS navbench_scenes)
@@ -152,6 +153,9 @@ endif()
 target_compile_definitions(test_report PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 navbench_add_test(test_soak CLI FIXTURE eval_quick eval/test_soak.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)
 target_compile_definitions(test_soak PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+navbench_add_test(test_sim_settings CLI FIXTURE eval_quick eval/test_sim_settings.cpp LIBS navbench_eval yaml-cpp)
+target_compile_definitions(test_sim_settings PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
+  NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 if(NAVBENCH_TORCH)
   # The shipped FeudalNav weights on the quick test episodes.
   navbench_add_test(test_feudalnav_agent CLI FIXTURE eval_quick agents/test_feudalnav_agent.cpp
