@@ -11,7 +11,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 seconds=600 jobs=$(nproc) build=$root/build-fuzz
-targets=(mesh episodes demos agent_config run_dir_resume model)
+targets=(mesh episodes demos agent_config run_dir_resume sim_config model)
 while [ $# -gt 0 ]; do
   case $1 in
     --jobs) jobs=$2; shift 2 ;;

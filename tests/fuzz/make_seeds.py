@@ -59,6 +59,14 @@ seed("agent_config", "bc_gru.yaml", 3, b"torch_threads: 1\n")
 seed("agent_config", "bc_metric_map.yaml", 4, b"torch_threads: 2\n")
 seed("agent_config", "feudalnav+sling.yaml", 5, b"agent_options:\n  goal_every: 2\n")
 
+# Sim configs: the shipped ones (no selector byte: the whole input is the file).
+for f in sorted((root / "configs" / "sim").glob("*.yaml")):
+    d = out / "sim_config"
+    d.mkdir(parents=True, exist_ok=True)
+    (d / f"seed-{f.name}").write_bytes(f.read_bytes())
+(out / "sim_config" / "seed-bad-negative.yaml").write_bytes(b"actuation_noise:\n  turn_std_deg: -1\n")
+(out / "sim_config" / "seed-bad-key.yaml").write_bytes(b"pose_noise: {drift: 1}\nsliding: [1]\n")
+
 # Models: the manifests (selectors as fuzz_model.cpp's kFiles).
 models = root / "models"
 for k, rel in enumerate(["feudalnav-cpu/model.json", "feudalnav-cpu/hlm/model.json",

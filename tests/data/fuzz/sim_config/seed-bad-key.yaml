@@ -1,0 +1,2 @@
+pose_noise: {drift: 1}
+sliding: [1]

@@ -1,0 +1,2 @@
+actuation_noise:
+  turn_std_deg: -1
