@@ -9,6 +9,7 @@ add_library(navbench_agents
   AgentRegistry.cpp
   DetWorker.cpp
   ClickRule.cpp
+  GridDistance.cpp
   RandomAgent.cpp
   OracleAgent.cpp
 )
@@ -21,3 +22,4 @@ target_link_libraries(navbench_agents
 add_subdirectory(feudalnav)
 add_subdirectory(sling)
 add_subdirectory(bc)
+add_subdirectory(nrns)
