@@ -6,3 +6,10 @@ add_library(navbench_nrns
 target_link_libraries(navbench_nrns
   PUBLIC navbench_agents ${OpenCV_LIBS}
   PRIVATE navbench_warnings)
+if(NAVBENCH_TORCH)
+  # The networks (torch): linked into the torch plugin and its tests only.
+  add_library(navbench_nrns_torch DistanceGcn.cpp)
+  target_link_libraries(navbench_nrns_torch
+    PUBLIC navbench_nrns navbench_learn
+    PRIVATE navbench_warnings)
+endif()
