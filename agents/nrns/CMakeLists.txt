@@ -8,7 +8,7 @@ target_link_libraries(navbench_nrns
   PRIVATE navbench_warnings)
 if(NAVBENCH_TORCH)
   # The networks (torch): linked into the torch plugin and its tests only.
-  add_library(navbench_nrns_torch DistanceGcn.cpp)
+  add_library(navbench_nrns_torch DistanceGcn.cpp TargetHeads.cpp)
   target_link_libraries(navbench_nrns_torch
     PUBLIC navbench_nrns navbench_learn
     PRIVATE navbench_warnings)

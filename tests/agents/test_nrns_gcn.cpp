@@ -1,6 +1,7 @@
 // NRNS's graph layers against values worked out by hand and against the
 // dense-matrix form of each update rule.
 #include "agents/nrns/DistanceGcn.h"
+#include "agents/nrns/TargetHeads.h"
 #include "core/Error.h"
 
 #include <gtest/gtest.h>
@@ -91,4 +92,41 @@ TEST(NrnsGcn, TheDistanceNetworkScoresEveryNodeAndLearns) {
   net->eval();
   EXPECT_EQ(net->forward(x, edges, e, goal).sizes(), torch::IntArrayRef({5}));
   EXPECT_THROW(net->forward(x, edgeList({{0, 7}}), torch::randn({1, 16}), goal), Error);
+}
+
+TEST(NrnsHeads, SwitchAndGoalHeadsLearnAToyGeometry) {
+  // Features that encode a place's (x, z) plainly: the switch should fire when
+  // the goal is within 1 m, and the goal head recover (rho, phi).
+  torch::manual_seed(2);
+  const int64_t f = 8, b = 256;
+  const torch::Tensor here = torch::rand({b, 2}) * 4, there = torch::rand({b, 2}) * 4;
+  const auto features = [&](const torch::Tensor& p) { return torch::cat({p, torch::zeros({p.size(0), f - 2})}, 1); };
+  const torch::Tensor delta = there - here;
+  const torch::Tensor rho = delta.norm(2, 1);
+  const torch::Tensor near = (rho < 1.0).to(torch::kFloat);
+  nrns::SwitchMlp sw(f);
+  nrns::GoalMlp goal(f);
+  torch::optim::Adam a(sw->parameters(), 3e-3), g(goal->parameters(), 3e-3);
+  for (int it = 0; it < 400; ++it) {
+    const nrns::SwitchOutput o = sw->forward(features(here), features(there));
+    const torch::Tensor ls = torch::binary_cross_entropy_with_logits(o.switch_logit, near) +
+                             torch::mse_loss(o.closeness, 1 - rho.clamp_max(3) / 3);
+    a.zero_grad();
+    ls.backward();
+    a.step();
+    const torch::Tensor lg = torch::smooth_l1_loss(goal->forward(features(here), features(there)).select(1, 0), rho);
+    g.zero_grad();
+    lg.backward();
+    g.step();
+  }
+  sw->eval();
+  goal->eval();
+  torch::NoGradGuard off;
+  const nrns::SwitchOutput o = sw->forward(features(here), features(there));
+  const double accuracy = ((o.switch_logit > 0).to(torch::kFloat) == near).to(torch::kFloat).mean().item<double>();
+  EXPECT_GT(accuracy, 0.85);
+  const double rhoError = (goal->forward(features(here), features(there)).select(1, 0) - rho).abs().mean().item<double>();
+  EXPECT_LT(rhoError, 0.4);  // of distances up to 5.7 m
+  EXPECT_EQ(o.bearing.sizes(), torch::IntArrayRef({b, 2}));
+  EXPECT_THROW(sw->forward(torch::zeros({2, f}), torch::zeros({3, f})), Error);
 }
