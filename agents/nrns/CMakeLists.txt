@@ -2,6 +2,7 @@
 # agent's own depth; the planner is agents/GridDistance.h).
 add_library(navbench_nrns
   Ghosts.cpp
+  LocalNav.cpp
 )
 target_link_libraries(navbench_nrns
   PUBLIC navbench_agents ${OpenCV_LIBS}
