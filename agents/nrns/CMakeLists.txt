@@ -3,6 +3,7 @@
 add_library(navbench_nrns
   Ghosts.cpp
   LocalNav.cpp
+  TopoGraph.cpp
 )
 target_link_libraries(navbench_nrns
   PUBLIC navbench_agents ${OpenCV_LIBS}
