@@ -4,6 +4,7 @@ add_library(navbench_nrns
   Ghosts.cpp
   LocalNav.cpp
   TopoGraph.cpp
+  NrnsPolicy.cpp
 )
 target_link_libraries(navbench_nrns
   PUBLIC navbench_agents ${OpenCV_LIBS}
