@@ -155,7 +155,8 @@ navbench_add_test(test_episode_protocol eval/test_episode_protocol.cpp LIBS navb
 navbench_add_test(test_report CLI FIXTURE eval_quick eval/test_report.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)
 if(MPI_CXX_FOUND)  # the CLI has `eval --mpi`
   navbench_add_test(test_mpi CLI FIXTURE eval_quick eval/test_mpi.cpp LIBS nlohmann_json::nlohmann_json fmt::fmt)
-  target_compile_definitions(test_mpi PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
+  target_compile_definitions(test_mpi PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
+    NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 target_compile_definitions(test_report PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 navbench_add_test(test_soak CLI FIXTURE eval_quick eval/test_soak.cpp LIBS navbench_eval nlohmann_json::nlohmann_json)

@@ -105,6 +105,20 @@ TEST(Mpi, OneRankTwoRanksAndNoMpiGiveTheSameRecords) {
   EXPECT_EQ(navbench::testing::fileBytes(two / "table.md"), navbench::testing::fileBytes(plain / "table.md"));
 }
 
+TEST(Mpi, ActuationNoiseGivesTheSameRecordsOnAnyNumberOfRanks) {
+  // The noise is seeded per episode: which rank runs an episode changes nothing.
+  if (!haveMpi()) GTEST_SKIP() << "mpirun or MPI support missing (scripts/install-deps.sh installs openmpi)";
+  const fs::path plain = freshDir("noisy_plain"), two = freshDir("noisy_two"), ideal = freshDir("noisy_ideal");
+  const std::string noise = fmt::format(" --sim-config '{}/configs/sim/locobot-habitat.yaml'", NAVBENCH_SOURCE_DIR);
+  const auto r = navbench::testing::runCli(evalArgs(plain) + noise);
+  ASSERT_EQ(r.code, 0) << r.output;
+  const auto m = mpirun(2, evalArgs(two) + noise);
+  ASSERT_EQ(m.code, 0) << m.output;
+  EXPECT_EQ(records(two), records(plain));
+  ASSERT_EQ(navbench::testing::runCli(evalArgs(ideal)).code, 0);
+  EXPECT_NE(records(ideal), records(plain));  // the noise acts
+}
+
 TEST(Mpi, AResumeWithOtherRanksFinishesAnInterruptedRunAndKeepsADeadRanksRecords) {
   if (!haveMpi()) GTEST_SKIP() << "mpirun or MPI support missing (scripts/install-deps.sh installs openmpi)";
   const fs::path plain = freshDir("plain2"), run = freshDir("interrupted");
