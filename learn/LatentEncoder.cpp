@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <torch/torch.h>
 
+#include <cstring>
 #include <filesystem>
 #include <limits>
 #include <thread>
@@ -138,6 +139,25 @@ std::unique_ptr<LatentEncoder> loadLatentEncoder(const std::string& model_dir, c
   if (name == "moco" && !fs::exists(dir / "encoder.pt"))
     fail("'{}' has no MoCo encoder: train it with `navbench train hlm --baselines`", model_dir);
   return std::make_unique<TorchLatentEncoder>(readLatentEncoderManifest(dir.string()), name, dir);
+}
+
+std::vector<float> encodeAll(const BatchSource& source, LatentEncoder& encoder, size_t batch, int workers,
+                             const char* stage) {
+  const size_t n = source.size(), dim = static_cast<size_t>(encoder.dimension());
+  std::vector<std::vector<size_t>> batches = splitBatches(sampleOrder(n), batch);
+  const std::unique_ptr<BatchStream> stream = source.stream(std::move(batches), encoder.width(), encoder.height(),
+                                                            std::max(1, workers));
+  ImageBatch b;
+  std::vector<float> out(n * dim), f;
+  size_t done = 0;
+  const auto t0 = Clock::now();
+  while (stream->next(b)) {
+    encoder.encode(b, f);
+    for (size_t k = 0; k < b.count(); ++k) std::memcpy(&out[b.samples[k] * dim], &f[k * dim], dim * sizeof(float));
+    done += b.count();
+    stageProgress(stage, done, n, t0);
+  }
+  return out;
 }
 
 }  // namespace navbench::learn

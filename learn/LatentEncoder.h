@@ -44,6 +44,12 @@ class LatentEncoder {
   virtual void encode(const ImageBatch& batch, std::vector<float>& out) = 0;
 };
 
+/// Encodes every sample of `source` with `encoder` in batches of `batch`,
+/// rendered on `workers` threads: source.size() x dimension floats in sample
+/// order. Shows progress as `stage`.
+std::vector<float> encodeAll(const BatchSource& source, LatentEncoder& encoder, size_t batch, int workers,
+                             const char* stage);
+
 /// The encoders a model directory can give: "smog", "moco" (trained with
 /// --baselines) and "random_init" (a ResNet-18 of smog's shape with seeded
 /// random weights: ImageNet weights cannot be had offline).

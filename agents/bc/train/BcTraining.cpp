@@ -108,19 +108,7 @@ std::vector<float> encodeAll(const demos::DemoFrames& d, learn::LatentEncoder& e
                              int workers, const char* stage) {
   const size_t n = d.size(), dim = static_cast<size_t>(encoder.dimension());
   if (fs::exists(cache)) return learn::readFloats(cache, n * dim);
-  std::vector<size_t> order(n);
-  std::iota(order.begin(), order.end(), size_t{0});
-  demos::FramePrefetcher loader(d, splitBatches(order, 64), encoder.width(), encoder.height(), workers);
-  ImageBatch b;
-  std::vector<float> out(n * dim), f;
-  size_t done = 0;
-  const auto t0 = learn::Clock::now();
-  while (loader.next(b)) {
-    encoder.encode(b, f);
-    for (size_t k = 0; k < b.count(); ++k) std::memcpy(&out[b.samples[k] * dim], &f[k * dim], dim * sizeof(float));
-    done += b.count();
-    learn::stageProgress(stage, done, n, t0);
-  }
+  std::vector<float> out = learn::encodeAll(d, encoder, 64, workers, stage);
   learn::writeFloats(cache, out);
   return out;
 }

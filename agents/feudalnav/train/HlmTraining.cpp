@@ -264,22 +264,6 @@ nlohmann::json trainContrastive(const demos::DemoFrames& data, const std::vector
   return j;
 }
 
-/// Encodes every decision of `data` with `encoder`, showing progress.
-std::vector<float> encodeAll(const demos::DemoFrames& data, learn::LatentEncoder& encoder, int workers, const char* stage) {
-  const auto t0 = learn::Clock::now();
-  demos::FramePrefetcher loader(data, splitBatches(sampleOrder(data.size()), 128), encoder.width(),
-                                encoder.height(), workers);
-  ImageBatch b;
-  std::vector<float> all, part;
-  all.reserve(data.size() * static_cast<size_t>(encoder.dimension()));
-  while (loader.next(b)) {
-    encoder.encode(b, part);
-    all.insert(all.end(), part.begin(), part.end());
-    learn::stageProgress(stage, all.size() / static_cast<size_t>(encoder.dimension()), data.size(), t0);
-  }
-  return all;
-}
-
 /// `held[i]`: point i is not fitted, only scored (R^2).
 nlohmann::json fitImitator(const std::vector<float>& features, const Eigen::MatrixXf& target,
                            const std::vector<char>& held, const HlmTrainRequest& r, const fs::path& out, double* r2) {
@@ -438,7 +422,7 @@ std::vector<float> hlmFeatures(const demos::DemoFrames& data, const std::string&
   if (fs::exists(path) && fs::file_size(path) == data.size() * dim * sizeof(float))
     return learn::readFloats(path, data.size() * dim);
   const std::unique_ptr<learn::LatentEncoder> smog = learn::loadLatentEncoder(hlm_dir, "smog", threads);
-  std::vector<float> features = encodeAll(data, *smog, std::max(1, workers), "train hlm: features");
+  std::vector<float> features = learn::encodeAll(data, *smog, 128, workers, "train hlm: features");
   learn::writeFloats(path, features);
   return features;
 }
