@@ -119,6 +119,7 @@ navbench_add_test(test_episode_golden episodes/test_episode_golden.cpp LIBS navb
 navbench_add_test(test_grid_distance agents/test_grid_distance.cpp LIBS navbench_agents)
 navbench_add_test(test_nrns_ghosts agents/test_nrns_ghosts.cpp LIBS navbench_nrns)
 navbench_add_test(test_nrns_graph agents/test_nrns_graph.cpp LIBS navbench_nrns)
+navbench_add_test(test_nrns_graph_tensors agents/test_nrns_graph_tensors.cpp LIBS navbench_nrns)
 navbench_add_test(test_nrns_labels agents/test_nrns_labels.cpp LIBS navbench_nrns_labels)
 navbench_add_test(test_nrns_policy agents/test_nrns_policy.cpp LIBS navbench_nrns navbench_nav navbench_scenes)
 navbench_add_test(test_nrns_local_nav agents/test_nrns_local_nav.cpp LIBS navbench_nrns navbench_sim navbench_scenes)

@@ -5,6 +5,7 @@ add_library(navbench_nrns
   LocalNav.cpp
   TopoGraph.cpp
   NrnsPolicy.cpp
+  GraphTensors.cpp
 )
 target_link_libraries(navbench_nrns
   PUBLIC navbench_agents ${OpenCV_LIBS}
