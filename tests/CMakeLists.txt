@@ -120,7 +120,7 @@ navbench_add_test(test_grid_distance agents/test_grid_distance.cpp LIBS navbench
 navbench_add_test(test_nrns_ghosts agents/test_nrns_ghosts.cpp LIBS navbench_nrns)
 navbench_add_test(test_nrns_graph agents/test_nrns_graph.cpp LIBS navbench_nrns)
 navbench_add_test(test_nrns_graph_tensors agents/test_nrns_graph_tensors.cpp LIBS navbench_nrns)
-navbench_add_test(test_nrns_labels agents/test_nrns_labels.cpp LIBS navbench_nrns_labels)
+navbench_add_test(test_nrns_labels agents/test_nrns_labels.cpp agents/test_nrns_samples.cpp LIBS navbench_nrns_labels)
 navbench_add_test(test_nrns_policy agents/test_nrns_policy.cpp LIBS navbench_nrns navbench_nav navbench_scenes)
 navbench_add_test(test_nrns_local_nav agents/test_nrns_local_nav.cpp LIBS navbench_nrns navbench_sim navbench_scenes)
 navbench_add_test(test_shortest_path_follower nav/test_shortest_path_follower.cpp LIBS navbench_nav navbench_episodes navbench_scenes)
