@@ -19,4 +19,9 @@ if(NAVBENCH_TORCH)
   target_link_libraries(navbench_nrns_torch
     PUBLIC navbench_nrns navbench_learn
     PRIVATE navbench_warnings)
+  # Training's torch parts: batches and losses.
+  add_library(navbench_nrns_train train/NrnsFit.cpp)
+  target_link_libraries(navbench_nrns_train
+    PUBLIC navbench_nrns_torch navbench_nrns_labels
+    PRIVATE navbench_warnings)
 endif()

@@ -65,7 +65,9 @@ torch::Tensor DistanceGcnImpl::forward(const torch::Tensor& x, const torch::Tens
   h = conv2->forward(h, edges, edge_attr);
   h = dropout->forward(torch::relu(gcn1->forward(h, edges)));
   h = dropout->forward(torch::relu(gcn2->forward(h, edges)));
-  const torch::Tensor g = goal.reshape({1, -1}).expand({h.size(0), goal.numel()});
+  if (!(goal.dim() == 1 || (goal.dim() == 2 && goal.size(0) == x.size(0))))
+    fail("NRNS GCN: the goal must be F or N x F features, got {} dimensions", goal.dim());
+  const torch::Tensor g = goal.dim() == 1 ? goal.reshape({1, -1}).expand({h.size(0), goal.numel()}) : goal;
   return head2->forward(torch::relu(head1->forward(torch::cat({h, g}, 1)))).squeeze(1);
 }
 

@@ -38,7 +38,8 @@ TORCH_MODULE(GcnConv);
 struct DistanceGcnImpl : torch::nn::Module {
   DistanceGcnImpl(int64_t feature_dim, int64_t edge_dim, int64_t hidden = 256);
   /// Node features (N x F), edges (2 x E), edge features (E x edge_dim), the
-  /// goal's feature (F) -> one score a node (N): NRNS's label is
+  /// goal's feature (F, or N x F: each node's own graph's goal, for batches
+  /// of graphs) -> one score a node (N): NRNS's label is
   /// 1 - min(d^2, 10) / 10 for the node's distance d to the goal.
   torch::Tensor forward(const torch::Tensor& x, const torch::Tensor& edges, const torch::Tensor& edge_attr,
                         const torch::Tensor& goal);

@@ -24,6 +24,7 @@ struct WalkNode {
 struct GraphSample {
   GraphTensors graph;
   std::vector<float> labels;  ///< one per ghost node (graph.ghost_of_node), in order
+  size_t goal = 0;            ///< which goal feature (the caller's numbering: e.g. the walk's)
 };
 
 /// Walking distance (m) from a point to the goal; +inf where none.
