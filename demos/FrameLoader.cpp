@@ -150,4 +150,20 @@ void FramePrefetcher::work(int /*worker*/) {
   }
 }
 
+DemoFrames goalFrames(const DemoFrames& data) {
+  std::vector<Trajectory> goals;
+  for (size_t k = 0; k < data.trajectories().size(); ++k) {
+    const Trajectory& t = data.trajectories()[k];
+    if (!t.goal) fail("trajectory {} ('{}') has no goal: not a shortest-path set", k, t.scene_id);
+    Trajectory g;
+    g.scene_id = t.scene_id;
+    g.scene_hash = t.scene_hash;
+    Decision d;
+    d.pose = t.goal->pose;
+    g.decisions.push_back(d);
+    goals.push_back(std::move(g));
+  }
+  return DemoFrames(std::move(goals), data.scenes(), data.cameraHeight());
+}
+
 }  // namespace navbench::demos

@@ -63,6 +63,12 @@ class DemoFrames final : public BatchSource {
 /// Frames of some decisions (samples are decision indices).
 using FrameBatch = ImageBatch;
 
+/// The goal of every trajectory of `data` (shortest-path sets) as a
+/// one-decision trajectory, in trajectory order: its frame is rendered at the
+/// goal pose, as the evaluator renders goal images. Throws navbench::Error
+/// naming a trajectory without a goal.
+DemoFrames goalFrames(const DemoFrames& data);
+
 /// Homes held out of training (for held-out figures): of the set's scene ids
 /// in sorted order, every `every`-th (index % every == every - 1; every >= 2,
 /// else navbench::Error). These are train homes: test homes are never seen.

@@ -87,22 +87,6 @@ StepTable stepTable(const demos::DemoFrames& data) {
   return s;
 }
 
-/// The goal of every trajectory as a one-decision trajectory (its frame is
-/// rendered at the goal pose, as the evaluator renders goal images).
-demos::DemoFrames goalFrames(const demos::DemoFrames& data) {
-  std::vector<demos::Trajectory> goals;
-  for (const demos::Trajectory& t : data.trajectories()) {
-    demos::Trajectory g;
-    g.scene_id = t.scene_id;
-    g.scene_hash = t.scene_hash;
-    demos::Decision d;
-    d.pose = t.goal->pose;
-    g.decisions.push_back(d);
-    goals.push_back(std::move(g));
-  }
-  return demos::DemoFrames(std::move(goals), data.scenes(), data.cameraHeight());
-}
-
 /// Features of every decision of `d` (d.size() x dimension), cached in `cache`.
 std::vector<float> encodeAll(const demos::DemoFrames& d, learn::LatentEncoder& encoder, const fs::path& cache,
                              int workers, const char* stage) {
@@ -257,7 +241,7 @@ BcTrainResult trainBc(const demos::DemoFrames& data, const BcTrainRequest& r) {
   const std::string encoder_hash = fileFnv1aHex(encoder_weights.string());
   const std::vector<float> features = encodeAll(data, *encoder, out / "features.f32", r.render_workers, "train bc: features");
   const std::vector<float> goals =
-      encodeAll(goalFrames(data), *encoder, out / "goal_features.f32", r.render_workers, "train bc: goal features");
+      encodeAll(demos::goalFrames(data), *encoder, out / "goal_features.f32", r.render_workers, "train bc: goal features");
   std::vector<uint8_t> maps;
   if (r.kind == BcKind::MetricMap) maps = buildMaps(data, steps, r.map, r.render_workers);
 
