@@ -10,9 +10,10 @@ add_library(navbench_nrns
 target_link_libraries(navbench_nrns
   PUBLIC navbench_agents ${OpenCV_LIBS}
   PRIVATE navbench_warnings)
-# Training's torch-free parts: the labels and the distance network's samples.
-add_library(navbench_nrns_labels train/NrnsLabels.cpp train/NrnsSamples.cpp)
-target_link_libraries(navbench_nrns_labels PUBLIC navbench_nrns PRIVATE navbench_warnings)
+# Training's torch-free parts: the labels, the distance network's samples and
+# the data read from a demonstration set.
+add_library(navbench_nrns_labels train/NrnsLabels.cpp train/NrnsSamples.cpp train/NrnsData.cpp)
+target_link_libraries(navbench_nrns_labels PUBLIC navbench_nrns navbench_demos navbench_nav PRIVATE navbench_warnings)
 if(NAVBENCH_TORCH)
   # The networks (torch): linked into the torch plugin and its tests only.
   add_library(navbench_nrns_torch DistanceGcn.cpp TargetHeads.cpp)

@@ -1,0 +1,88 @@
+// NRNS's training data from the quick shortest-path set: walk nodes on the
+// walks' own poses with their features, ghosts from rendered depth, graph
+// samples labelled by each home's geodesic, and view-goal pairs.
+#include "agents/nrns/train/NrnsData.h"
+#include "core/Error.h"
+#include "core/Hash.h"
+#include "scenes/MeshLoader.h"
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace navbench;
+namespace fs = std::filesystem;
+
+namespace {
+
+const fs::path kData = NAVBENCH_DEMOS_DATA;
+
+std::map<std::string, demos::FrameScene> homes() {
+  std::map<std::string, demos::FrameScene> out;
+  for (const auto& e : fs::directory_iterator(kData / "homes")) {
+    if (e.path().extension() != ".glb") continue;
+    std::ifstream in(e.path(), std::ios::binary);
+    std::stringstream s;
+    s << in.rdbuf();
+    out[e.path().filename().string()] = {fmt::format("{:016x}", fnv1a(s.str())),
+                                         std::make_shared<const sim::Scene>(scenes::loadScene(e.path().string()))};
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(NrnsData, WalksGhostsGraphsAndPairsFromAShortestPathSet) {
+  const demos::DemoFrames data(demos::DemoFrames::readSet((kData / "shortest").string()), homes());
+  ASSERT_GT(data.trajectories().size(), 3u);
+  std::vector<float> features(data.size());
+  for (size_t i = 0; i < data.size(); ++i) features[i] = static_cast<float>(i);  // a decision's feature: its index
+  nrns::WalkDataConfig c;
+  c.depth_width = 80;
+  c.depth_height = 60;
+  const auto walks = nrns::walkNodes(data, features, 1, c);
+  ASSERT_EQ(walks.size(), data.trajectories().size());
+  size_t first = 0, valid = 0, invalid = 0;
+  for (size_t k = 0; k < walks.size(); ++k) {
+    const demos::Trajectory& t = data.trajectories()[k];
+    const std::vector<size_t> steps = nrns::nodeSteps(t.decisions.size(), c.node_every);
+    ASSERT_EQ(walks[k].size(), steps.size());
+    for (size_t n = 0; n < steps.size(); ++n) {
+      EXPECT_EQ(walks[k][n].pose.position, t.decisions[steps[n]].pose.position);
+      EXPECT_EQ(walks[k][n].feature, std::vector<float>({static_cast<float>(first + steps[n])}));
+      ASSERT_EQ(walks[k][n].ghosts.size(), 10u);  // nine directions and the turn-around
+      for (const nrns::Ghost& g : walks[k][n].ghosts) (g.valid ? valid : invalid)++;
+    }
+    first += t.decisions.size();
+  }
+  EXPECT_GT(valid, 0u);
+  EXPECT_GT(invalid, 0u);  // homes have walls
+
+  const auto geodesics = nrns::homeGeodesics(data);
+  const std::vector<nrns::GraphSample> graphs = nrns::graphSamples(data, walks, geodesics);
+  ASSERT_FALSE(graphs.empty());
+  float best = 0.0f;
+  for (const nrns::GraphSample& s : graphs) {
+    ASSERT_LT(s.goal, walks.size());
+    ASSERT_EQ(s.labels.size(), s.graph.ghost_of_node.size());
+    for (float l : s.labels) {
+      ASSERT_GE(l, 0.0f);
+      ASSERT_LE(l, 1.0f);
+      best = std::max(best, l);
+    }
+  }
+  EXPECT_GT(best, 0.8f);  // a ghost of a walk's last node, about 1 m from its goal
+
+  const std::vector<nrns::PairSample> pairs = nrns::pairSamples(data, geodesics);
+  size_t near = 0;
+  for (const nrns::PairSample& p : pairs) {
+    ASSERT_LT(p.decision, data.size());
+    near += p.label.near ? 1 : 0;
+  }
+  EXPECT_GT(near, 0u);
+  EXPECT_LT(near, pairs.size());
+  EXPECT_THROW(nrns::walkNodes(data, std::vector<float>(3), 1, c), Error);
+}
