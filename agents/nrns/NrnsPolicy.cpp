@@ -43,6 +43,11 @@ void NrnsPolicy::queueMoveTo(size_t g, const sim::Pose& pose) {
 }
 
 sim::Action NrnsPolicy::act(const cv::Mat& rgb, const cv::Mat& depth, const sim::Pose& pose, bool collided) {
+  struct Nest {
+    int& n;
+    ~Nest() { --n; }
+  } nest{++nesting_};
+  if (nesting_ == 1) decisions_ = 0;
   local_.add(depth, pose);
   if (collided && phase_ == Phase::Move) {
     queue_.clear();  // walked into something: decide again from here
@@ -82,6 +87,10 @@ sim::Action NrnsPolicy::act(const cv::Mat& rgb, const cv::Mat& depth, const sim:
 }
 
 sim::Action NrnsPolicy::decide(const cv::Mat& rgb, const cv::Mat& depth, const sim::Pose& pose, bool blocked) {
+  // Decisions that lead nowhere from here (a backtrack target the map walls
+  // off, a ghost where the agent stands) may chain; after a few, turn and
+  // look again instead of deciding without moving.
+  if (++decisions_ > 4) return sim::Action::TurnLeft;
   const std::vector<float> feature = nets_->encode(rgb);
   current_ = graph_.addExplored(pose, feature);
   if (nets_->switchProbability(feature, goal_) >= config_.switch_threshold) {

@@ -89,6 +89,8 @@ class NrnsPolicy {
   size_t target_ghost_ = 0;
   Eigen::Vector3f target_ = Eigen::Vector3f::Zero();  ///< backtrack node or last-mile point
   int phase_steps_ = 0;
+  int nesting_ = 0;    ///< act() calls in progress (decide re-enters it)
+  int decisions_ = 0;  ///< decisions taken for the current action
 };
 
 }  // namespace navbench::nrns
