@@ -6,8 +6,12 @@
 #include "sim/Pose.h"
 #include "sim/Renderer.h"
 
-#include <Eigen/Core>
+#include "core/Error.h"
 
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <algorithm>
 #include <cmath>
 
 namespace navbench::agents {
@@ -38,6 +42,35 @@ inline Projection project(const Eigen::Vector3f& p, const sim::Pose& pose, float
   out.u = 0.5 * camera.width + f * d.dot(right) / out.z;
   out.v = 0.5 * camera.height - f * d.y() / out.z;
   return out;
+}
+
+/// Back-projects a depth image (CV_32FC1 meters along the optical axis, 0 =
+/// nothing) taken with `camera`'s field of view (its size is the image's):
+/// for the pixels at the centres of a
+/// samples_w x samples_h grid that hit something within max_depth, calls
+/// fn(right_slope, up_slope, z): the pixel ray's right and up offsets per
+/// meter along the optical axis, and its depth z, so the point lies z *
+/// right_slope right of the axis and z * up_slope above the camera. Throws
+/// navbench::Error naming `what` for another image type.
+template <typename Fn>
+void forEachDepthPoint(const cv::Mat& depth, sim::CameraSpec camera, int samples_w, int samples_h, float max_depth,
+                       const char* what, Fn&& fn) {
+  if (depth.empty() || depth.type() != CV_32FC1)
+    fail("{}: depth must be a non-empty CV_32FC1 image, got {}x{} of type {}", what, depth.cols, depth.rows,
+         depth.type());
+  camera.width = depth.cols;
+  camera.height = depth.rows;
+  const double f = focalPixels(camera);
+  const int sw = std::min(samples_w, depth.cols), sh = std::min(samples_h, depth.rows);
+  for (int j = 0; j < sh; ++j) {
+    const double v = (j + 0.5) * depth.rows / sh;  // the sample's pixel centre
+    for (int i = 0; i < sw; ++i) {
+      const double u = (i + 0.5) * depth.cols / sw;
+      const float z = depth.at<float>(static_cast<int>(v), static_cast<int>(u));
+      if (!(z > 0.0f) || z > max_depth) continue;
+      fn((u - 0.5 * depth.cols) / f, (0.5 * depth.rows - v) / f, z);
+    }
+  }
 }
 
 /// True when `p` lies right of the heading of `pose` (seen from above).

@@ -27,12 +27,16 @@ bool canStep(const cv::Mat& passable, int x, int y, int k) {
   return k < 4 || (passable.at<uint8_t>(y, nx) && passable.at<uint8_t>(ny, x));
 }
 
+void requireGrid(const cv::Mat& passable, const char* what) {
+  if (passable.empty() || passable.type() != CV_8UC1)
+    fail("{}: the grid must be a non-empty CV_8U image, got {}x{} of type {}", what, passable.cols, passable.rows,
+         passable.type());
+}
+
 }  // namespace
 
 cv::Mat gridDistances(const cv::Mat& passable, const std::vector<cv::Point>& sources) {
-  if (passable.empty() || passable.type() != CV_8UC1)
-    fail("gridDistances: the grid must be a non-empty CV_8U image, got {}x{} of type {}", passable.cols,
-         passable.rows, passable.type());
+  requireGrid(passable, "gridDistances");
   cv::Mat dist(passable.size(), CV_32F, cv::Scalar(kInf));
   using Item = std::pair<float, int>;  // distance, y * cols + x
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
@@ -61,9 +65,7 @@ cv::Mat gridDistances(const cv::Mat& passable, const std::vector<cv::Point>& sou
 }
 
 cv::Mat fastMarching(const cv::Mat& passable, const std::vector<cv::Point>& sources) {
-  if (passable.empty() || passable.type() != CV_8UC1)
-    fail("fastMarching: the grid must be a non-empty CV_8U image, got {}x{} of type {}", passable.cols,
-         passable.rows, passable.type());
+  requireGrid(passable, "fastMarching");
   cv::Mat t(passable.size(), CV_32F, cv::Scalar(kInf));
   cv::Mat frozen(passable.size(), CV_8U, cv::Scalar(0));
   using Item = std::pair<float, int>;

@@ -303,7 +303,8 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);
-  for (auto& row : outcome.table) row.agent = rowLabel(row.agent, readRunConfig(dir.path()));
+  const RunConfig labels = readRunConfig(dir.path());  // what the table command reads too
+  for (auto& row : outcome.table) row.agent = rowLabel(row.agent, labels);
   metrics::writeSummary(dir.path(), outcome.records);
   writeTables(dir.path(), outcome.table);
   return outcome;

@@ -61,6 +61,17 @@ void readBlock(const YAML::Node& block, const std::string& where, const std::str
   }
 }
 
+/// A model's float fields by name, pointing into `model`.
+template <typename Model>
+std::map<std::string, float*> fieldPointers(Model& model, const std::vector<sim::NoiseField<Model>>& fields) {
+  std::map<std::string, float*> out;
+  for (const auto& f : fields) out[f.name] = &(model.*f.member);
+  return out;
+}
+
+/// Shortest round-trip decimals (0.0775f as 0.0775, not 0.07750000357).
+std::string shortest(float v) { return fmt::format("{}", v); }
+
 }  // namespace
 
 bool SimSettings::isDefault() const { return sliding && !actuation.active() && !pose.active(); }
@@ -80,21 +91,9 @@ SimSettings parseSimSettings(const std::string& yaml_text, const std::string& wh
     if (key == "sliding") {
       s.sliding = readBool(kv.second, where, key);
     } else if (key == "actuation_noise") {
-      sim::ActuationNoise& a = s.actuation;
-      readBlock(kv.second, where, key,
-                {{"forward_mean_m", &a.forward_mean_m},
-                 {"forward_std_m", &a.forward_std_m},
-                 {"lateral_mean_m", &a.lateral_mean_m},
-                 {"lateral_std_m", &a.lateral_std_m},
-                 {"forward_yaw_mean_deg", &a.forward_yaw_mean_deg},
-                 {"forward_yaw_std_deg", &a.forward_yaw_std_deg},
-                 {"turn_mean_deg", &a.turn_mean_deg},
-                 {"turn_std_deg", &a.turn_std_deg},
-                 {"turn_translation_std_m", &a.turn_translation_std_m}});
+      readBlock(kv.second, where, key, fieldPointers(s.actuation, sim::actuationFields()));
     } else if (key == "pose_noise") {
-      sim::PoseNoise& p = s.pose;
-      readBlock(kv.second, where, key, {{"position_std_m", &p.position_std_m}, {"yaw_std_deg", &p.yaw_std_deg}},
-                {{"accumulate", &p.accumulate}});
+      readBlock(kv.second, where, key, fieldPointers(s.pose, sim::poseFields()), {{"accumulate", &s.pose.accumulate}});
     } else {
       fail("{}: unknown field '{}' (known: sliding, actuation_noise, pose_noise)", where, key);
     }
@@ -115,46 +114,24 @@ SimSettings readSimSettings(const std::string& file) {
 }
 
 YAML::Node simSettingsNode(const SimSettings& s) {
-  // Shortest round-trip decimals (0.1f as 0.1), as config.yaml writes numbers.
-  const auto num = [](float v) { return fmt::format("{}", v); };
   YAML::Node n(YAML::NodeType::Map);
   n["sliding"] = s.sliding;
   YAML::Node a(YAML::NodeType::Map);
-  a["forward_mean_m"] = num(s.actuation.forward_mean_m);
-  a["forward_std_m"] = num(s.actuation.forward_std_m);
-  a["lateral_mean_m"] = num(s.actuation.lateral_mean_m);
-  a["lateral_std_m"] = num(s.actuation.lateral_std_m);
-  a["forward_yaw_mean_deg"] = num(s.actuation.forward_yaw_mean_deg);
-  a["forward_yaw_std_deg"] = num(s.actuation.forward_yaw_std_deg);
-  a["turn_mean_deg"] = num(s.actuation.turn_mean_deg);
-  a["turn_std_deg"] = num(s.actuation.turn_std_deg);
-  a["turn_translation_std_m"] = num(s.actuation.turn_translation_std_m);
+  for (const auto& f : sim::actuationFields()) a[f.name] = shortest(s.actuation.*f.member);
   n["actuation_noise"] = a;
   YAML::Node p(YAML::NodeType::Map);
-  p["position_std_m"] = num(s.pose.position_std_m);
-  p["yaw_std_deg"] = num(s.pose.yaw_std_deg);
+  for (const auto& f : sim::poseFields()) p[f.name] = shortest(s.pose.*f.member);
   p["accumulate"] = s.pose.accumulate;
   n["pose_noise"] = p;
   return n;
 }
 
 std::string simSettingsJson(const SimSettings& s) {
-  const sim::ActuationNoise& a = s.actuation;
-  const sim::PoseNoise& p = s.pose;
-  // Shortest round-trip decimals: 0.0775f as 0.0775, not 0.07750000357.
-  const auto num = [](float v) { return std::stod(fmt::format("{}", v)); };
   nlohmann::json j;
   j["sliding"] = s.sliding;
-  j["actuation_noise"] = {{"forward_mean_m", num(a.forward_mean_m)},
-                          {"forward_std_m", num(a.forward_std_m)},
-                          {"lateral_mean_m", num(a.lateral_mean_m)},
-                          {"lateral_std_m", num(a.lateral_std_m)},
-                          {"forward_yaw_mean_deg", num(a.forward_yaw_mean_deg)},
-                          {"forward_yaw_std_deg", num(a.forward_yaw_std_deg)},
-                          {"turn_mean_deg", num(a.turn_mean_deg)},
-                          {"turn_std_deg", num(a.turn_std_deg)},
-                          {"turn_translation_std_m", num(a.turn_translation_std_m)}};
-  j["pose_noise"] = {{"position_std_m", num(p.position_std_m)}, {"yaw_std_deg", num(p.yaw_std_deg)}, {"accumulate", p.accumulate}};
+  for (const auto& f : sim::actuationFields()) j["actuation_noise"][f.name] = std::stod(shortest(s.actuation.*f.member));
+  for (const auto& f : sim::poseFields()) j["pose_noise"][f.name] = std::stod(shortest(s.pose.*f.member));
+  j["pose_noise"]["accumulate"] = s.pose.accumulate;
   return j.dump();
 }
 

@@ -22,18 +22,55 @@ Eigen::Vector3f toWorld(float yaw, float forward, float right) {
 
 }  // namespace
 
-bool ActuationNoise::active() const {
-  return forward_mean_m != 0.0f || forward_std_m > 0.0f || lateral_mean_m != 0.0f || lateral_std_m > 0.0f ||
-         forward_yaw_mean_deg != 0.0f || forward_yaw_std_deg > 0.0f || turn_mean_deg != 0.0f || turn_std_deg > 0.0f ||
-         turn_translation_std_m > 0.0f;
+const std::vector<NoiseField<ActuationNoise>>& actuationFields() {
+  using A = ActuationNoise;
+  static const std::vector<NoiseField<A>> fields = {
+      {"forward_mean_m", &A::forward_mean_m, false},           {"forward_std_m", &A::forward_std_m, true},
+      {"lateral_mean_m", &A::lateral_mean_m, false},           {"lateral_std_m", &A::lateral_std_m, true},
+      {"forward_yaw_mean_deg", &A::forward_yaw_mean_deg, false}, {"forward_yaw_std_deg", &A::forward_yaw_std_deg, true},
+      {"turn_mean_deg", &A::turn_mean_deg, false},             {"turn_std_deg", &A::turn_std_deg, true},
+      {"turn_translation_std_m", &A::turn_translation_std_m, true}};
+  return fields;
 }
 
-bool ActuationNoise::operator==(const ActuationNoise& o) const {
-  return forward_mean_m == o.forward_mean_m && forward_std_m == o.forward_std_m && lateral_mean_m == o.lateral_mean_m &&
-         lateral_std_m == o.lateral_std_m && forward_yaw_mean_deg == o.forward_yaw_mean_deg &&
-         forward_yaw_std_deg == o.forward_yaw_std_deg && turn_mean_deg == o.turn_mean_deg &&
-         turn_std_deg == o.turn_std_deg && turn_translation_std_m == o.turn_translation_std_m;
+const std::vector<NoiseField<PoseNoise>>& poseFields() {
+  static const std::vector<NoiseField<PoseNoise>> fields = {{"position_std_m", &PoseNoise::position_std_m, true},
+                                                            {"yaw_std_deg", &PoseNoise::yaw_std_deg, true}};
+  return fields;
 }
+
+namespace {
+
+template <typename Model>
+bool anyActive(const Model& m, const std::vector<NoiseField<Model>>& fields) {
+  for (const auto& f : fields)
+    if (f.spread ? m.*f.member > 0.0f : m.*f.member != 0.0f) return true;
+  return false;
+}
+
+template <typename Model>
+bool sameFields(const Model& a, const Model& b, const std::vector<NoiseField<Model>>& fields) {
+  for (const auto& f : fields)
+    if (a.*f.member != b.*f.member) return false;
+  return true;
+}
+
+template <typename Model>
+void validateFields(const Model& m, const std::vector<NoiseField<Model>>& fields, const char* where) {
+  for (const auto& f : fields) {
+    const float v = m.*f.member;
+    if (f.spread) {
+      requireStd(v, where, f.name);
+    } else if (!std::isfinite(v)) {
+      fail("{}: {} must be finite, got {}", where, f.name, v);
+    }
+  }
+}
+
+}  // namespace
+
+bool ActuationNoise::active() const { return anyActive(*this, actuationFields()); }
+bool ActuationNoise::operator==(const ActuationNoise& o) const { return sameFields(*this, o, actuationFields()); }
 
 float truncatedGaussian(SeededRng& rng, float mean, float std) {
   if (!(std > 0.0f)) return mean;
@@ -42,27 +79,11 @@ float truncatedGaussian(SeededRng& rng, float mean, float std) {
   return mean + static_cast<float>(z) * std;
 }
 
-bool PoseNoise::active() const { return position_std_m > 0.0f || yaw_std_deg > 0.0f; }
+bool PoseNoise::active() const { return anyActive(*this, poseFields()); }
+bool PoseNoise::operator==(const PoseNoise& o) const { return sameFields(*this, o, poseFields()) && accumulate == o.accumulate; }
 
-bool PoseNoise::operator==(const PoseNoise& o) const {
-  return position_std_m == o.position_std_m && yaw_std_deg == o.yaw_std_deg && accumulate == o.accumulate;
-}
-
-void validate(const ActuationNoise& n, const char* where) {
-  for (const auto& [v, field] : {std::pair{n.forward_mean_m, "forward_mean_m"}, {n.lateral_mean_m, "lateral_mean_m"},
-                                 {n.forward_yaw_mean_deg, "forward_yaw_mean_deg"}, {n.turn_mean_deg, "turn_mean_deg"}})
-    if (!std::isfinite(v)) fail("{}: {} must be finite, got {}", where, field, v);
-  requireStd(n.forward_std_m, where, "forward_std_m");
-  requireStd(n.lateral_std_m, where, "lateral_std_m");
-  requireStd(n.forward_yaw_std_deg, where, "forward_yaw_std_deg");
-  requireStd(n.turn_std_deg, where, "turn_std_deg");
-  requireStd(n.turn_translation_std_m, where, "turn_translation_std_m");
-}
-
-void validate(const PoseNoise& n, const char* where) {
-  requireStd(n.position_std_m, where, "position_std_m");
-  requireStd(n.yaw_std_deg, where, "yaw_std_deg");
-}
+void validate(const ActuationNoise& n, const char* where) { validateFields(n, actuationFields(), where); }
+void validate(const PoseNoise& n, const char* where) { validateFields(n, poseFields(), where); }
 
 void PoseOdometry::reset(const PoseNoise& noise, const Pose& start, uint64_t seed) {
   noise_ = noise;

@@ -9,6 +9,7 @@
 #include "core/SeededRng.h"
 
 #include <cstdint>
+#include <vector>
 
 namespace navbench::sim {
 
@@ -40,6 +41,16 @@ struct ActuationNoise {
   bool operator==(const ActuationNoise& o) const;
 };
 
+/// One float field of a noise model, by the name config files give it.
+template <typename Model>
+struct NoiseField {
+  const char* name;
+  float Model::*member;
+  bool spread;  ///< a standard deviation (>= 0), else a mean (any finite value)
+};
+/// Every field of ActuationNoise, in the order config files list them.
+const std::vector<NoiseField<ActuationNoise>>& actuationFields();
+
 /// A draw of N(mean, std) truncated at mean +- 3 std (rejection, so the same
 /// seed gives the same draws everywhere); `mean` without a draw when std is 0.
 float truncatedGaussian(SeededRng& rng, float mean, float std);
@@ -58,6 +69,8 @@ struct PoseNoise {
   bool active() const;
   bool operator==(const PoseNoise& o) const;
 };
+/// PoseNoise's float fields (`accumulate` apart), in config order.
+const std::vector<NoiseField<PoseNoise>>& poseFields();
 
 /// Throws navbench::Error naming `where` and the field when a term is
 /// negative or not finite.

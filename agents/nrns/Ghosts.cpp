@@ -9,42 +9,41 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 
 namespace navbench::nrns {
 
 cv::Mat egocentricMap(const cv::Mat& depth, const EgoMapConfig& c) {
-  if (depth.empty() || depth.type() != CV_32FC1)
-    fail("NRNS ego map: depth must be a non-empty CV_32FC1 image, got {}x{} of type {}", depth.cols, depth.rows,
-         depth.type());
   cv::Mat map(c.size, c.size, CV_8U, cv::Scalar(kUnseen));
-  sim::CameraSpec camera = c.camera;
-  camera.width = depth.cols;
-  camera.height = depth.rows;
-  const double f = agents::focalPixels(camera);
-  const int sw = std::min(c.sample_width, depth.cols), sh = std::min(c.sample_height, depth.rows);
   const double half = 0.5 * c.size;
-  for (int j = 0; j < sh; ++j) {
-    const double v = (j + 0.5) * depth.rows / sh;  // the sample's pixel centre
-    for (int i = 0; i < sw; ++i) {
-      const double u = (i + 0.5) * depth.cols / sw;
-      const float z = depth.at<float>(static_cast<int>(v), static_cast<int>(u));
-      if (!(z > 0.0f) || z > c.max_depth_m) continue;
-      const double right = (u - 0.5 * depth.cols) / f * z;
-      const double up = (0.5 * depth.rows - v) / f * z;
-      const double height = c.camera_height_m + up;
-      const int col = static_cast<int>(std::floor(half + right / c.cell_m));
-      const int row = static_cast<int>(std::floor(half - z / c.cell_m));
-      if (col < 0 || row < 0 || col >= c.size || row >= c.size) continue;
-      uint8_t& cell = map.at<uint8_t>(row, col);
-      if (height >= c.min_height_m && height <= c.max_height_m) {
-        cell = kObstacle;
-      } else if (cell == kUnseen) {
-        cell = kSeen;
-      }
-    }
-  }
+  agents::forEachDepthPoint(depth, c.camera, c.sample_width, c.sample_height, c.max_depth_m, "NRNS ego map",
+                            [&](double right_slope, double up_slope, float z) {
+    const double height = c.camera_height_m + up_slope * z;
+    const int col = static_cast<int>(std::floor(half + right_slope * z / c.cell_m));
+    const int row = static_cast<int>(std::floor(half - z / c.cell_m));
+    if (col < 0 || row < 0 || col >= c.size || row >= c.size) return;
+    markCell(map.at<uint8_t>(row, col), height >= c.min_height_m && height <= c.max_height_m);
+  });
   return map;
 }
+
+namespace {
+
+/// Fast marching from the centre of an empty size x size map: the ratio's
+/// denominator, so that the method's small directional bias cancels. The
+/// same for every node, so made once per size (agents share it across
+/// threads).
+const cv::Mat& openMarch(int size) {
+  static std::mutex mutex;
+  static std::map<int, cv::Mat> made;
+  std::lock_guard<std::mutex> lock(mutex);
+  cv::Mat& m = made[size];
+  if (m.empty()) m = agents::fastMarching(cv::Mat(size, size, CV_8U, cv::Scalar(255)), {cv::Point(size / 2, size / 2)});
+  return m;
+}
+
+}  // namespace
 
 std::vector<Ghost> ghostsOf(const cv::Mat& egomap, float cell_m, const GhostConfig& g) {
   if (egomap.empty() || egomap.type() != CV_8UC1 || egomap.rows != egomap.cols)
@@ -59,9 +58,7 @@ std::vector<Ghost> ghostsOf(const cv::Mat& egomap, float cell_m, const GhostConf
   const cv::Point agent(egomap.cols / 2, egomap.rows / 2);
   passable.at<uint8_t>(agent) = 255;
   const cv::Mat dist = agents::fastMarching(passable, {agent});
-  // The same march on an empty map: the ratio's denominator, so that fast
-  // marching's small directional bias cancels.
-  const cv::Mat open = agents::fastMarching(cv::Mat(egomap.size(), CV_8U, cv::Scalar(255)), {agent});
+  const cv::Mat& open = openMarch(egomap.rows);
   const float inf = std::numeric_limits<float>::infinity();
   // Walking over obstacle-free distance to the point `range` out along `angle`.
   const auto ratio = [&](float angle, float range) {

@@ -22,6 +22,15 @@ namespace navbench::nrns {
 /// The egocentric map's cells.
 enum : uint8_t { kUnseen = 0, kSeen = 1, kObstacle = 2 };
 
+/// A depth point falls in `cell`: an obstacle wins over seen floor.
+inline void markCell(uint8_t& cell, bool obstacle) {
+  if (obstacle) {
+    cell = kObstacle;
+  } else if (cell == kUnseen) {
+    cell = kSeen;
+  }
+}
+
 struct EgoMapConfig {
   float cell_m = 0.05f;       ///< NRNS: 5 cm
   int size = 240;             ///< cells a side (12 m); the agent at the centre, facing row 0

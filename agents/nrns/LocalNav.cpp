@@ -25,38 +25,21 @@ cv::Point LocalMap::cellOf(const Eigen::Vector3f& p) const {
 }
 
 void LocalMap::add(const cv::Mat& depth, const sim::Pose& pose) {
-  if (depth.empty() || depth.type() != CV_32FC1)
-    fail("NRNS local map: depth must be a non-empty CV_32FC1 image, got {}x{} of type {}", depth.cols, depth.rows,
-         depth.type());
   pose.requireFinite("NRNS local map");
   if (!centred_) {
     origin_ = pose.position;
     centred_ = true;
   }
-  sim::CameraSpec camera = config_.camera;
-  camera.width = depth.cols;
-  camera.height = depth.rows;
-  const double f = agents::focalPixels(camera);
   const Eigen::Vector3f fwd = pose.forward(), right(-fwd.z(), 0.0f, fwd.x());
-  const int sw = std::min(config_.sample_width, depth.cols), sh = std::min(config_.sample_height, depth.rows);
-  for (int j = 0; j < sh; ++j) {
-    const double v = (j + 0.5) * depth.rows / sh;
-    for (int i = 0; i < sw; ++i) {
-      const double u = (i + 0.5) * depth.cols / sw;
-      const float z = depth.at<float>(static_cast<int>(v), static_cast<int>(u));
-      if (!(z > 0.0f) || z > config_.max_depth_m) continue;
-      const float r = static_cast<float>((u - 0.5 * depth.cols) / f) * z;
-      const float height = config_.camera_height_m + static_cast<float>((0.5 * depth.rows - v) / f) * z;
-      const cv::Point c = cellOf(pose.position + fwd * z + right * r);
-      if (c.x < 0 || c.y < 0 || c.x >= config_.size || c.y >= config_.size) continue;
-      uint8_t& cell = cells_.at<uint8_t>(c);
-      if (height >= config_.min_height_m && height <= config_.max_height_m) {
-        cell = kObstacle;
-      } else if (cell == kUnseen) {
-        cell = kSeen;
-      }
-    }
-  }
+  const LocalMapConfig& c = config_;
+  agents::forEachDepthPoint(depth, c.camera, c.sample_width, c.sample_height, c.max_depth_m, "NRNS local map",
+                            [&](double right_slope, double up_slope, float z) {
+    const float r = static_cast<float>(right_slope) * z;
+    const float height = c.camera_height_m + static_cast<float>(up_slope) * z;
+    const cv::Point cell = cellOf(pose.position + fwd * z + right * r);
+    if (cell.x < 0 || cell.y < 0 || cell.x >= c.size || cell.y >= c.size) return;
+    markCell(cells_.at<uint8_t>(cell), height >= c.min_height_m && height <= c.max_height_m);
+  });
 }
 
 cv::Mat LocalMap::passable() const {

@@ -53,7 +53,6 @@ struct PlannerConfig {
   float turn_threshold_deg = 10.0f;  ///< turn when the heading is this far off
   float arrive_m = 0.15f;            ///< done within this of the target
   float lookahead_m = 0.25f;         ///< aim at the point this far down the path
-  float turn_deg = kProtocol.turn_deg;
 };
 
 /// One planning step: the action that walks from `pose` towards `target` on

@@ -50,8 +50,8 @@ struct NrnsPolicyConfig {
   float switch_threshold = 0.55f;
   int last_mile_steps = 100;
   int backtrack_steps = 50;
-  float forward_step_m = 0.25f;
-  float turn_deg = 15.0f;
+  float forward_step_m = kProtocol.forward_step_m;
+  float turn_deg = kProtocol.turn_deg;
   EgoMapConfig ego;       ///< ghost validity's map (the wall band)
   GhostConfig ghosts;
   LocalMapConfig local;   ///< backtracking and the last mile (25-150 cm)

@@ -3,6 +3,7 @@
 // paths, and the selection cost worked out for a known ghost.
 #include "agents/nrns/TopoGraph.h"
 #include "core/Error.h"
+#include "support/TestScenes.h"
 
 #include <gtest/gtest.h>
 
@@ -13,12 +14,7 @@ using V = Eigen::Vector3f;
 
 namespace {
 
-sim::Pose at(float x, float z, float yaw = 0.0f) {
-  sim::Pose p;
-  p.position = V(x, 0, z);
-  p.yaw = yaw;
-  return p;
-}
+sim::Pose at(float x, float z, float yaw = 0.0f) { return navbench::testing::floorPose(x, z, yaw); }
 
 }  // namespace
 

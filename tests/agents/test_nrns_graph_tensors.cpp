@@ -1,6 +1,7 @@
 // The distance network's input built from a graph, by hand.
 #include "agents/nrns/GraphTensors.h"
 #include "core/Error.h"
+#include "support/TestScenes.h"
 
 #include <gtest/gtest.h>
 
@@ -11,12 +12,7 @@ using V = Eigen::Vector3f;
 
 namespace {
 
-sim::Pose at(float x, float z, float yaw = 0.0f) {
-  sim::Pose p;
-  p.position = V(x, 0, z);
-  p.yaw = yaw;
-  return p;
-}
+sim::Pose at(float x, float z, float yaw = 0.0f) { return navbench::testing::floorPose(x, z, yaw); }
 
 }  // namespace
 

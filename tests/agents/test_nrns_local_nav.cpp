@@ -19,13 +19,11 @@ namespace fx = navbench::testing;
 namespace {
 
 std::unique_ptr<sim::Simulator> renderingSim(sim::Scene scene) {
-  auto shared = fx::share(std::move(scene));
-  auto world = std::make_shared<const sim::CollisionWorld>(*shared);
-  sim::SimulatorConfig config;
+  sim::SimulatorConfig config;  // depth only, small
   config.camera.width = 160;
   config.camera.height = 120;
   config.rgb = false;
-  return std::make_unique<sim::Simulator>(shared, world, config);
+  return fx::simulatorOf(std::move(scene), config);
 }
 
 }  // namespace

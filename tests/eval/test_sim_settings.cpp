@@ -11,6 +11,7 @@
 #include "core/Error.h"
 
 #include "eval/EvalTestData.h"
+#include "support/TestFiles.h"
 
 #include <gtest/gtest.h>
 
@@ -35,12 +36,7 @@ namespace {
 
 fs::path freshDir(const std::string& name) { return navbench::testing::freshTestDir("sim_settings_test", name); }
 
-std::string readFile(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+std::string readFile(const fs::path& p) { return navbench::testing::fileBytes(p); }
 
 std::string errorOf(const std::string& yaml) {
   try {

@@ -27,20 +27,10 @@ constexpr float kRadius = 0.1f;
 // A N(0, 1) truncated at +-3 has standard deviation sqrt(1 - 6 phi(3) / (2 Phi(3) - 1)).
 const double kTruncatedStd = std::sqrt(1.0 - 6.0 * 0.0044318484 / 0.9973002039);
 
-std::unique_ptr<sim::Simulator> motionSim(sim::Scene scene, const sim::SimulatorConfig& base = {}) {
-  auto shared = fx::share(std::move(scene));
-  auto world = std::make_shared<const sim::CollisionWorld>(*shared);
-  sim::SimulatorConfig config = base;
-  config.render = false;
-  return std::make_unique<sim::Simulator>(shared, world, config);
+std::unique_ptr<sim::Simulator> motionSim(sim::Scene scene, const sim::SimulatorConfig& config = {}) {
+  return fx::motionSimulator(std::move(scene), config);
 }
-
-sim::Pose pose(float x, float z, float yaw) {
-  sim::Pose p;
-  p.position = V(x, 0, z);
-  p.yaw = yaw;
-  return p;
-}
+sim::Pose pose(float x, float z, float yaw) { return fx::floorPose(x, z, yaw); }
 
 /// Mean and standard deviation of a sample.
 struct Moments {

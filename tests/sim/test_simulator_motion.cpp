@@ -21,20 +21,8 @@ namespace {
 constexpr float kStep = 0.25f;
 constexpr float kTurn = sim::kPi / 12;  // 15 degrees
 
-std::unique_ptr<sim::Simulator> motionSim(sim::Scene scene) {
-  auto shared = fx::share(std::move(scene));
-  auto world = std::make_shared<const sim::CollisionWorld>(*shared);
-  sim::SimulatorConfig config;
-  config.render = false;
-  return std::make_unique<sim::Simulator>(shared, world, config);
-}
-
-sim::Pose pose(float x, float z, float yaw) {
-  sim::Pose p;
-  p.position = V(x, 0, z);
-  p.yaw = yaw;
-  return p;
-}
+std::unique_ptr<sim::Simulator> motionSim(sim::Scene scene) { return fx::motionSimulator(std::move(scene)); }
+sim::Pose pose(float x, float z, float yaw) { return fx::floorPose(x, z, yaw); }
 
 }  // namespace
 

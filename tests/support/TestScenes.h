@@ -3,7 +3,9 @@
 // doorway widths and pillar positions, so assertions can be computed by hand.
 #include "scenes/HomeGenerator.h"
 #include "scenes/MeshBuilder.h"
+#include "sim/CollisionWorld.h"
 #include "sim/Scene.h"
+#include "sim/Simulator.h"
 
 #include <opencv2/imgproc.hpp>
 
@@ -91,6 +93,27 @@ inline bool clearSpot(const scenes::HomeLayout& l, float x, float z, float margi
 
 inline std::shared_ptr<const sim::Scene> share(sim::Scene s) {
   return std::make_shared<const sim::Scene>(std::move(s));
+}
+
+/// A pose on the floor (y = 0) at (x, z), heading `yaw` radians.
+inline sim::Pose floorPose(float x, float z, float yaw = 0.0f) {
+  sim::Pose p;
+  p.position = Eigen::Vector3f(x, 0, z);
+  p.yaw = yaw;
+  return p;
+}
+
+/// A simulator of `scene` with its own collision world, as `config` says.
+inline std::unique_ptr<sim::Simulator> simulatorOf(sim::Scene scene, const sim::SimulatorConfig& config = {}) {
+  auto shared = share(std::move(scene));
+  auto world = std::make_shared<const sim::CollisionWorld>(*shared);
+  return std::make_unique<sim::Simulator>(shared, world, config);
+}
+
+/// The same without rendering: motion only.
+inline std::unique_ptr<sim::Simulator> motionSimulator(sim::Scene scene, sim::SimulatorConfig config = {}) {
+  config.render = false;
+  return simulatorOf(std::move(scene), config);
 }
 
 }  // namespace navbench::testing
