@@ -74,6 +74,10 @@ class PrivilegedInfo {
   /// The geodesic path from the agent's feet to the goal (meters; empty
   /// when the goal is unreachable).
   virtual std::vector<Eigen::Vector3f> shortestPathToGoal() = 0;
+  /// Shortest walking distance (meters) between two points of the episode's
+  /// home; +inf when either lies off the navigable floor or nothing joins
+  /// them (NRNS's navmesh check of a ghost: nrns+navmesh).
+  virtual double geodesicBetween(const Eigen::Vector3f& from, const Eigen::Vector3f& to) = 0;
 };
 
 /// The agent's true pose, for agents whose AgentInfo says uses_pose (as

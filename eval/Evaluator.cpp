@@ -48,6 +48,9 @@ class EpisodePrivileged final : public agents::PrivilegedInfo {
   sim::Action shortestPathAction() override { return follower_.nextAction(sim_.pose(), goal_); }
   sim::Pose pose() override { return sim_.pose(); }
   std::vector<Eigen::Vector3f> shortestPathToGoal() override { return geodesic_.path(sim_.pose().position, goal_).points; }
+  double geodesicBetween(const Eigen::Vector3f& from, const Eigen::Vector3f& to) override {
+    return geodesic_.distance(from, to);
+  }
 
  private:
   const sim::Simulator& sim_;

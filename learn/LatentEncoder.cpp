@@ -8,6 +8,7 @@
 #include "learn/TorchThreads.h"
 
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <torch/torch.h>
 
 #include <cstring>
@@ -157,6 +158,39 @@ std::vector<float> encodeAll(const BatchSource& source, LatentEncoder& encoder, 
     done += b.count();
     stageProgress(stage, done, n, t0);
   }
+  return out;
+}
+
+std::vector<float> encodeAllCached(const BatchSource& source, LatentEncoder& encoder, const std::string& cache,
+                                   int workers, const char* stage) {
+  const size_t n = source.size() * static_cast<size_t>(encoder.dimension());
+  if (fs::exists(cache)) return readFloats(cache, n);
+  std::vector<float> out = encodeAll(source, encoder, 64, workers, stage);
+  writeFloats(cache, out);
+  return out;
+}
+
+std::vector<float> encodeFrames(LatentEncoder& encoder, const std::vector<const cv::Mat*>& rgb, const char* who) {
+  ImageBatch b;
+  b.width = encoder.width();
+  b.height = encoder.height();
+  const size_t plane = static_cast<size_t>(b.width) * static_cast<size_t>(b.height);
+  b.samples.resize(rgb.size());
+  b.rgbd.assign(rgb.size() * 4 * plane, 0.0f);
+  cv::Mat small;
+  for (size_t k = 0; k < rgb.size(); ++k) {
+    if (rgb[k]->type() != CV_8UC3) fail("{}: expected a CV_8UC3 RGB frame", who);
+    cv::resize(*rgb[k], small, cv::Size(b.width, b.height), 0, 0, cv::INTER_AREA);
+    for (int y = 0; y < b.height; ++y) {
+      const cv::Vec3b* row = small.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < b.width; ++x)
+        for (int c = 0; c < 3; ++c)
+          b.rgbd[k * 4 * plane + static_cast<size_t>(c) * plane + static_cast<size_t>(y * b.width + x)] =
+              static_cast<float>(row[x][c]) / 255.0f;
+    }
+  }
+  std::vector<float> out;
+  encoder.encode(b, out);
   return out;
 }
 

@@ -14,6 +14,10 @@
 #include <string>
 #include <vector>
 
+namespace cv {
+class Mat;
+}
+
 namespace navbench::learn {
 
 /// What an encoder directory's model.json records: the network's shape.
@@ -49,6 +53,16 @@ class LatentEncoder {
 /// order. Shows progress as `stage`.
 std::vector<float> encodeAll(const BatchSource& source, LatentEncoder& encoder, size_t batch, int workers,
                              const char* stage);
+
+/// encodeAll, kept in the float file `cache`: read from it when it exists,
+/// else computed and written there (trainers cache their frozen features).
+std::vector<float> encodeAllCached(const BatchSource& source, LatentEncoder& encoder, const std::string& cache,
+                                   int workers, const char* stage);
+
+/// Features of RGB frames (CV_8UC3, any size, area-resized to the encoder's
+/// input as trainers render it), count x dimension floats. Throws
+/// navbench::Error naming `who` for a frame of another type.
+std::vector<float> encodeFrames(LatentEncoder& encoder, const std::vector<const cv::Mat*>& rgb, const char* who);
 
 /// The encoders a model directory can give: "smog", "moco" (trained with
 /// --baselines) and "random_init" (a ResNet-18 of smog's shape with seeded

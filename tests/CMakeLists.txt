@@ -109,6 +109,8 @@ if(NAVBENCH_TORCH)
   navbench_add_demos_test(test_cmd_train_hlm agents/test_cmd_train_hlm.cpp LIBS nlohmann_json::nlohmann_json)
   navbench_add_demos_test(test_bc_train agents/test_bc_train.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bc_train PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  navbench_add_demos_test(test_nrns_train agents/test_nrns_train.cpp LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_nrns_train PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp metrics/test_failures.cpp

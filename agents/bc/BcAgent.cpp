@@ -12,7 +12,6 @@
 #include "core/FileHash.h"
 #include "learn/TorchThreads.h"
 
-#include <opencv2/imgproc.hpp>
 #include <torch/torch.h>
 
 #include <filesystem>
@@ -72,29 +71,8 @@ class BcModel final : public agents::AgentModel {
 
   std::unique_ptr<agents::Agent> newAgent() const override { return std::make_unique<BcState>(*this); }
 
-  /// Features of RGB frames (any size; area-resized to the encoder's), count x dim.
   std::vector<float> features(const std::vector<const cv::Mat*>& rgb) const {
-    ImageBatch b;
-    b.width = encoder->width();
-    b.height = encoder->height();
-    const size_t plane = static_cast<size_t>(b.width) * static_cast<size_t>(b.height);
-    b.samples.resize(rgb.size());
-    b.rgbd.assign(rgb.size() * 4 * plane, 0.0f);
-    cv::Mat small;
-    for (size_t k = 0; k < rgb.size(); ++k) {
-      if (rgb[k]->type() != CV_8UC3) fail("{}: expected a CV_8UC3 RGB frame", bcKindName(kind));
-      cv::resize(*rgb[k], small, cv::Size(b.width, b.height), 0, 0, cv::INTER_AREA);
-      for (int y = 0; y < b.height; ++y) {
-        const cv::Vec3b* row = small.ptr<cv::Vec3b>(y);
-        for (int x = 0; x < b.width; ++x)
-          for (int c = 0; c < 3; ++c)
-            b.rgbd[k * 4 * plane + static_cast<size_t>(c) * plane + static_cast<size_t>(y * b.width + x)] =
-                static_cast<float>(row[x][c]) / 255.0f;
-      }
-    }
-    std::vector<float> out;
-    encoder->encode(b, out);
-    return out;
+    return learn::encodeFrames(*encoder, rgb, bcKindName(kind));
   }
 
   void actBatch(const std::vector<agents::Agent*>& agents, const std::vector<agents::StepObservation>& obs,

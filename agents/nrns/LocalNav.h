@@ -37,8 +37,10 @@ class LocalMap {
   void add(const cv::Mat& depth, const sim::Pose& pose);
   /// The cell of world point (x, z); may lie outside the map.
   cv::Point cellOf(const Eigen::Vector3f& p) const;
-  /// CV_8U: nonzero where the body may stand (unseen counts as free).
+  /// CV_8U: nonzero where the body may stand (unseen counts as free), over
+  /// the whole map or the cells of `window` (clipped to the map).
   cv::Mat passable() const;
+  cv::Mat passable(cv::Rect window) const;
   const cv::Mat& cells() const { return cells_; }
   const LocalMapConfig& config() const { return config_; }
 
@@ -53,6 +55,10 @@ struct PlannerConfig {
   float turn_threshold_deg = 10.0f;  ///< turn when the heading is this far off
   float arrive_m = 0.15f;            ///< done within this of the target
   float lookahead_m = 0.25f;         ///< aim at the point this far down the path
+  /// Plans on the map's window around the agent and the target, this much
+  /// beyond both (a detour farther out is not found): fast marching on
+  /// the whole 480 x 480 map every step cost more than the agent's budget.
+  float window_margin_m = 3.0f;
 };
 
 /// One planning step: the action that walks from `pose` towards `target` on

@@ -26,6 +26,7 @@
 #include "sim/Observation.h"
 
 #include <deque>
+#include <functional>
 #include <memory>
 #include <vector>
 
@@ -68,6 +69,11 @@ class NrnsPolicy {
   /// `collided`: the last forward step hit something.
   sim::Action act(const cv::Mat& rgb, const cv::Mat& depth, const sim::Pose& pose, bool collided = false);
 
+  /// An extra test every valid ghost must pass (null: none), seen from the
+  /// decision's pose: nrns+navmesh's ground-truth check.
+  using GhostCheck = std::function<bool(const sim::Pose& pose, const Ghost& ghost)>;
+  void setGhostCheck(GhostCheck check) { ghost_check_ = std::move(check); }
+
   const TopoGraph& graph() const { return graph_; }
   /// What the loop is doing: "decide", "move", "backtrack", "last mile", "done".
   const char* phase() const;
@@ -80,6 +86,7 @@ class NrnsPolicy {
 
   std::shared_ptr<NrnsNets> nets_;
   NrnsPolicyConfig config_;
+  GhostCheck ghost_check_;
   TopoGraph graph_;
   LocalMap local_;
   std::vector<float> goal_;

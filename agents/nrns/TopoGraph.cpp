@@ -49,14 +49,18 @@ size_t TopoGraph::addExplored(const sim::Pose& pose, std::vector<float> feature)
   return id;
 }
 
+Eigen::Vector3f pointAt(const sim::Pose& pose, float angle, float distance) {
+  sim::Pose dir;
+  dir.yaw = sim::wrapAngle(pose.yaw + angle);
+  return pose.position + dir.forward() * distance;
+}
+
 size_t TopoGraph::addGhost(size_t parent, float angle, float distance) {
   if (parent >= explored_.size()) fail("NRNS graph: ghost of node {} of {}", parent, explored_.size());
   const sim::Pose& p = explored_[parent].pose;
   GhostNode g;
   g.heading = sim::wrapAngle(p.yaw + angle);
-  sim::Pose dir;
-  dir.yaw = g.heading;
-  g.position = p.position + dir.forward() * distance;
+  g.position = pointAt(p, angle, distance);
   g.parent = parent;
   ghosts_.push_back(g);
   return ghosts_.size() - 1;

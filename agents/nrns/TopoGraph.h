@@ -21,6 +21,10 @@
 
 namespace navbench::nrns {
 
+/// The point `distance` out at `angle` (radians, left positive) from
+/// `pose`'s heading: where a ghost of a node standing at `pose` lies.
+Eigen::Vector3f pointAt(const sim::Pose& pose, float angle, float distance);
+
 struct TopoGraphConfig {
   float link_m = 0.9f, link_deg = 29.0f;     ///< explored-explored links (NRNS's edge rule)
   float absorb_m = 0.25f, absorb_deg = 30.0f;  ///< a ghost this near the agent's place is explored

@@ -50,6 +50,7 @@ class ScriptedInfo : public PrivilegedInfo {
   sim::Action shortestPathAction() override { return sim::Action::MoveForward; }
   sim::Pose pose() override { return {}; }
   std::vector<Eigen::Vector3f> shortestPathToGoal() override { return {}; }
+  double geodesicBetween(const Eigen::Vector3f&, const Eigen::Vector3f&) override { return geo; }
 };
 
 }  // namespace

@@ -51,7 +51,8 @@ TEST(NrnsData, WalksGhostsGraphsAndPairsFromAShortestPathSet) {
     const std::vector<size_t> steps = nrns::nodeSteps(t.decisions.size(), c.node_every);
     ASSERT_EQ(walks[k].size(), steps.size());
     for (size_t n = 0; n < steps.size(); ++n) {
-      EXPECT_EQ(walks[k][n].pose.position, t.decisions[steps[n]].pose.position);
+      EXPECT_EQ(walks[k][n].pose.position, t.decisions[steps[n]].pose.position);  // no odometry noise
+      EXPECT_EQ(walks[k][n].true_pose.position, t.decisions[steps[n]].pose.position);
       EXPECT_EQ(walks[k][n].feature, std::vector<float>({static_cast<float>(first + steps[n])}));
       ASSERT_EQ(walks[k][n].ghosts.size(), 10u);  // nine directions and the turn-around
       for (const nrns::Ghost& g : walks[k][n].ghosts) (g.valid ? valid : invalid)++;
@@ -85,4 +86,19 @@ TEST(NrnsData, WalksGhostsGraphsAndPairsFromAShortestPathSet) {
   EXPECT_GT(near, 0u);
   EXPECT_LT(near, pairs.size());
   EXPECT_THROW(nrns::walkNodes(data, std::vector<float>(3), 1, c), Error);
+
+  // With odometry noise the graph's poses drift from the true ones, which
+  // the labels keep; a walk starts where it truly is, and the seed decides.
+  c.pose_noise.position_std_m = 0.05f;
+  const auto noisy = nrns::walkNodes(data, features, 1, c), again = nrns::walkNodes(data, features, 1, c);
+  size_t moved = 0, nodes = 0;
+  for (size_t k = 0; k < walks.size(); ++k) {
+    EXPECT_EQ(noisy[k][0].pose.position, walks[k][0].pose.position);
+    for (size_t n = 0; n < walks[k].size(); ++n, ++nodes) {
+      EXPECT_EQ(noisy[k][n].true_pose.position, walks[k][n].true_pose.position);
+      EXPECT_EQ(noisy[k][n].pose.position, again[k][n].pose.position);
+      moved += noisy[k][n].pose.position != walks[k][n].pose.position;
+    }
+  }
+  EXPECT_GE(moved + walks.size(), nodes);  // every node but the first of each walk
 }

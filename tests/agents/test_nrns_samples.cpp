@@ -23,6 +23,7 @@ TEST(NrnsSamples, EachPrefixWithItsLastNodesGhostsLabelledByTheirWalkToTheGoal) 
   std::vector<nrns::WalkNode> walk(3);
   for (int i = 0; i < 3; ++i) {
     walk[i].pose.position = V(0, 0, -1.0f * i);
+    walk[i].true_pose = walk[i].pose;
     walk[i].feature = {static_cast<float>(i)};
   }
   walk[0].ghosts = {ghost(0, true), ghost(90, false)};
@@ -41,6 +42,14 @@ TEST(NrnsSamples, EachPrefixWithItsLastNodesGhostsLabelledByTheirWalkToTheGoal) 
   ASSERT_EQ(s[1].labels.size(), 2u);
   EXPECT_NEAR(s[1].labels[0], 0.9f, 1e-5f);
   EXPECT_NEAR(s[1].labels[1], 0.5f, 1e-5f);
+  // Odometry that misplaces node 2 moves its ghosts in the graph, not in
+  // the labels: they score where the ghosts truly lie.
+  std::vector<nrns::WalkNode> drifted = walk;
+  drifted[2].pose.position += V(0.3f, 0, 0.2f);
+  const std::vector<nrns::GraphSample> d = nrns::walkSamples(drifted, distance);
+  ASSERT_EQ(d.size(), 2u);
+  EXPECT_EQ(d[1].labels, s[1].labels);
+  EXPECT_NE(d[1].graph.edge_attr, s[1].graph.edge_attr);
   // An unreachable ghost scores 0.
   const auto walls = [](const V&) { return std::numeric_limits<double>::infinity(); };
   EXPECT_EQ(nrns::walkSamples(walk, walls)[0].labels[0], 0.0f);

@@ -87,16 +87,6 @@ StepTable stepTable(const demos::DemoFrames& data) {
   return s;
 }
 
-/// Features of every decision of `d` (d.size() x dimension), cached in `cache`.
-std::vector<float> encodeAll(const demos::DemoFrames& d, learn::LatentEncoder& encoder, const fs::path& cache,
-                             int workers, const char* stage) {
-  const size_t n = d.size(), dim = static_cast<size_t>(encoder.dimension());
-  if (fs::exists(cache)) return learn::readFloats(cache, n * dim);
-  std::vector<float> out = learn::encodeAll(d, encoder, 64, workers, stage);
-  learn::writeFloats(cache, out);
-  return out;
-}
-
 /// The egocentric map of every step (d.size() x size x size cells), built
 /// along each trajectory from depth rendered at the map's sample size.
 std::vector<uint8_t> buildMaps(const demos::DemoFrames& d, const StepTable& s, const MetricMapConfig& config,
@@ -239,9 +229,11 @@ BcTrainResult trainBc(const demos::DemoFrames& data, const BcTrainRequest& r) {
     fail("--encoder '{}' is not a trained HLM directory (model.json and smog/encoder.pt)", r.encoder);
   std::unique_ptr<learn::LatentEncoder> encoder = learn::loadLatentEncoder(encoder_dir.string(), "smog", r.threads);
   const std::string encoder_hash = fileFnv1aHex(encoder_weights.string());
-  const std::vector<float> features = encodeAll(data, *encoder, out / "features.f32", r.render_workers, "train bc: features");
+  const std::vector<float> features =
+      learn::encodeAllCached(data, *encoder, (out / "features.f32").string(), r.render_workers, "train bc: features");
   const std::vector<float> goals =
-      encodeAll(demos::goalFrames(data), *encoder, out / "goal_features.f32", r.render_workers, "train bc: goal features");
+      learn::encodeAllCached(demos::goalFrames(data), *encoder, (out / "goal_features.f32").string(), r.render_workers,
+                             "train bc: goal features");
   std::vector<uint8_t> maps;
   if (r.kind == BcKind::MetricMap) maps = buildMaps(data, steps, r.map, r.render_workers);
 

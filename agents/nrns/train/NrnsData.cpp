@@ -17,9 +17,21 @@ std::vector<std::vector<WalkNode>> walkNodes(const demos::DemoFrames& data, cons
   size_t first = 0;
   for (size_t k = 0; k < data.trajectories().size(); ++k) {
     const size_t n = data.trajectories()[k].decisions.size();
+    // The odometry's reading at every step of the walk.
+    std::vector<sim::Pose> read(n);
+    sim::PoseOdometry odometry;
+    for (size_t i = 0; i < n; ++i) {
+      const sim::Pose& truth = data.decision(first + i).pose;
+      if (i == 0)
+        odometry.reset(c.pose_noise, truth, c.seed + 0x9e3779b97f4a7c15ull * (k + 1));
+      else
+        odometry.advance(truth);
+      read[i] = odometry.estimate();
+    }
     for (size_t step : nodeSteps(n, c.node_every)) {
       WalkNode node;
-      node.pose = data.decision(first + step).pose;
+      node.true_pose = data.decision(first + step).pose;
+      node.pose = read[step];
       node.feature.assign(features.begin() + (first + step) * dim, features.begin() + (first + step + 1) * dim);
       slot.push_back({k, walks[k].size()});
       walks[k].push_back(std::move(node));

@@ -8,6 +8,7 @@
 #include "agents/nrns/train/NrnsSamples.h"
 #include "demos/FrameLoader.h"
 #include "nav/Geodesic.h"
+#include "sim/MotionNoise.h"
 
 #include <map>
 #include <memory>
@@ -18,6 +19,10 @@ namespace navbench::nrns {
 
 struct WalkDataConfig {
   size_t node_every = 4;
+  /// The walker's odometry (NRNS's noise-trained models see noisy node
+  /// positions; labels keep the true ones); seeded per walk from `seed`.
+  sim::PoseNoise pose_noise;
+  uint64_t seed = 0;
   int depth_width = 160, depth_height = 120;  ///< ghosts' depth renders (the full field of view)
   int workers = 1;
   EgoMapConfig ego;

@@ -12,12 +12,17 @@ std::vector<GraphSample> walkSamples(const std::vector<WalkNode>& walk, const Go
     const size_t node = graph.addExplored(walk[i].pose, walk[i].feature);
     // Only this node's ghosts: earlier ones were explored or passed by.
     for (size_t g = 0; g < graph.ghosts().size(); ++g) graph.dropGhost(g);
-    for (const Ghost& g : walk[i].ghosts)
-      if (g.valid) graph.addGhost(node, g.angle_rad, g.distance_m);
+    std::vector<Eigen::Vector3f> truth;  // by ghost index: where it truly lies
+    for (const Ghost& g : walk[i].ghosts) {
+      if (!g.valid) continue;
+      const size_t k = graph.addGhost(node, g.angle_rad, g.distance_m);
+      truth.resize(k + 1, Eigen::Vector3f::Zero());
+      truth[k] = pointAt(walk[i].true_pose, g.angle_rad, g.distance_m);
+    }
     GraphSample s;
     s.graph = graphTensors(graph, ghost_feature);
     if (s.graph.ghost_of_node.empty()) continue;
-    for (size_t g : s.graph.ghost_of_node) s.labels.push_back(distanceScore(distance(graph.ghosts()[g].position)));
+    for (size_t g : s.graph.ghost_of_node) s.labels.push_back(distanceScore(distance(truth.at(g))));
     out.push_back(std::move(s));
   }
   return out;

@@ -13,10 +13,11 @@
 
 namespace navbench::nrns {
 
-/// One explored node of a walk: where it stood, its view's feature and the
-/// ghosts its depth gave (ghostsOf; only valid ones are used).
+/// One explored node of a walk: where the walker's odometry put it (the
+/// graph's frame), where it truly stood (the labels'), its view's feature and
+/// the ghosts its depth gave (ghostsOf; only valid ones are used).
 struct WalkNode {
-  sim::Pose pose;
+  sim::Pose pose, true_pose;
   std::vector<float> feature;
   std::vector<Ghost> ghosts;
 };
