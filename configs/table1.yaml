@@ -7,5 +7,7 @@ agents:
   - feudalnav
   - bc_gru
   - bc_metric_map
+  - nrns
   - feudalnav+sling
   - bc_gru+sling
+  - nrns+sling

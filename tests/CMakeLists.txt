@@ -175,6 +175,11 @@ if(NAVBENCH_TORCH)
     LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_feudalnav_agent PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
     NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The shipped NRNS model, likewise.
+  navbench_add_test(test_nrns_agent CLI FIXTURE eval_quick agents/test_nrns_agent.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_nrns_agent PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
+    NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # The shipped BC baselines, likewise.
   navbench_add_test(test_bc_agents CLI FIXTURE eval_quick agents/test_bc_agents.cpp
     LIBS nlohmann_json::nlohmann_json)

@@ -5,6 +5,7 @@
 #include "agents/AgentRegistry.h"
 #include "agents/bc/BcConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
+#include "agents/nrns/NrnsConfig.h"
 #include "agents/sling/LastMile.h"
 #include "fuzz/FuzzSupport.h"
 
@@ -22,6 +23,8 @@ const agents::AgentRegistry& registry() {
                                 std::string(NAVBENCH_SOURCE_DIR "/models/") + bc::bcKindName(kind) + "-cpu/model.json"));
     r.add(sling::lastMileAgentInfo(*r.find("feudalnav")));
     r.add(sling::lastMileAgentInfo(*r.find("bc_gru")));
+    for (const nrns::GhostValidity v : {nrns::GhostValidity::Depth, nrns::GhostValidity::Navmesh})
+      r.add(nrns::describeNrnsAgent(v, never, NAVBENCH_SOURCE_DIR "/models/nrns-cpu/model.json"));
     return r;
   }();
   return r;

@@ -1,9 +1,10 @@
 // Trained models: model.json manifests and weight files, as `eval --agent
-// feudalnav|bc_gru` loads them. A scratch copy of the shipped models (links
+// feudalnav|bc_gru|nrns` loads them. A scratch copy of the shipped models (links
 // to their files) has one file replaced by the input.
 // Input: one byte (which file, modulo kFiles), then the file.
 #include "agents/bc/BcConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
+#include "agents/nrns/NrnsConfig.h"
 #include "fuzz/FuzzSupport.h"
 
 namespace {
@@ -14,7 +15,7 @@ using namespace navbench;
 constexpr const char* kFiles[] = {
     "feudalnav-cpu/model.json",         "feudalnav-cpu/hlm/model.json",      "feudalnav-cpu/waynet-H-rgbd-m/model.json",
     "feudalnav-cpu/worker-cl/model.json", "feudalnav-cpu/hlm/imitator.pt",       "feudalnav-cpu/worker-cl/worker.pt",
-    "bc_gru-cpu/model.json",
+    "bc_gru-cpu/model.json",            "nrns-cpu/model.json",
 };
 constexpr size_t kFileCount = sizeof(kFiles) / sizeof(kFiles[0]);
 
@@ -23,7 +24,7 @@ const fs::path& models() {
   static const fs::path dir = [] {
     const fs::path out = fuzz::scratchDir() / "models";
     const fs::path src = NAVBENCH_SOURCE_DIR "/models";
-    for (const char* model : {"feudalnav-cpu", "bc_gru-cpu"})
+    for (const char* model : {"feudalnav-cpu", "bc_gru-cpu", "nrns-cpu"})
       for (const auto& e : fs::recursive_directory_iterator(src / model)) {
         const fs::path to = out / fs::relative(e.path(), src);
         if (e.is_directory()) {
@@ -52,6 +53,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       bc::BcOptions o;
       o.model = (models() / "bc_gru-cpu/model.json").string();
       bc::loadBcModel(o);
+    } else if (std::string(kFiles[k]).rfind("nrns-cpu/", 0) == 0) {
+      nrns::NrnsOptions o;
+      o.model = (models() / "nrns-cpu/model.json").string();
+      nrns::loadNrnsModel(o);
     } else {
       feudalnav::FeudalNavOptions o;
       o.model = (models() / "feudalnav-cpu/model.json").string();

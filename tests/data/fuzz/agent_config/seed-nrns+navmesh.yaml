@@ -1,0 +1,1 @@
+torch_threads: 1

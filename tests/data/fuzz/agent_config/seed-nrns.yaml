@@ -1,0 +1,2 @@
+switch_threshold: 0.7
+ghost_validity: depth
