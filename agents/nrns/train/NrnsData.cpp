@@ -56,6 +56,7 @@ std::vector<std::vector<WalkNode>> walkNodes(const demos::DemoFrames& data, cons
       const auto [walk, node] = slot[at];
       walks[walk][node].ghosts = ghostsOf(egocentricMap(depth, ego), ego.cell_m, c.ghosts);
     }
+    if (c.progress) c.progress(at, decisions.size());
   }
   if (at != decisions.size()) fail("NRNS walks: {} depth frames for {} nodes", at, decisions.size());
   return walks;

@@ -10,6 +10,7 @@
 #include "nav/Geodesic.h"
 #include "sim/MotionNoise.h"
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -27,6 +28,8 @@ struct WalkDataConfig {
   int workers = 1;
   EgoMapConfig ego;
   GhostConfig ghosts;
+  /// Called with (nodes done, nodes) as depth frames are read (a progress line).
+  std::function<void(size_t, size_t)> progress;
 };
 
 /// The explored nodes of every trajectory of `data`, in trajectory order;

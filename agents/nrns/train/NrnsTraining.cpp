@@ -60,8 +60,14 @@ struct Units {
   std::vector<GraphSample> graphs;
   std::vector<PairSample> pairs;
   std::vector<size_t> train, held;  ///< unit indices
-  size_t trajectoryOf(size_t unit, const std::vector<size_t>& graph_trajectory) const {
-    return unit < graphs.size() ? graph_trajectory[unit] : pairs[unit - graphs.size()].trajectory;
+  size_t trajectoryOf(size_t unit) const {
+    return unit < graphs.size() ? graphs[unit].goal : pairs[unit - graphs.size()].trajectory;
+  }
+  /// `units` as indices into graphs and into pairs.
+  std::pair<std::vector<size_t>, std::vector<size_t>> split(const std::vector<size_t>& units) const {
+    std::pair<std::vector<size_t>, std::vector<size_t>> out;
+    for (size_t u : units) u < graphs.size() ? out.first.push_back(u) : out.second.push_back(u - graphs.size());
+    return out;
   }
 };
 
@@ -72,27 +78,13 @@ struct Learner {
   size_t dim;
   NrnsNetworks nets;
 
-  struct Losses {
-    torch::Tensor total;
-    double ghost = 0.0, pair = 0.0;
-  };
-
-  Losses loss(const std::vector<size_t>& batch) {
-    std::vector<size_t> g, p;
-    for (size_t u : batch) (u < units.graphs.size() ? g : p).push_back(u < units.graphs.size() ? u : u - units.graphs.size());
-    Losses out;
-    out.total = torch::zeros({});
-    if (!g.empty()) {
-      const torch::Tensor l = ghostLoss(nets->gcn, batchGraphs(units.graphs, g, goals));
-      out.ghost = l.item<double>();
-      out.total = out.total + l;
-    }
-    if (!p.empty()) {
-      const torch::Tensor l = pairLoss(p);
-      out.pair = l.item<double>();
-      out.total = out.total + l;
-    }
-    return out;
+  /// The batch's loss: the GCN's on its graphs plus the heads' on its pairs.
+  torch::Tensor loss(const std::vector<size_t>& batch) {
+    const auto [g, p] = units.split(batch);
+    torch::Tensor total = torch::zeros({});
+    if (!g.empty()) total = total + ghostLoss(nets->gcn, batchGraphs(units.graphs, g, goals));
+    if (!p.empty()) total = total + pairLoss(p);
+    return total;
   }
 
   /// Current and goal features of pairs `p`, and their labels.
@@ -132,7 +124,7 @@ struct Learner {
     torch::NoGradGuard no_grad;
     nets->eval();
     double sum = 0.0;
-    for (const auto& b : batches) sum += loss(b).total.item<double>();
+    for (const auto& b : batches) sum += loss(b).item<double>();
     return batches.empty() ? std::nan("") : sum / static_cast<double>(batches.size());
   }
 
@@ -142,8 +134,7 @@ struct Learner {
   nlohmann::json figures(const std::vector<size_t>& held, float threshold) {
     torch::NoGradGuard no_grad;
     nets->eval();
-    std::vector<size_t> g, p;
-    for (size_t u : held) (u < units.graphs.size() ? g : p).push_back(u < units.graphs.size() ? u : u - units.graphs.size());
+    const auto [g, p] = units.split(held);
     nlohmann::json j = {{"graphs", g.size()}, {"pairs", p.size()}};
     double se = 0.0, ghosts = 0.0, picks = 0.0;
     for (size_t i : g) {
@@ -224,6 +215,9 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
   WalkDataConfig wc;
   wc.node_every = static_cast<size_t>(r.preset.node_every);
   wc.workers = r.render_workers;
+  wc.progress = [t0 = learn::Clock::now()](size_t done, size_t total) {
+    learn::stageProgress("train nrns: nodes and ghosts", done, total, t0);
+  };
   wc.seed = r.seed;
   wc.pose_noise.position_std_m = r.pose_noise_std_m;
   wc.pose_noise.accumulate = false;
@@ -237,14 +231,12 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
   Units units;
   units.graphs = graphSamples(data, walks, geodesics);
   units.pairs = pairSamples(data, geodesics, static_cast<size_t>(r.preset.pair_every));
-  std::vector<size_t> graph_trajectory;
-  for (const GraphSample& s : units.graphs) graph_trajectory.push_back(s.goal);
   std::fprintf(stderr, "train nrns: %zu graphs and %zu view-goal pairs labelled in %.1f s\n", units.graphs.size(),
                units.pairs.size(), learn::secondsSince(stage));
   const std::vector<std::string> held_ids = demos::heldOutHomes(trajs, 10);
   const std::set<std::string> held(held_ids.begin(), held_ids.end());
   for (size_t u = 0; u < units.graphs.size() + units.pairs.size(); ++u)
-    (held.count(trajs[units.trajectoryOf(u, graph_trajectory)].scene_id) ? units.held : units.train).push_back(u);
+    (held.count(trajs[units.trajectoryOf(u)].scene_id) ? units.held : units.train).push_back(u);
   if (units.train.empty()) fail("NRNS training: no sample left to train on in '{}'", r.demos_dir);
 
   torch::manual_seed(r.seed);
@@ -274,11 +266,11 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
       data,
       [&](const ImageBatch& b) {
         L.nets->train();
-        const Learner::Losses l = L.loss(b.samples);
+        const torch::Tensor l = L.loss(b.samples);
         optimizer.zero_grad();
-        l.total.backward();
+        l.backward();
         optimizer.step();
-        return l.total.item<double>();
+        return l.item<double>();
       },
       held_batches.empty() ? learn::Trainer::Validate{} : [&] { return L.meanLoss(held_batches); });
   learn::saveModule(*L.nets, out / "nets.pt");
