@@ -63,9 +63,9 @@ sim::Action planStep(const LocalMap& map, const sim::Pose& pose, const Eigen::Ve
   const cv::Rect inside(0, 0, map.config().size, map.config().size);
   if (!inside.contains(goal) || !inside.contains(here)) return sim::Action::Stop;
   const int margin = static_cast<int>(std::ceil(config.window_margin_m / map.config().cell_m));
-  const cv::Rect window = cv::Rect(cv::Point(std::min(goal.x, here.x) - margin, std::min(goal.y, here.y) - margin),
-                                   cv::Point(std::max(goal.x, here.x) + margin + 1, std::max(goal.y, here.y) + margin + 1)) &
-                          inside;
+  const cv::Point low(std::min(goal.x, here.x) - margin, std::min(goal.y, here.y) - margin);
+  const cv::Point high(std::max(goal.x, here.x) + margin + 1, std::max(goal.y, here.y) + margin + 1);
+  const cv::Rect window = cv::Rect(low, high) & inside;
   cv::Mat passable = map.passable(window);
   const cv::Point g = goal - window.tl(), h = here - window.tl();
   passable.at<uint8_t>(g) = 255;  // the target itself (it may be next to a wall)

@@ -87,6 +87,28 @@ TEST(NrnsData, WalksGhostsGraphsAndPairsFromAShortestPathSet) {
   EXPECT_LT(near, pairs.size());
   EXPECT_THROW(nrns::walkNodes(data, std::vector<float>(3), 1, c), Error);
 
+  // Pairs within walks: the goal pairs, then each view with every later
+  // view of its walk, labelled by where that view stood.
+  const std::vector<nrns::PairSample> within = nrns::walkPairs(data, geodesics);
+  ASSERT_GT(within.size(), pairs.size());
+  size_t firsts = 0, near_within = 0;
+  for (size_t k = 0; k < data.trajectories().size(); ++k) {
+    for (size_t i = pairs.size(); i < within.size(); ++i) {
+      const nrns::PairSample& w = within[i];
+      if (w.trajectory != k) continue;
+      ASSERT_GT(w.goal_decision, w.decision);
+      ASSERT_LT(w.goal_decision, firsts + data.trajectories()[k].decisions.size());
+      EXPECT_EQ((w.goal_decision - w.decision) % 5, 0u);
+      const sim::Pose& a = data.decision(w.decision).pose;
+      const sim::Pose& b = data.decision(w.goal_decision).pose;
+      EXPECT_NEAR(w.label.rho, std::hypot(b.position.x() - a.position.x(), b.position.z() - a.position.z()), 1e-4f);
+      near_within += w.label.near ? 1 : 0;
+    }
+    firsts += data.trajectories()[k].decisions.size();
+  }
+  for (size_t i = 0; i < pairs.size(); ++i) EXPECT_EQ(within[i].goal_decision, nrns::PairSample::kWalkGoal);
+  EXPECT_GT(near_within, 0u);
+
   // With odometry noise the graph's poses drift from the true ones, which
   // the labels keep; a walk starts where it truly is, and the seed decides.
   c.pose_noise.position_std_m = 0.05f;

@@ -65,3 +65,24 @@ TEST(NrnsLocalNav, WalksThroughADoorwayItHasToFind) {
   EXPECT_GT(end.x(), 0.1f);  // in the other room: through the door
   EXPECT_LE(collisions, 3);
 }
+
+TEST(NrnsLocalMap, AWindowsPassableCellsAreTheWholeMapsThere) {
+  // Obstacles just outside a window still grow into it: the window's cells
+  // equal the whole map's, computed over every cell.
+  auto sim = renderingSim(fx::twoRoomsWithDoor(1.0f));
+  sim::Pose p;
+  p.position = V(-2.0f, 0, 0.0f);
+  p.yaw = -1.5f;
+  nrns::LocalMap map;
+  map.add(sim->reset(p).depth, p);
+  const cv::Mat whole = map.passable();
+  // Around the wall it saw, at the map's corner and across its edge.
+  const cv::Rect around_wall(map.cellOf(V(-1, 0, -1)) - cv::Point(25, 25), cv::Size(50, 50));
+  for (const cv::Rect& w : {around_wall, cv::Rect(0, 0, 30, 30), cv::Rect(470, 100, 40, 40)}) {
+    const cv::Rect clipped = w & cv::Rect(0, 0, whole.cols, whole.rows);
+    const cv::Mat part = map.passable(w);
+    ASSERT_EQ(part.size(), clipped.size());
+    EXPECT_EQ(cv::countNonZero(part != whole(clipped)), 0) << w;
+  }
+  EXPECT_GT(cv::countNonZero(map.passable(around_wall) == 0), 0);  // the wall it saw is there to test
+}

@@ -2,7 +2,7 @@
 // end to end: the model trains, resumes without retraining and refuses to be
 // overwritten; the agent it makes evaluates on episodes of those homes,
 // and a rerun gives identical records, with the simulator's noise on as
-// well; bad agent options are named errors.
+// well; bad agent options and negative training noise are named errors.
 #include "support/RunCli.h"
 #include "support/TestFiles.h"
 
@@ -122,6 +122,10 @@ TEST(NrnsTraining, BadOptionsAreNamedErrors) {
   const auto leak = evalNrns("nrns", options("leak", "ghost_validity: navmesh\n"), tmpDir() / "bad2");
   EXPECT_NE(leak.code, 0);
   EXPECT_NE(leak.output.find("nrns+navmesh"), std::string::npos) << leak.output;
+  // Negative odometry noise for the w/ noise model.
+  const auto negative = runCli(trainArgs(tmpDir() / "negative") + " --pose-noise-std -0.01");
+  EXPECT_NE(negative.code, 0);
+  EXPECT_NE(negative.output.find("--pose-noise-std"), std::string::npos) << negative.output;
   // A model whose networks changed since training.
   const fs::path dir = tmpDir() / "tampered";
   fs::remove_all(dir);

@@ -109,8 +109,28 @@ std::vector<PairSample> pairSamples(const demos::DemoFrames& data,
     const nav::Geodesic& geo = geodesicOf(geodesics, t.scene_id);
     for (size_t i = 0; i < t.decisions.size(); i += every) {
       const sim::Pose& view = t.decisions[i].pose;
-      out.push_back({first + i, k, pairLabel(view, t.goal->pose, geo.distance(view.position, t.goal->pose.position))});
+      out.push_back({first + i, k, PairSample::kWalkGoal,
+                     pairLabel(view, t.goal->pose, geo.distance(view.position, t.goal->pose.position))});
     }
+    first += t.decisions.size();
+  }
+  return out;
+}
+
+std::vector<PairSample> walkPairs(const demos::DemoFrames& data,
+                                  const std::map<std::string, std::shared_ptr<const nav::Geodesic>>& geodesics,
+                                  size_t every) {
+  std::vector<PairSample> out = pairSamples(data, geodesics, every);
+  size_t first = 0;
+  for (size_t k = 0; k < data.trajectories().size(); ++k) {
+    const demos::Trajectory& t = data.trajectories()[k];
+    const nav::Geodesic& geo = geodesicOf(geodesics, t.scene_id);
+    for (size_t i = 0; i < t.decisions.size(); i += every)
+      for (size_t j = i + every; j < t.decisions.size(); j += every) {
+        const sim::Pose& view = t.decisions[i].pose;
+        const sim::Pose& goal = t.decisions[j].pose;
+        out.push_back({first + i, k, first + j, pairLabel(view, goal, geo.distance(view.position, goal.position))});
+      }
     first += t.decisions.size();
   }
   return out;

@@ -46,13 +46,22 @@ std::vector<GraphSample> graphSamples(const demos::DemoFrames& data, const std::
                                       const std::map<std::string, std::shared_ptr<const nav::Geodesic>>& geodesics,
                                       const TopoGraphConfig& graph = {});
 
-/// A view and its trajectory's goal, labelled (NRNS: every 5th frame).
+/// A view and a goal image, labelled: its trajectory's goal, or (within
+/// walks) a later view of the same walk, as NRNS pairs frames.
 struct PairSample {
+  static constexpr size_t kWalkGoal = static_cast<size_t>(-1);
   size_t decision = 0, trajectory = 0;
+  size_t goal_decision = kWalkGoal;  ///< the goal view's decision; kWalkGoal: the trajectory's goal image
   PairLabel label;
 };
+/// Every `every`-th view of each walk with the walk's goal.
 std::vector<PairSample> pairSamples(const demos::DemoFrames& data,
                                     const std::map<std::string, std::shared_ptr<const nav::Geodesic>>& geodesics,
                                     size_t every = 5);
+/// Every `every`-th view of each walk with every later such view of it
+/// (NRNS's pairs: many near-but-not-there negatives), and with the walk's goal.
+std::vector<PairSample> walkPairs(const demos::DemoFrames& data,
+                                  const std::map<std::string, std::shared_ptr<const nav::Geodesic>>& geodesics,
+                                  size_t every = 5);
 
 }  // namespace navbench::nrns

@@ -18,7 +18,7 @@ namespace {
 constexpr const char* kDefaultModel = NAVBENCH_SOURCE_DIR "/models/nrns-cpu/model.json";
 
 struct TrainNrnsOptions {
-  std::string demos, scenes, out, preset = "quick";
+  std::string demos, scenes, out, preset = "quick", pairs;
   std::string encoder = NAVBENCH_SOURCE_DIR "/models/feudalnav-cpu/hlm";
   int epochs = 0, threads = 0, workers = 1;
   float pose_noise_std = 0.0f;
@@ -31,6 +31,10 @@ void trainNrnsModel(const TrainNrnsOptions& o, const std::string& provenance) {
   r.preset = nrnsPreset(o.preset);
   if (o.epochs < 0) fail("--epochs must be positive, got {}", o.epochs);
   if (o.epochs > 0) r.preset.epochs = o.epochs;
+  if (!o.pairs.empty()) {
+    if (o.pairs != "goal" && o.pairs != "walk") fail("--pairs must be goal or walk, got '{}'", o.pairs);
+    r.preset.pairs = o.pairs;
+  }
   r.demos_dir = o.demos;
   r.scenes = o.scenes;
   r.encoder = o.encoder;
@@ -76,6 +80,8 @@ void registerNrnsPlugin(agents::PluginRegistry& r) {
         cmd->add_option("--pose-noise-std", o->pose_noise_std,
                         "odometry noise of the walks' graphs, meters a step (NRNS's sensor; the w/ noise model)")
             ->capture_default_str();
+        cmd->add_option("--pairs", o->pairs,
+                        "the heads' view-goal pairs: goal (the walk's goal; the preset's) or walk (also later views)");
         cmd->add_option("--seed", o->seed, "initialisation and shuffling seed")->capture_default_str();
         cmd->add_option("--threads", o->threads, "torch intra-op threads (0 = one per core)")->capture_default_str();
         cmd->add_option("--workers", o->workers, "frame-rendering threads")->capture_default_str();

@@ -95,7 +95,9 @@ struct Learner {
     for (int64_t i = 0; i < n; ++i) {
       const PairSample& s = units.pairs[p[static_cast<size_t>(i)]];
       std::memcpy(cur[i].data_ptr<float>(), &features[s.decision * dim], dim * sizeof(float));
-      std::memcpy(goal[i].data_ptr<float>(), &goals[s.trajectory * dim], dim * sizeof(float));
+      const float* g = s.goal_decision == PairSample::kWalkGoal ? &goals[s.trajectory * dim]
+                                                                 : &features[s.goal_decision * dim];
+      std::memcpy(goal[i].data_ptr<float>(), g, dim * sizeof(float));
       near[i] = s.label.near ? 1.0f : 0.0f;
       target[i][0] = s.label.closeness;
       target[i][1] = s.label.rho;
@@ -186,6 +188,10 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
   // re-mapped batch tensors cost more than the training).
   if (mallopt(M_MMAP_THRESHOLD, 32 << 20) != 1 || mallopt(M_TRIM_THRESHOLD, 1 << 30) != 1)
     std::fprintf(stderr, "train nrns: mallopt refused: large tensors stay mmap'd (slower)\n");
+  sim::PoseNoise pose_noise_model;  // NRNS's sensor: from the true previous pose
+  pose_noise_model.position_std_m = r.pose_noise_std_m;
+  pose_noise_model.accumulate = false;
+  sim::validate(pose_noise_model, "train nrns: --pose-noise-std");
   learn::configureTorchThreads(r.threads > 0 ? r.threads : 2);
   const fs::path out(r.out);
   fs::create_directories(out);
@@ -219,9 +225,7 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
     learn::stageProgress("train nrns: nodes and ghosts", done, total, t0);
   };
   wc.seed = r.seed;
-  wc.pose_noise.position_std_m = r.pose_noise_std_m;
-  wc.pose_noise.accumulate = false;
-  sim::validate(wc.pose_noise, "train nrns: --pose-noise-std");
+  wc.pose_noise = pose_noise_model;
   const nlohmann::json pose_noise = {{"position_std_m", r.pose_noise_std_m}, {"accumulate", false}};
   const std::vector<std::vector<WalkNode>> walks = walkNodes(data, features, dim, wc);
   std::fprintf(stderr, "train nrns: explored nodes and ghosts of %zu walks in %.1f s\n", walks.size(),
@@ -230,7 +234,9 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
   const auto geodesics = homeGeodesics(data);
   Units units;
   units.graphs = graphSamples(data, walks, geodesics);
-  units.pairs = pairSamples(data, geodesics, static_cast<size_t>(r.preset.pair_every));
+  const size_t pair_every = static_cast<size_t>(r.preset.pair_every);
+  units.pairs = r.preset.pairs == "walk" ? walkPairs(data, geodesics, pair_every)
+                                         : pairSamples(data, geodesics, pair_every);
   std::fprintf(stderr, "train nrns: %zu graphs and %zu view-goal pairs labelled in %.1f s\n", units.graphs.size(),
                units.pairs.size(), learn::secondsSince(stage));
   const std::vector<std::string> held_ids = demos::heldOutHomes(trajs, 10);
