@@ -126,6 +126,9 @@ TEST(NrnsTraining, BadOptionsAreNamedErrors) {
   const auto negative = runCli(trainArgs(tmpDir() / "negative") + " --pose-noise-std -0.01");
   EXPECT_NE(negative.code, 0);
   EXPECT_NE(negative.output.find("--pose-noise-std"), std::string::npos) << negative.output;
+  const auto pairs = runCli(trainArgs(tmpDir() / "pairs") + " --pairs everywhere");
+  EXPECT_NE(pairs.code, 0);
+  EXPECT_NE(pairs.output.find("everywhere"), std::string::npos) << pairs.output;
   // A model whose networks changed since training.
   const fs::path dir = tmpDir() / "tampered";
   fs::remove_all(dir);
