@@ -271,4 +271,13 @@ const std::vector<EpochRecord>& Trainer::fit(const BatchSource& data, const Step
   return history_;
 }
 
+std::function<std::vector<std::vector<size_t>>(std::mt19937_64&)> shuffledPlan(std::vector<size_t> units,
+                                                                                 size_t batch) {
+  return [units = std::move(units), batch](std::mt19937_64& rng) {
+    std::vector<size_t> order = sampleOrder(units.size(), &rng);
+    for (size_t& i : order) i = units[i];
+    return splitBatches(order, batch);
+  };
+}
+
 }  // namespace navbench::learn

@@ -103,4 +103,9 @@ class Trainer {
 /// The newest complete checkpoint directory of a model directory ("" if none).
 std::string latestCheckpoint(const std::string& model_dir);
 
+/// A TrainerConfig::plan: every one of `units` (sample indices) once an
+/// epoch, shuffled, cut into batches of `batch`.
+std::function<std::vector<std::vector<size_t>>(std::mt19937_64&)> shuffledPlan(std::vector<size_t> units,
+                                                                                 size_t batch);
+
 }  // namespace navbench::learn

@@ -120,7 +120,7 @@ class NrnsState final : public agents::Agent {
       agents::PrivilegedInfo* truth = start.privileged;
       if (!truth) fail("nrns+navmesh needs privileged information; none was given");
       // The ghost's place seen from the true pose (the decision's pose may be noisy odometry).
-      policy_->setGhostCheck([truth](const sim::Pose&, const Ghost& g) {
+      policy_->setGhostCheck([truth](const Ghost& g) {
         const sim::Pose at = truth->pose();
         return truth->geodesicBetween(at.position, pointAt(at, g.angle_rad, g.distance_m)) <=
                kNavmeshRatio * g.distance_m;

@@ -28,8 +28,7 @@ NrnsPreset nrnsPreset(const std::string& name) {
 nlohmann::json nrnsPresetJson(const NrnsPreset& p) {
   return {{"preset", p.name},       {"epochs", p.epochs},         {"batch", p.batch},
           {"lr", p.lr},             {"weight_decay", p.weight_decay}, {"hidden", p.hidden},
-          {"node_every", p.node_every}, {"pair_every", p.pair_every}, {"max_trajectories", p.max_trajectories},
-          {"pairs", p.pairs}};
+          {"node_every", p.node_every}, {"pair_every", p.pair_every}, {"pairs", p.pairs}};
 }
 
 GhostValidity parseGhostValidity(const std::string& name) {

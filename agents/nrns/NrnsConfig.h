@@ -30,7 +30,6 @@ struct NrnsPreset {
   int hidden = 256;         ///< the GCN's width (NRNS: 256)
   int node_every = 4;       ///< a walk's explored node every this many steps
   int pair_every = 5;       ///< a view-goal pair every this many steps (NRNS: 5)
-  int max_trajectories = 0; ///< 0: every walk of the set
   /// The heads' pairs: "goal" (each view with its walk's goal) or "walk"
   /// (also with every later view of its walk, as NRNS pairs frames).
   std::string pairs = "goal";

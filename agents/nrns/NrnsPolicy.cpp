@@ -104,7 +104,7 @@ sim::Action NrnsPolicy::decide(const cv::Mat& rgb, const cv::Mat& depth, const s
   }
   const float ahead = sim::degToRad(15.0f) + 1e-4f;
   for (const Ghost& g : ghostsOf(egocentricMap(depth, config_.ego), config_.ego.cell_m, config_.ghosts))
-    if (g.valid && !(blocked && std::abs(g.angle_rad) <= ahead) && (!ghost_check_ || ghost_check_(pose, g)))
+    if (g.valid && !(blocked && std::abs(g.angle_rad) <= ahead) && (!ghost_check_ || ghost_check_(g)))
       graph_.addGhost(current_, g.angle_rad, g.distance_m);
   const size_t pick = graph_.best(current_, nets_->ghostScores(graph_, goal_));
   if (pick == graph_.ghosts().size()) {

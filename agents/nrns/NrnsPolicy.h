@@ -69,9 +69,9 @@ class NrnsPolicy {
   /// `collided`: the last forward step hit something.
   sim::Action act(const cv::Mat& rgb, const cv::Mat& depth, const sim::Pose& pose, bool collided = false);
 
-  /// An extra test every valid ghost must pass (null: none), seen from the
-  /// decision's pose: nrns+navmesh's ground-truth check.
-  using GhostCheck = std::function<bool(const sim::Pose& pose, const Ghost& ghost)>;
+  /// An extra test every valid ghost of the current decision must pass
+  /// (null: none): nrns+navmesh's ground-truth check.
+  using GhostCheck = std::function<bool(const Ghost& ghost)>;
   void setGhostCheck(GhostCheck check) { ghost_check_ = std::move(check); }
 
   const TopoGraph& graph() const { return graph_; }

@@ -260,14 +260,9 @@ BcTrainResult trainBc(const demos::DemoFrames& data, const BcTrainRequest& r) {
   tc.label = std::string("train ") + bcKindName(r.kind);
   tc.settings = {{"kind", bcKindName(r.kind)}, {"preset", bcPresetJson(r.preset)}, {"encoder_fnv1a64", encoder_hash},
                  {"steps", data.size()}, {"seed", r.seed}};
-  tc.plan = [&](std::mt19937_64& rng) {
-    std::vector<size_t> order = sampleOrder(train_units.size(), &rng);
-    for (size_t& i : order) i = train_units[i];
-    return splitBatches(order, batch);
-  };
+  tc.plan = learn::shuffledPlan(train_units, batch);
   learn::Trainer trainer(tc, L.module(), optimizer);
-  const std::vector<std::vector<size_t>> held_batches =
-      held_units.empty() ? std::vector<std::vector<size_t>>{} : splitBatches(held_units, batch);
+  const std::vector<std::vector<size_t>> held_batches = splitBatches(held_units, batch);
   trainer.fit(
       data,
       [&](const ImageBatch& b) {

@@ -45,15 +45,7 @@ void trainNrnsModel(const TrainNrnsOptions& o, const std::string& provenance) {
   r.threads = o.threads;
   r.render_workers = o.workers;
   r.provenance = nlohmann::json::parse(provenance);
-  std::vector<demos::Trajectory> trajectories = demos::DemoFrames::readSet(o.demos);
-  const size_t cap = static_cast<size_t>(r.preset.max_trajectories);
-  if (cap > 0 && trajectories.size() > cap) {
-    // An even stride over the set, which is ordered by split: every split keeps its share.
-    std::vector<demos::Trajectory> kept;
-    for (size_t k = 0; k < cap; ++k) kept.push_back(std::move(trajectories[k * trajectories.size() / cap]));
-    trajectories = std::move(kept);
-  }
-  const demos::DemoFrames data = demos::trainingFrames(std::move(trajectories), o.scenes);
+  const demos::DemoFrames data = demos::trainingFrames(demos::DemoFrames::readSet(o.demos), o.scenes);
   const NrnsTrainResult res = trainNrns(data, r);
   std::printf("nrns (%s): held-out homes %s; %.1f s this session; wrote %s\n", r.preset.name.c_str(),
               res.held_out.dump().c_str(), res.seconds, res.model_json.c_str());

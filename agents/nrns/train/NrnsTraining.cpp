@@ -226,7 +226,8 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
   };
   wc.seed = r.seed;
   wc.pose_noise = pose_noise_model;
-  const nlohmann::json pose_noise = {{"position_std_m", r.pose_noise_std_m}, {"accumulate", false}};
+  const nlohmann::json pose_noise = {{"position_std_m", pose_noise_model.position_std_m},
+                                     {"accumulate", pose_noise_model.accumulate}};
   const std::vector<std::vector<WalkNode>> walks = walkNodes(data, features, dim, wc);
   std::fprintf(stderr, "train nrns: explored nodes and ghosts of %zu walks in %.1f s\n", walks.size(),
                learn::secondsSince(stage));
@@ -260,14 +261,9 @@ NrnsTrainResult trainNrns(const demos::DemoFrames& data, const NrnsTrainRequest&
   tc.label = "train nrns";
   tc.settings = {{"kind", "nrns"}, {"preset", nrnsPresetJson(r.preset)}, {"encoder_fnv1a64", encoder_hash},
                  {"steps", data.size()}, {"seed", r.seed}, {"pose_noise", pose_noise}};
-  tc.plan = [&](std::mt19937_64& rng) {
-    std::vector<size_t> order = sampleOrder(units.train.size(), &rng);
-    for (size_t& i : order) i = units.train[i];
-    return splitBatches(order, batch);
-  };
+  tc.plan = learn::shuffledPlan(units.train, batch);
   learn::Trainer trainer(tc, *L.nets, optimizer);
-  const std::vector<std::vector<size_t>> held_batches =
-      units.held.empty() ? std::vector<std::vector<size_t>>{} : splitBatches(units.held, batch);
+  const std::vector<std::vector<size_t>> held_batches = splitBatches(units.held, batch);
   trainer.fit(
       data,
       [&](const ImageBatch& b) {
