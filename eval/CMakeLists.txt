@@ -9,6 +9,7 @@ add_library(navbench_eval STATIC
   MapOverlay.cpp
   RunDirectory.cpp
   SceneCache.cpp
+  VectorEnv.cpp
   SimSettings.cpp
   Soak.cpp
   TrajectoryPicture.cpp

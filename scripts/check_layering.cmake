@@ -42,7 +42,7 @@ set(layering_table
   "demos: core sim scenes nav episodes agents"
   "learn: core"
   "agents/*: core sim agents perception learn"
-  "agents/*/train: core sim scenes nav episodes metrics agents perception learn demos"
+  "agents/*/train: core sim scenes nav episodes metrics agents perception learn demos eval"
   "eval: core sim scenes nav episodes metrics agents"
   "apps: *"
   "python: *"
