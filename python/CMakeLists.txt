@@ -4,6 +4,7 @@
 pybind11_add_module(navbench_python MODULE
   src/ImageNavEnv.cpp
   src/Module.cpp
+  src/VectorEnvBinding.cpp
 )
 set_target_properties(navbench_python PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/navbench)

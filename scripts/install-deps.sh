@@ -18,6 +18,7 @@ packages=(
   zlib1g-dev libpng-dev
   libopenblas0-openmp
   pybind11-dev python3-dev python3-numpy python3-pytest
+  python3-torch
   chromium
   libopenmpi-dev openmpi-bin
 )

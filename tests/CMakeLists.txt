@@ -192,7 +192,7 @@ endif()
 if(NAVBENCH_PY)
   add_test(NAME python_module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider
     ${PROJECT_SOURCE_DIR}/python/tests)
-  set_tests_properties(python_module PROPERTIES FIXTURES_REQUIRED eval_quick TIMEOUT 600
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NAVBENCH_CLI=$<TARGET_FILE:navbench>;NAVBENCH_EVAL_DATA=${NAVBENCH_EVAL_DATA}")
+  set_tests_properties(python_module PROPERTIES FIXTURES_REQUIRED "eval_quick;demos_quick" TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;NAVBENCH_CLI=$<TARGET_FILE:navbench>;NAVBENCH_EVAL_DATA=${NAVBENCH_EVAL_DATA};NAVBENCH_DEMOS_DATA=${NAVBENCH_DEMOS_DATA}")
 endif()
 add_subdirectory(fuzz)

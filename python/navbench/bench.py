@@ -1,6 +1,7 @@
 """Steps per second of Python-driven stepping, beside the C++ `bench sim`.
 
     python3 -m navbench.bench --data DIR [--steps N] [--sizes 128x128,640x480] [--json]
+    python3 -m navbench.bench --data DIR --vector [--envs 4,8] [--threads 2] [--json]
 
 DIR holds episodes/<set>/ and scenes/ (as `navbench bench eval --data`
 writes them); the walk starts at the first episode's start in its home.
@@ -8,6 +9,11 @@ Each size runs a seeded walk (mostly forward, a few turns after a
 collision) through navbench.Simulator, observations copied out as numpy
 arrays, then `navbench bench sim` on the same home and size for the C++
 figure. The CLI is --navbench, $NAVBENCH_CLI or `navbench` on PATH.
+
+--vector measures navbench.VectorImageNavEnv instead: for each B, random
+actions from a numpy generator through step() (batched numpy observations
+and the reward), against the same envs stepped by a C++ loop
+(native_steps_per_second), at the first size.
 """
 import argparse
 import json
@@ -18,6 +24,8 @@ import shutil
 import subprocess
 import sys
 import time
+
+import numpy as np
 
 import navbench
 
@@ -51,6 +59,25 @@ def cpp_walk(cli, scene, width, height, steps):
     return json.loads(out)["steps_per_second"]
 
 
+def vector_walk(episodes, scenes, num_envs, threads, width, height, steps, seed=1):
+    env = navbench.VectorImageNavEnv(episodes, scenes, num_envs=num_envs, threads=threads, width=width,
+                                     height=height, seed=seed)
+    env.reset()
+    rng = np.random.default_rng(seed)
+    for _ in range(10):  # warm-up: homes load, contexts start
+        env.step(rng.integers(0, 3, num_envs))
+    t0 = time.perf_counter()
+    done = 0
+    while done < steps:
+        actions = np.where(rng.random(num_envs) < 0.9, rng.integers(0, 3, num_envs), 3)
+        env.step(actions)
+        done += num_envs
+    python = done / (time.perf_counter() - t0)
+    native = env.native_steps_per_second(steps, seed)
+    return {"num_envs": num_envs, "threads": threads, "width": width, "height": height, "steps": done,
+            "python_steps_per_second": python, "cpp_steps_per_second": native, "python_over_cpp": python / native}
+
+
 def find_cli(given):
     for c in (given, os.environ.get("NAVBENCH_CLI"), shutil.which("navbench")):
         if c and pathlib.Path(c).exists():
@@ -65,11 +92,25 @@ def main(argv=None):
     p.add_argument("--sizes", default="128x128,640x480", help="comma-separated WxH")
     p.add_argument("--navbench", help="the navbench CLI, for the C++ figure")
     p.add_argument("--json", action="store_true", help="print one JSON object")
+    p.add_argument("--vector", action="store_true", help="navbench.VectorImageNavEnv against its C++ loop")
+    p.add_argument("--envs", default="4,8", help="--vector: comma-separated B")
+    p.add_argument("--threads", type=int, default=2, help="--vector: C++ worker threads")
     a = p.parse_args(argv)
     data = pathlib.Path(a.data)
     sets = sorted((data / "episodes").iterdir()) if (data / "episodes").is_dir() else []
     if not sets:
         p.error(f"{data / 'episodes'} holds no episode set")
+    if a.vector:
+        width, height = (int(v) for v in a.sizes.split(",")[0].lower().split("x"))
+        rows = [vector_walk(sets[0], data / "scenes", int(b), min(a.threads, int(b)), width, height, a.steps)
+                for b in a.envs.split(",")]
+        if a.json:
+            print(json.dumps({"episodes": str(sets[0]), "vector": rows}))
+        else:
+            for r in rows:
+                print(f"B={r['num_envs']} {r['width']}x{r['height']}: Python {r['python_steps_per_second']:.0f} steps/s, "
+                      f"C++ {r['cpp_steps_per_second']:.0f} ({100 * r['python_over_cpp']:.0f}%)", flush=True)
+        return 0
     episode = navbench.load_episodes(sets[0])[0]
     scene = data / "scenes" / episode.scene_id
     cli = find_cli(a.navbench)

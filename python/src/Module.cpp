@@ -4,6 +4,7 @@
 #include "ImageNavEnv.h"
 #include "MatArray.h"
 #include "PoseDict.h"
+#include "VectorEnvBinding.h"
 
 #include "core/Error.h"
 #include "episodes/Dataset.h"
@@ -253,4 +254,5 @@ PYBIND11_MODULE(_core, m) {
       .def("geodesic_to_goal", &ImageNavEnv::geodesicToGoal, "ground truth: walking distance to the goal, meters")
       .def("shortest_path_action", &ImageNavEnv::shortestPathAction,
            "ground truth: the oracle follower's next action (STOP on arrival)");
+  bindVectorEnv(m);
 }

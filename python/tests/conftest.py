@@ -23,3 +23,11 @@ def data():
     root = _path("NAVBENCH_EVAL_DATA")
     episodes = sorted((root / "episodes").iterdir())[0]
     return {"episodes": episodes, "scenes": root / "scenes"}
+
+
+@pytest.fixture(scope="session")
+def train_data():
+    """Image-goal episodes in train homes (the demos_quick fixture): what
+    anything that trains may use; the test homes are for evaluation only."""
+    root = _path("NAVBENCH_DEMOS_DATA")
+    return {"episodes": root / "rl", "scenes": root / "homes"}

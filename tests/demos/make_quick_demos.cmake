@@ -23,3 +23,12 @@ if(NOT EXISTS ${OUT}/shortest/manifest.json)
     message(FATAL_ERROR "navbench demos generate --kind shortest-path failed (${rc})")
   endif()
 endif()
+# Image-goal episodes in the same homes (RL's training episodes: the Python
+# vector env's tests train on them, never on test homes).
+if(NOT EXISTS ${OUT}/rl/generation.json)
+  execute_process(COMMAND ${NAVBENCH} episodes generate --scenes ${OUT}/homes --preset quick --seed 3 --out ${OUT}/rl
+                  RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "navbench episodes generate (train homes) failed (${rc})")
+  endif()
+endif()
