@@ -33,6 +33,7 @@ struct VectorEnv::Slot {
   int left_in_scene = 0;
   uint64_t started = 0;
   double previous_geodesic = 0.0;
+  Eigen::Vector3f previous_position = Eigen::Vector3f::Zero();  // where previous_geodesic was measured
   double episode_return = 0.0;
   EnvStepInfo info;
   size_t skipped = 0;
@@ -173,7 +174,8 @@ void VectorEnv::startNext(Slot& s) {
     s.episode = e;
     ++s.started;
     s.episode_return = 0.0;
-    s.previous_geodesic = s.res->geodesic->distance(s.sim->pose().position, item.episode.goal.toPose().position);
+    s.previous_position = s.sim->pose().position;
+    s.previous_geodesic = s.res->geodesic->distance(s.previous_position, item.episode.goal.toPose().position);
     return;
   }
   fail("vector env {}: {} episodes in a row could not start (starts off the navigable floor?)", s.index,
@@ -183,9 +185,16 @@ void VectorEnv::startNext(Slot& s) {
 void VectorEnv::stepSlot(Slot& s, sim::Action action) {
   const episodes::Episode& ep = episodes_[s.episode].episode;
   const bool ended = s.run.step(action);
-  const double d = s.res->geodesic->distance(s.sim->pose().position, ep.goal.toPose().position);
+  // A turn or a blocked move leaves the feet where they were: the geodesic
+  // is a function of the position, so it is not asked again.
+  const Eigen::Vector3f& at = s.sim->pose().position;
+  const double d = at == s.previous_position ? s.previous_geodesic
+                                             : s.res->geodesic->distance(at, ep.goal.toPose().position);
   const double progress = (std::isfinite(d) && std::isfinite(s.previous_geodesic)) ? d - s.previous_geodesic : 0.0;
-  if (std::isfinite(d)) s.previous_geodesic = d;
+  if (std::isfinite(d)) {
+    s.previous_geodesic = d;
+    s.previous_position = at;
+  }
   EnvStepInfo info;
   info.reward = -progress - config_.reward.slack;
   if (ended) {

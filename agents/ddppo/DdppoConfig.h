@@ -63,7 +63,9 @@ struct DdppoPreset {
   long long steps = 10'000'000;    ///< total environment steps (--steps)
   long long eval_every = 500'000;  ///< steps between curve points
   long long checkpoint_every = 250'000;  ///< steps between checkpoints
-  int episodes_per_scene = 8;
+  /// Episodes an env runs in one home before it draws another: a new home
+  /// rebuilds its simulator (bench ddppo: 8 cost a third of the stepping).
+  int episodes_per_scene = 32;
 };
 
 /// "quick" (tests), "cpu" (the 10M-step run on 2 cores) or "paper"

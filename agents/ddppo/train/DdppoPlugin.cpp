@@ -24,7 +24,7 @@ constexpr const char* kDefaultModel = NAVBENCH_SOURCE_DIR "/models/ddppo-cpu/mod
 struct TrainOptions {
   std::string episodes, scenes, val, out, preset = "quick";
   long long steps = 0, eval_every = 0, checkpoint_every = 0;
-  int val_limit = 10, threads = 1, torch_threads = 1, envs = 0, size = 0;
+  int val_limit = 10, threads = 1, torch_threads = 1, envs = 0, size = 0, per_scene = 0;
   uint64_t seed = 0;
   bool resume = false, json = false;
 };
@@ -40,6 +40,8 @@ DdppoTrainRequest request(const TrainOptions& o) {
   if (o.checkpoint_every > 0) r.preset.checkpoint_every = o.checkpoint_every;
   if (o.envs > 0) r.preset.num_envs = o.envs;
   if (o.size > 0) r.preset.shape.size = o.size;
+  if (o.per_scene < 0) fail("--episodes-per-scene must be positive, got {}", o.per_scene);
+  if (o.per_scene > 0) r.preset.episodes_per_scene = o.per_scene;
   r.episodes_dir = o.episodes;
   r.scenes = o.scenes;
   r.val_episodes = o.val;
@@ -60,6 +62,8 @@ void addCommon(CLI::App& app, TrainOptions& o) {
   app.add_option("--envs", o.envs, "simulators in lockstep (0 = the preset's)")->capture_default_str();
   app.add_option("--size", o.size, "frame size in pixels, a multiple of 16 (0 = the preset's)")->capture_default_str();
   app.add_option("--threads", o.threads, "env worker threads (results do not depend on it)")->capture_default_str();
+  app.add_option("--episodes-per-scene", o.per_scene,
+                 "episodes an env runs in one home before it draws another (0 = the preset's)");
   app.add_option("--torch-threads", o.torch_threads, "torch intra-op threads (0 = one per core; one is fastest on 2 cores)")->capture_default_str();
   app.add_option("--seed", o.seed, "initialisation, episode and action seed")->capture_default_str();
 }
