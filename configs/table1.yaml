@@ -8,6 +8,7 @@ agents:
   - bc_gru
   - bc_metric_map
   - nrns
+  - ddppo
   - feudalnav+sling
   - bc_gru+sling
   - nrns+sling

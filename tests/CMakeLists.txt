@@ -186,6 +186,11 @@ if(NAVBENCH_TORCH)
     LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bc_agents PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
     NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # The shipped DD-PPO policy, likewise.
+  navbench_add_test(test_ddppo_agent CLI FIXTURE eval_quick agents/test_ddppo_agent.cpp
+    LIBS nlohmann_json::nlohmann_json)
+  target_compile_definitions(test_ddppo_agent PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
+    NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endif()
 
 # The Python module under pytest (python/tests), on the quick evaluation data.

@@ -4,6 +4,7 @@
 // Input: one byte (the agent, modulo the registry's size), then the file.
 #include "agents/AgentRegistry.h"
 #include "agents/bc/BcConfig.h"
+#include "agents/ddppo/DdppoConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
 #include "agents/nrns/NrnsConfig.h"
 #include "agents/sling/LastMile.h"
@@ -25,6 +26,7 @@ const agents::AgentRegistry& registry() {
     r.add(sling::lastMileAgentInfo(*r.find("bc_gru")));
     for (const nrns::GhostValidity v : {nrns::GhostValidity::Depth, nrns::GhostValidity::Navmesh})
       r.add(nrns::describeNrnsAgent(v, never, NAVBENCH_SOURCE_DIR "/models/nrns-cpu/model.json"));
+    r.add(ddppo::describeDdppoAgent(never, NAVBENCH_SOURCE_DIR "/models/ddppo-cpu/model.json"));
     return r;
   }();
   return r;

@@ -1,8 +1,9 @@
 // Trained models: model.json manifests and weight files, as `eval --agent
-// feudalnav|bc_gru|nrns` loads them. A scratch copy of the shipped models (links
+// feudalnav|bc_gru|nrns|ddppo` loads them. A scratch copy of the shipped models (links
 // to their files) has one file replaced by the input.
 // Input: one byte (which file, modulo kFiles), then the file.
 #include "agents/bc/BcConfig.h"
+#include "agents/ddppo/DdppoConfig.h"
 #include "agents/feudalnav/FeudalNavAgent.h"
 #include "agents/nrns/NrnsConfig.h"
 #include "fuzz/FuzzSupport.h"
@@ -15,7 +16,8 @@ using namespace navbench;
 constexpr const char* kFiles[] = {
     "feudalnav-cpu/model.json",         "feudalnav-cpu/hlm/model.json",      "feudalnav-cpu/waynet-H-rgbd-m/model.json",
     "feudalnav-cpu/worker-cl/model.json", "feudalnav-cpu/hlm/imitator.pt",       "feudalnav-cpu/worker-cl/worker.pt",
-    "bc_gru-cpu/model.json",            "nrns-cpu/model.json",
+    "bc_gru-cpu/model.json",            "nrns-cpu/model.json",                "ddppo-cpu/model.json",
+    "ddppo-cpu/policy.pt",
 };
 constexpr size_t kFileCount = sizeof(kFiles) / sizeof(kFiles[0]);
 
@@ -24,7 +26,7 @@ const fs::path& models() {
   static const fs::path dir = [] {
     const fs::path out = fuzz::scratchDir() / "models";
     const fs::path src = NAVBENCH_SOURCE_DIR "/models";
-    for (const char* model : {"feudalnav-cpu", "bc_gru-cpu", "nrns-cpu"})
+    for (const char* model : {"feudalnav-cpu", "bc_gru-cpu", "nrns-cpu", "ddppo-cpu"})
       for (const auto& e : fs::recursive_directory_iterator(src / model)) {
         const fs::path to = out / fs::relative(e.path(), src);
         if (e.is_directory()) {
@@ -53,6 +55,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
       bc::BcOptions o;
       o.model = (models() / "bc_gru-cpu/model.json").string();
       bc::loadBcModel(o);
+    } else if (std::string(kFiles[k]).rfind("ddppo-cpu/", 0) == 0) {
+      ddppo::DdppoOptions o;
+      o.model = (models() / "ddppo-cpu/model.json").string();
+      ddppo::loadDdppoModel(o);
     } else if (std::string(kFiles[k]).rfind("nrns-cpu/", 0) == 0) {
       nrns::NrnsOptions o;
       o.model = (models() / "nrns-cpu/model.json").string();

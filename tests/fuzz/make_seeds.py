@@ -51,7 +51,7 @@ for kind in ("quick", "shortest"):
 
 # Agent configs: the byte picks the agent in registry order (random, oracle,
 # feudalnav, bc_gru, bc_metric_map, feudalnav+sling, bc_gru+sling, nrns,
-# nrns+navmesh).
+# nrns+navmesh, ddppo).
 seed("agent_config", "random.yaml", 0, b"seed: 7\n")
 seed("agent_config", "oracle.yaml", 1, b"{}\n")
 for f in sorted((root / "configs" / "feudalnav").glob("*.yaml")):
@@ -61,6 +61,7 @@ seed("agent_config", "bc_metric_map.yaml", 4, b"torch_threads: 2\n")
 seed("agent_config", "feudalnav+sling.yaml", 5, b"agent_options:\n  goal_every: 2\n")
 seed("agent_config", "nrns.yaml", 7, b"switch_threshold: 0.7\nghost_validity: depth\n")
 seed("agent_config", "nrns+navmesh.yaml", 8, b"torch_threads: 1\n")
+seed("agent_config", "ddppo.yaml", 9, b"sample: false\ntorch_threads: 1\n")
 
 # Sim configs: the shipped ones (no selector byte: the whole input is the file).
 for f in sorted((root / "configs" / "sim").glob("*.yaml")):
@@ -77,6 +78,7 @@ for k, rel in enumerate(["feudalnav-cpu/model.json", "feudalnav-cpu/hlm/model.js
     seed("model", rel.replace("/", "_"), k, (models / rel).read_bytes())
 seed("model", "bc_gru-cpu_model.json", 6, (models / "bc_gru-cpu" / "model.json").read_bytes())
 seed("model", "nrns-cpu_model.json", 7, (models / "nrns-cpu" / "model.json").read_bytes())
+seed("model", "ddppo-cpu_model.json", 8, (models / "ddppo-cpu" / "model.json").read_bytes())
 
 # Run directories: selectors as fuzz_run_dir_resume.cpp's kFiles.
 run = out / "run_dir"

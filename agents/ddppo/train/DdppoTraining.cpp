@@ -64,7 +64,7 @@ std::vector<eval::EvalEpisode> perSplit(std::vector<eval::EvalEpisode> all, int 
 
 nlohmann::json methodDeviations() {
   return nlohmann::json::array(
-      {"one small CNN (a patchifying layer, three stride-2 convolutions) shared by frame and goal, in place of "
+      {"one small CNN (a patchifying layer to 16x16, two stride-2 convolutions) shared by frame and goal, in place of "
        "Habitat's ResNet-50 (GroupNorm) per image",
        "a GRU in place of a 2-layer LSTM 512",
        "the policy sees a square centre crop of the protocol camera (HFOV 120 over 640x480), rendered at the "

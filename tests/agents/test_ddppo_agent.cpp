@@ -1,0 +1,63 @@
+// The shipped DD-PPO policy (models/ddppo-cpu) through the CLI on the quick
+// test episodes: it loads from a fresh checkout with no options, and the
+// first episode of every split reproduces the records committed beside the
+// weights exactly, alone and in lockstep batches on two workers (its actions
+// are sampled from a generator seeded by the episode). Its manifest names
+// the steps it was trained for, and a tampered policy is refused.
+#include "support/RunCli.h"
+#include "support/TestFiles.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace navbench {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kData = NAVBENCH_EVAL_DATA;
+const std::string kModels = std::string(NAVBENCH_SOURCE_DIR) + "/models";
+
+TEST(DdppoShipped, ReproducesItsCommittedRecordsAloneAndInBatches) {
+  const auto expected = testing::episodeRecords(kModels + "/ddppo-cpu/quick_records.jsonl");
+  ASSERT_EQ(expected.size(), 6u);
+  for (const std::string& name : {std::string("one"), std::string("batched")}) {
+    const fs::path out = fs::path(::testing::TempDir()) / ("ddppo_" + name);
+    fs::remove_all(out);
+    const testing::CliResult r = testing::runCli(
+        "eval --agent ddppo --episodes " + kData + "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 1 --out " +
+        out.string() + " --progress quiet " + (name == "one" ? "--threads 1" : "--threads 2 --batch 3"));
+    ASSERT_EQ(r.code, 0) << r.output;
+    const auto got = testing::episodeRecords(out / "episodes.jsonl");
+    ASSERT_EQ(got.size(), expected.size()) << name;
+    for (const auto& [key, record] : expected) {
+      ASSERT_TRUE(got.count(key)) << key;
+      EXPECT_EQ(got.at(key), record) << key << " " << name;
+    }
+  }
+}
+
+TEST(DdppoShipped, RefusesATamperedPolicy) {
+  const fs::path dir = fs::path(::testing::TempDir()) / "ddppo_tampered";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kModels + "/ddppo-cpu/model.json", dir / "model.json");
+  fs::copy_file(kModels + "/ddppo-cpu/policy.pt", dir / "policy.pt");
+  std::fstream f(dir / "policy.pt", std::ios::in | std::ios::out | std::ios::binary);
+  f.seekp(200);
+  f.put('\x7f');
+  f.close();
+  const fs::path cfg = dir / "agent.yaml";
+  std::ofstream(cfg) << "model: " << (dir / "model.json").string() << "\n";
+  const testing::CliResult r = testing::runCli("eval --agent ddppo --agent-config " + cfg.string() + " --episodes " +
+                                                   kData + "/episodes/quick-s0-n3 --scenes " + kData +
+                                                   "/scenes --limit 1 --progress quiet --out " + (dir / "run").string());
+  EXPECT_NE(r.code, 0);
+  EXPECT_NE(r.output.find("hash"), std::string::npos) << r.output;
+}
+
+}  // namespace
+}  // namespace navbench

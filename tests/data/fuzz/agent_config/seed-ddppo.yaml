@@ -1,0 +1,2 @@
+	sample: false
+torch_threads: 1
