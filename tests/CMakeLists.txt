@@ -111,7 +111,6 @@ if(NAVBENCH_TORCH)
   target_compile_definitions(test_bc_train PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   navbench_add_demos_test(test_nrns_train agents/test_nrns_train.cpp LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_nrns_train PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  navbench_add_test(test_ddppo agents/test_ddppo.cpp LIBS navbench_ddppo_train navbench_scenes)
 endif()
 navbench_add_test(test_metrics metrics/test_spl.cpp metrics/test_episode_result.cpp
   metrics/test_run_log.cpp metrics/test_table.cpp metrics/test_paper_results.cpp metrics/test_failures.cpp
@@ -186,6 +185,9 @@ if(NAVBENCH_TORCH)
     LIBS nlohmann_json::nlohmann_json)
   target_compile_definitions(test_bc_agents PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
     NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  # DD-PPO's arithmetic, environment and trainer (its test-home refusal reads the fixture).
+  navbench_add_test(test_ddppo FIXTURE eval_quick agents/test_ddppo.cpp LIBS navbench_ddppo_train navbench_scenes)
+  target_compile_definitions(test_ddppo PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
   # The shipped DD-PPO policy, likewise.
   navbench_add_test(test_ddppo_agent CLI FIXTURE eval_quick agents/test_ddppo_agent.cpp
     LIBS nlohmann_json::nlohmann_json)

@@ -25,7 +25,7 @@ DdppoPreset ddppoPreset(const std::string& name) {
     p.num_envs = 4;
     p.rollout = 32;
     p.ppo_epochs = 4;
-    p.lr = 1e-3;
+    p.lr = 5e-4;
     p.steps = 20'000;
     p.eval_every = 10'000;
     p.checkpoint_every = 5'000;

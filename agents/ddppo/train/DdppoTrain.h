@@ -38,8 +38,6 @@ struct DdppoTrainRequest {
   /// false: no checkpoints, policy or curve are written and nothing is
   /// evaluated (`bench ddppo`); the run stops at preset.steps.
   bool write = true;
-  /// Refuse homes of the built-in test set (off only for hand-built test scenes).
-  bool refuse_test_homes = true;
   nlohmann::json provenance = nlohmann::json::object();
   /// Called after each checkpoint with the steps done (tests interrupt here).
   std::function<void(long long steps)> after_checkpoint;

@@ -38,15 +38,16 @@ namespace {
 constexpr uint64_t kSegmentSalt = 0x7365676dull;  // "segm"
 constexpr size_t kWindow = 100;                   // training episodes the progress line averages
 
-std::vector<eval::EvalEpisode> loadEpisodes(const std::string& dir, const std::string& scenes, bool refuse,
-                                            const std::string& use) {
+/// A dataset's episodes with their homes; a home of the built-in test set is refused.
+std::vector<eval::EvalEpisode> loadEpisodes(const std::string& dir, const std::string& scenes) {
   std::vector<episodes::Episode> eps = episodes::readDataset(dir);
   if (eps.empty()) fail("'{}' holds no episodes", dir);
   std::vector<eval::EvalEpisode> out;
   std::map<std::string, bool> checked;
   for (episodes::Episode& e : eps) {
     std::string path = episodes::resolveScenePath(e, scenes, dir);
-    if (refuse && checked.emplace(path, true).second) demos::refuseTestHome(path, fileFnv1aHex(path), use);
+    if (checked.emplace(path, true).second)
+      demos::refuseTestHome(path, fileFnv1aHex(path), "RL training and validation");
     out.push_back({std::move(e), std::move(path)});
   }
   return out;
@@ -162,9 +163,9 @@ class DdppoRun {
   explicit DdppoRun(const DdppoTrainRequest& r)
       : r_(r), p_(r.preset), out_(r.out), net_(nullptr), optimizer_(nullptr) {
     validate();
-    train_ = loadEpisodes(r.episodes_dir, r.scenes, r.refuse_test_homes, "DD-PPO training");
+    train_ = loadEpisodes(r.episodes_dir, r.scenes);
     if (r.write && !r.val_episodes.empty())
-      val_ = perSplit(loadEpisodes(r.val_episodes, r.scenes, r.refuse_test_homes, "DD-PPO validation"), r.val_limit);
+      val_ = perSplit(loadEpisodes(r.val_episodes, r.scenes), r.val_limit);
     torch_threads_ = r.torch_threads > 0 ? r.torch_threads : hardwareThreads();
     learn::configureTorchThreads(torch_threads_);
     torch::manual_seed(r.seed);
@@ -179,6 +180,7 @@ class DdppoRun {
   DdppoTrainResult run() {
     const auto t0 = learn::Clock::now();
     restore();
+    if (r_.write && steps_ > 0) maybeEvaluate();  // a run stopped between its checkpoint and the curve point
     const long long start_steps = steps_;
     while (steps_ < p_.steps) {
       startSegment();
@@ -195,7 +197,6 @@ class DdppoRun {
         maybeEvaluate();
       }
     }
-    if (r_.write && steps_ == start_steps) maybeEvaluate();  // a resume after an unfinished evaluation
     timing_.total = learn::secondsSince(t0);
     timing_.scene_load = cache_->loadSeconds();
     progress(start_steps, t0, true);
@@ -536,13 +537,16 @@ class DdppoRun {
     writeFileAtomic((out_ / "model.json").string(), m.dump(2) + "\n");
   }
 
-  /// A curve point when this checkpoint crossed a multiple of eval_every
-  /// (or is the run's last) and the curve lacks it.
+  /// A curve point at the checkpoint nearest each multiple of eval_every
+  /// (segments need not divide it), and at the run's last; none twice.
   void maybeEvaluate() {
     if (val_.empty()) return;
-    const bool due = steps_ % p_.eval_every < steps_per_update_ * updates_per_segment_ || steps_ >= p_.steps;
     std::vector<CurveRow> rows = readCurve(out_ / "curve.csv");
-    if (!due || (!rows.empty() && rows.back().steps >= steps_)) return;
+    const long long last = rows.empty() ? 0 : rows.back().steps;
+    if (last >= steps_) return;
+    const long long half = steps_per_update_ * updates_per_segment_ / 2;
+    const bool due = (steps_ + half) / p_.eval_every > (last + half) / p_.eval_every || steps_ >= p_.steps;
+    if (!due) return;
     const auto t0 = learn::Clock::now();
     agents::AgentRegistry registry;
     registry.add(describeDdppoAgent(&loadDdppoModel, (out_ / "model.json").string()));
