@@ -58,7 +58,8 @@ cv::Mat drawCurve(const std::string& model_dir, const std::string& caption) {
     cv::putText(img, fmt::format("{:.0f}%", 100 * y), at(0, y) + cv::Point(-45, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, axis, 1,
                 cv::LINE_AA);
     const double x = max_steps * 1e6 * i / 5.0;
-    cv::putText(img, fmt::format("{:.1f}M", x / 1e6), at(x, 0) + cv::Point(-12, 16), cv::FONT_HERSHEY_SIMPLEX, 0.4,
+    cv::putText(img, fmt::format(max_steps < 5.0 ? "{:.2f}M" : "{:.1f}M", x / 1e6), at(x, 0) + cv::Point(-12, 16),
+                cv::FONT_HERSHEY_SIMPLEX, 0.4,
                 axis, 1, cv::LINE_AA);
   }
   cv::line(img, at(0, 0), at(max_steps * 1e6, 0), axis, 1);
@@ -69,7 +70,7 @@ cv::Mat drawCurve(const std::string& model_dir, const std::string& caption) {
     const char* name;
   };
   const Series series[] = {{&Point::success, cv::Scalar(200, 80, 20), "validation success"},
-                           {&Point::spl, cv::Scalar(40, 150, 40), "validation SPL"},
+                           {&Point::spl, cv::Scalar(40, 150, 40), "validation SPL (x 100)"},
                            {&Point::train_success, cv::Scalar(150, 150, 150), "training success (last 100)"}};
   for (size_t s = 0; s < 3; ++s) {
     for (size_t i = 0; i < pts.size(); ++i) {
