@@ -5,11 +5,13 @@
 #include "core/Error.h"
 #include "core/Json.h"
 
+#include <ATen/CPUGeneratorImpl.h>
 #include <torch/serialize.h>
 #include <unistd.h>
 
 #include <cstdio>
 #include <fstream>
+#include <mutex>
 
 namespace navbench::learn {
 
@@ -25,6 +27,38 @@ void saveModule(torch::nn::Module& m, const fs::path& path) {
       fail("cannot write '{}': {}", path.string(), e.what_without_backtrace());
     }
   });
+}
+
+void saveTrainingArchive(const fs::path& path, torch::nn::Module& m, torch::optim::Optimizer& optimizer) {
+  try {
+    torch::serialize::OutputArchive archive, model, opt;
+    m.save(model);
+    optimizer.save(opt);
+    archive.write("model", model);
+    archive.write("optimizer", opt);
+    archive.write("torch_rng", at::detail::getDefaultCPUGenerator().get_state());
+    archive.save_to(path.string());
+  } catch (const c10::Error& e) {
+    fail("cannot write the checkpoint '{}': {}", path.string(), e.what_without_backtrace());
+  }
+}
+
+void loadTrainingArchive(const fs::path& path, torch::nn::Module& m, torch::optim::Optimizer& optimizer) {
+  try {
+    torch::serialize::InputArchive archive, model, opt;
+    archive.load_from(path.string());
+    archive.read("model", model);
+    archive.read("optimizer", opt);
+    m.load(model);
+    optimizer.load(opt);
+    torch::Tensor rng;
+    archive.read("torch_rng", rng);
+    at::Generator generator = at::detail::getDefaultCPUGenerator();  // a handle to the default
+    std::lock_guard<std::mutex> lock(generator.mutex());
+    generator.set_state(rng);
+  } catch (const c10::Error& e) {
+    fail("'{}': cannot load the checkpoint: {}", path.string(), e.what_without_backtrace());
+  }
 }
 
 void loadModule(torch::nn::Module& m, const fs::path& path) {

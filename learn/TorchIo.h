@@ -4,6 +4,7 @@
 // core reader: file and position in every error), and a progress line.
 #include <nlohmann/json.hpp>
 #include <torch/nn/module.h>
+#include <torch/optim/optimizer.h>
 
 #include <chrono>
 #include <cstddef>
@@ -19,6 +20,11 @@ inline double secondsSince(Clock::time_point t0) { return std::chrono::duration<
 void saveModule(torch::nn::Module& m, const std::filesystem::path& path);
 /// Loads them back; navbench::Error naming the file when missing or unreadable.
 void loadModule(torch::nn::Module& m, const std::filesystem::path& path);
+/// A training checkpoint's tensors: `m`, `optimizer` and torch's default CPU
+/// generator, in one archive at `path` (keys model, optimizer, torch_rng).
+void saveTrainingArchive(const std::filesystem::path& path, torch::nn::Module& m, torch::optim::Optimizer& optimizer);
+/// Restores all three; navbench::Error naming the file when it cannot.
+void loadTrainingArchive(const std::filesystem::path& path, torch::nn::Module& m, torch::optim::Optimizer& optimizer);
 /// A JSON file; navbench::Error naming it when missing or malformed.
 nlohmann::json readJson(const std::filesystem::path& path);
 /// Raw float32 arrays (native byte order), written atomically.

@@ -4,10 +4,9 @@
 
 #include "core/Error.h"
 #include "core/SeededRng.h"
+#include "learn/TorchIo.h"
 
-#include <ATen/CPUGeneratorImpl.h>
 #include <fmt/format.h>
-#include <torch/serialize.h>
 
 #include <unistd.h>
 
@@ -19,7 +18,6 @@
 #include <fstream>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <sstream>
 
 namespace navbench::learn {
@@ -140,22 +138,7 @@ int Trainer::restore() {
   } catch (const nlohmann::json::exception& e) {
     fail("'{}': malformed checkpoint state: {}", state_path.string(), e.what());
   }
-  const std::string pt = (fs::path(last) / "checkpoint.pt").string();
-  try {
-    torch::serialize::InputArchive archive, model_archive, optimizer_archive;
-    archive.load_from(pt);
-    archive.read("model", model_archive);
-    archive.read("optimizer", optimizer_archive);
-    model_.load(model_archive);
-    optimizer_.load(optimizer_archive);
-    torch::Tensor rng_state;
-    archive.read("torch_rng", rng_state);
-    at::Generator generator = at::detail::getDefaultCPUGenerator();  // a handle to the default
-    std::lock_guard<std::mutex> lock(generator.mutex());
-    generator.set_state(rng_state);
-  } catch (const c10::Error& e) {
-    fail("'{}': cannot load the checkpoint: {}", pt, e.what_without_backtrace());
-  }
+  learn::loadTrainingArchive(fs::path(last) / "checkpoint.pt", model_, optimizer_);
   resumed_from_ = done;
   std::fprintf(stderr, "%s: resumed from %s (epoch %d of %d done)\n", config_.label.c_str(), last.c_str(), done,
                config_.epochs);
@@ -169,17 +152,7 @@ void Trainer::checkpoint(int epoch) {
   fs::remove_all(tmp, ec);
   fs::create_directories(tmp, ec);
   if (ec) fail("cannot create '{}': {}", tmp.string(), ec.message());
-  try {
-    torch::serialize::OutputArchive archive, model_archive, optimizer_archive;
-    model_.save(model_archive);
-    optimizer_.save(optimizer_archive);
-    archive.write("model", model_archive);
-    archive.write("optimizer", optimizer_archive);
-    archive.write("torch_rng", at::detail::getDefaultCPUGenerator().get_state());
-    archive.save_to((tmp / "checkpoint.pt").string());
-  } catch (const c10::Error& e) {
-    fail("cannot write the checkpoint in '{}': {}", tmp.string(), e.what_without_backtrace());
-  }
+  learn::saveTrainingArchive(tmp / "checkpoint.pt", model_, optimizer_);
   std::ostringstream rng;
   rng << shuffle_;
   nlohmann::json state;

@@ -11,7 +11,7 @@ if(NAVBENCH_TORCH)
   target_link_libraries(navbench_ddppo_torch
     PUBLIC navbench_ddppo navbench_learn ${OpenCV_LIBS}
     PRIVATE navbench_warnings)
-  add_library(navbench_ddppo_train train/Ppo.cpp train/DdppoTraining.cpp train/CurveFigure.cpp train/DdppoPlugin.cpp)
+  add_library(navbench_ddppo_train train/Ppo.cpp train/LearningCurve.cpp train/DdppoTraining.cpp train/CurveFigure.cpp train/DdppoPlugin.cpp)
   target_link_libraries(navbench_ddppo_train
     PUBLIC navbench_ddppo_torch navbench_eval navbench_demos CLI11::CLI11
     PRIVATE navbench_warnings)

@@ -1,4 +1,5 @@
 #include "agents/ddppo/train/CurveFigure.h"
+#include "agents/ddppo/train/LearningCurve.h"
 
 #include "core/Error.h"
 
@@ -6,46 +7,20 @@
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
-#include <cstdio>
 #include <filesystem>
-#include <fstream>
-#include <vector>
 
 namespace navbench::ddppo {
 
-namespace {
-struct Point {
-  double steps, success, spl, train_success;
-};
-
-std::vector<Point> readPoints(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  if (!in) fail("'{}': cannot open the learning curve", path.string());
-  std::string line;
-  std::getline(in, line);
-  if (line.rfind("steps,", 0) != 0) fail("'{}': not a DD-PPO curve (header '{}')", path.string(), line);
-  std::vector<Point> pts;
-  while (std::getline(in, line)) {
-    long long steps = 0;
-    double hours, success, spl, train_success, train_return;
-    size_t episodes;
-    if (std::sscanf(line.c_str(), "%lld,%lf,%lf,%lf,%zu,%lf,%lf", &steps, &hours, &success, &spl, &episodes,
-                    &train_success, &train_return) != 7)
-      fail("'{}': malformed row '{}'", path.string(), line);
-    pts.push_back({static_cast<double>(steps), success, spl, train_success});
-  }
-  if (pts.empty()) fail("'{}': the curve has no rows yet", path.string());
-  return pts;
-}
-}  // namespace
-
 cv::Mat drawCurve(const std::string& model_dir, const std::string& caption) {
-  const std::vector<Point> pts = readPoints(std::filesystem::path(model_dir) / "curve.csv");
+  const std::filesystem::path path = std::filesystem::path(model_dir) / "curve.csv";
+  if (!std::filesystem::exists(path)) fail("'{}': no learning curve there", path.string());
+  const std::vector<CurveRow> pts = readCurve(path);
+  if (pts.empty()) fail("'{}': the curve has no rows yet", path.string());
   const int w = 720, h = 420, left = 60, right = 20, top = 30, bottom = 80;
   cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-  const double max_steps = std::max(1.0, pts.back().steps) / 1e6;
+  const double max_steps = std::max(1.0, static_cast<double>(pts.back().steps)) / 1e6;
   double max_y = 0.05;
-  for (const Point& p : pts) max_y = std::max({max_y, p.success, p.spl, p.train_success});
+  for (const CurveRow& p : pts) max_y = std::max({max_y, p.success, p.spl, p.train_success});
   max_y = std::min(1.0, std::ceil(max_y * 10.0 + 0.5) / 10.0);
   auto at = [&](double steps, double y) {
     return cv::Point(left + static_cast<int>((w - left - right) * (steps / 1e6) / max_steps),
@@ -65,18 +40,18 @@ cv::Mat drawCurve(const std::string& model_dir, const std::string& caption) {
   cv::line(img, at(0, 0), at(max_steps * 1e6, 0), axis, 1);
   cv::line(img, at(0, 0), at(0, max_y), axis, 1);
   struct Series {
-    double Point::*field;
+    double CurveRow::*field;
     cv::Scalar color;
     const char* name;
   };
-  const Series series[] = {{&Point::success, cv::Scalar(200, 80, 20), "validation success"},
-                           {&Point::spl, cv::Scalar(40, 150, 40), "validation SPL (x 100)"},
-                           {&Point::train_success, cv::Scalar(150, 150, 150), "training success (last 100)"}};
+  const Series series[] = {{&CurveRow::success, cv::Scalar(200, 80, 20), "validation success"},
+                           {&CurveRow::spl, cv::Scalar(40, 150, 40), "validation SPL (x 100)"},
+                           {&CurveRow::train_success, cv::Scalar(150, 150, 150), "training success (last 100)"}};
   for (size_t s = 0; s < 3; ++s) {
     for (size_t i = 0; i < pts.size(); ++i) {
-      const cv::Point q = at(pts[i].steps, pts[i].*(series[s].field));
+      const cv::Point q = at(static_cast<double>(pts[i].steps), pts[i].*(series[s].field));
       cv::circle(img, q, 3, series[s].color, cv::FILLED, cv::LINE_AA);
-      if (i > 0) cv::line(img, at(pts[i - 1].steps, pts[i - 1].*(series[s].field)), q, series[s].color, 2, cv::LINE_AA);
+      if (i > 0) cv::line(img, at(static_cast<double>(pts[i - 1].steps), pts[i - 1].*(series[s].field)), q, series[s].color, 2, cv::LINE_AA);
     }
     cv::putText(img, series[s].name, {left + 10 + 200 * static_cast<int>(s), 20}, cv::FONT_HERSHEY_SIMPLEX, 0.42,
                 series[s].color, 1, cv::LINE_AA);

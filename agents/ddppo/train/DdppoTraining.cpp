@@ -2,6 +2,7 @@
 // checkpoints, the learning curve and the manifest.
 #include "agents/ddppo/DdppoNet.h"
 #include "agents/ddppo/train/DdppoTrain.h"
+#include "agents/ddppo/train/LearningCurve.h"
 #include "agents/ddppo/train/Ppo.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
@@ -104,38 +105,6 @@ struct EpisodeStat {
   bool success = false;
   double spl = 0.0;
 };
-
-struct CurveRow {
-  long long steps = 0;
-  double hours = 0.0, success = 0.0, spl = 0.0, train_success = 0.0, train_return = 0.0;
-  size_t episodes = 0;
-};
-
-const char* kCurveHeader = "steps,train_hours,val_success,val_spl,val_episodes,train_success,train_return";
-
-std::vector<CurveRow> readCurve(const fs::path& path) {
-  std::vector<CurveRow> rows;
-  std::ifstream in(path);
-  std::string line;
-  if (!std::getline(in, line)) return rows;
-  if (line != kCurveHeader) fail("'{}': not a DD-PPO curve (header '{}')", path.string(), line);
-  while (std::getline(in, line)) {
-    CurveRow r;
-    if (std::sscanf(line.c_str(), "%lld,%lf,%lf,%lf,%zu,%lf,%lf", &r.steps, &r.hours, &r.success, &r.spl, &r.episodes,
-                    &r.train_success, &r.train_return) != 7)
-      fail("'{}': malformed row '{}'", path.string(), line);
-    rows.push_back(r);
-  }
-  return rows;
-}
-
-void writeCurve(const fs::path& path, const std::vector<CurveRow>& rows) {
-  std::string text = std::string(kCurveHeader) + "\n";
-  for (const CurveRow& r : rows)
-    text += fmt::format("{},{:.4f},{:.4f},{:.4f},{},{:.4f},{:.4f}\n", r.steps, r.hours, r.success, r.spl, r.episodes,
-                        r.train_success, r.train_return);
-  writeFileAtomic(path.string(), text);
-}
 
 std::string checkpointName(long long steps) { return fmt::format("step_{:010d}", steps); }
 
@@ -275,22 +244,7 @@ class DdppoRun {
     } catch (const nlohmann::json::exception& e) {
       fail("'{}': malformed checkpoint state: {}", state_path.string(), e.what());
     }
-    const std::string pt = (fs::path(last) / "checkpoint.pt").string();
-    try {
-      torch::serialize::InputArchive archive, model, optimizer;
-      archive.load_from(pt);
-      archive.read("model", model);
-      archive.read("optimizer", optimizer);
-      net_->load(model);
-      optimizer_->load(optimizer);
-      torch::Tensor rng;
-      archive.read("torch_rng", rng);
-      at::Generator g = at::detail::getDefaultCPUGenerator();
-      std::lock_guard<std::mutex> lock(g.mutex());
-      g.set_state(rng);
-    } catch (const c10::Error& e) {
-      fail("'{}': cannot load the checkpoint: {}", pt, e.what_without_backtrace());
-    }
+    learn::loadTrainingArchive(fs::path(last) / "checkpoint.pt", *net_, *optimizer_);
     // Curve rows past the checkpoint belong to a run that did not get to save.
     std::vector<CurveRow> rows = readCurve(out_ / "curve.csv");
     rows.erase(std::remove_if(rows.begin(), rows.end(), [&](const CurveRow& c) { return c.steps > steps_; }), rows.end());
@@ -480,17 +434,7 @@ class DdppoRun {
     fs::remove_all(tmp, ec);
     fs::create_directories(tmp, ec);
     if (ec) fail("cannot create '{}': {}", tmp.string(), ec.message());
-    try {
-      torch::serialize::OutputArchive archive, model, optimizer;
-      net_->save(model);
-      optimizer_->save(optimizer);
-      archive.write("model", model);
-      archive.write("optimizer", optimizer);
-      archive.write("torch_rng", at::detail::getDefaultCPUGenerator().get_state());
-      archive.save_to((tmp / "checkpoint.pt").string());
-    } catch (const c10::Error& e) {
-      fail("cannot write the checkpoint in '{}': {}", tmp.string(), e.what_without_backtrace());
-    }
+    learn::saveTrainingArchive(tmp / "checkpoint.pt", *net_, *optimizer_);
     nlohmann::json window = nlohmann::json::array();
     for (const EpisodeStat& e : window_) window.push_back({e.ret, e.success, e.spl});
     const nlohmann::json state = {{"steps", steps_},        {"updates", updates_},
