@@ -24,7 +24,7 @@ constexpr const char* kDefaultModel = NAVBENCH_SOURCE_DIR "/models/ddppo-cpu/mod
 struct TrainOptions {
   std::string episodes, scenes, val, out, preset = "quick";
   long long steps = 0, eval_every = 0, checkpoint_every = 0;
-  int val_limit = 10, threads = 1, torch_threads = 1, envs = 0, size = 0, per_scene = 0;
+  int val_limit = 10, threads = 1, torch_threads = 1, envs = 0, size = 0, per_scene = 0, rollout = 0;
   uint64_t seed = 0;
   bool resume = false, json = false;
 };
@@ -39,6 +39,8 @@ DdppoTrainRequest request(const TrainOptions& o) {
   if (o.eval_every > 0) r.preset.eval_every = o.eval_every;
   if (o.checkpoint_every > 0) r.preset.checkpoint_every = o.checkpoint_every;
   if (o.envs > 0) r.preset.num_envs = o.envs;
+  if (o.rollout < 0) fail("--rollout must be positive, got {}", o.rollout);
+  if (o.rollout > 0) r.preset.rollout = o.rollout;
   if (o.size > 0) r.preset.shape.size = o.size;
   if (o.per_scene < 0) fail("--episodes-per-scene must be positive, got {}", o.per_scene);
   if (o.per_scene > 0) r.preset.episodes_per_scene = o.per_scene;
@@ -60,6 +62,7 @@ void addCommon(CLI::App& app, TrainOptions& o) {
   app.add_option("--preset", o.preset, "quick, cpu or paper")->capture_default_str();
   app.add_option("--steps", o.steps, "total environment steps (0 = the preset's)")->capture_default_str();
   app.add_option("--envs", o.envs, "simulators in lockstep (0 = the preset's)")->capture_default_str();
+  app.add_option("--rollout", o.rollout, "steps per env per update (0 = the preset's)")->capture_default_str();
   app.add_option("--size", o.size, "frame size in pixels, a multiple of 16 (0 = the preset's)")->capture_default_str();
   app.add_option("--threads", o.threads, "env worker threads (results do not depend on it)")->capture_default_str();
   app.add_option("--episodes-per-scene", o.per_scene,
@@ -77,10 +80,12 @@ void printTiming(const DdppoTrainResult& res, const DdppoTrainRequest& r, bool j
     std::printf("{\"steps\": %lld, \"size\": %d, \"num_envs\": %d, \"rollout\": %d, \"threads\": %d, "
                 "\"steps_per_s\": %.1f, \"seconds\": %.2f, \"scene_load_seconds\": %.2f, "
                 "\"share\": {\"simulation\": %.3f, \"inference\": %.3f, \"update\": %.3f}, "
-                "\"ms_per_step\": {\"simulation\": %.4f, \"inference\": %.4f, \"update\": %.4f}}\n",
+                "\"ms_per_step\": {\"simulation\": %.4f, \"inference\": %.4f, \"update\": %.4f, "
+                "\"update_encode\": %.4f, \"update_recurrent\": %.4f, \"update_backward\": %.4f}}\n",
                 res.steps_this_session, r.preset.shape.size, r.preset.num_envs, r.preset.rollout, r.threads,
                 steps / busy, busy, t.scene_load, sim / busy, t.inference / busy, t.update / busy,
-                1e3 * sim / steps, 1e3 * t.inference / steps, 1e3 * t.update / steps);
+                1e3 * sim / steps, 1e3 * t.inference / steps, 1e3 * t.update / steps, 1e3 * t.update_encode / steps,
+                1e3 * t.update_recurrent / steps, 1e3 * t.update_backward / steps);
   } else {
     std::printf("ddppo: %lld steps in %.1f s (%.0f steps/s; scenes loaded in %.1f s more): simulation %.0f%%, "
                 "inference %.0f%%, update %.0f%%\n",

@@ -47,7 +47,10 @@ struct DdppoTrainRequest {
 struct DdppoTiming {
   double simulation = 0.0;  ///< stepping the envs and packing their frames
   double inference = 0.0;   ///< the policy's forward passes while collecting
-  double update = 0.0;      ///< PPO's epochs (forward, backward, optimizer)
+  double update = 0.0;      ///< PPO's epochs (forward, backward, optimizer), of which:
+  double update_encode = 0.0;     ///<   the CNN's forward over the minibatches' frames and goals
+  double update_recurrent = 0.0;  ///<   the GRU unrolled over the rollout, the heads and the loss
+  double update_backward = 0.0;   ///<   backward (CNN and GRU), gradient clipping, Adam
   double evaluation = 0.0;  ///< validation runs
   double scene_load = 0.0;  ///< loading homes (counted in simulation too)
   double total = 0.0;

@@ -377,20 +377,26 @@ class DdppoRun {
       const torch::Tensor order = torch::randperm(B, torch::kInt64);
       for (int m = 0; m < p_.minibatches; ++m) {
         const torch::Tensor idx = order.slice(0, m * per, (m + 1) * per);
+        const auto t_encode = learn::Clock::now();
         const torch::Tensor frames = ro.frames.slice(0, 0, T).index_select(1, idx).reshape({T * per, 4, S, S});
         const torch::Tensor femb = net_->encode(frames).view({T, per, -1});
         const torch::Tensor gi = ro.goal_index.slice(0, 0, T).index_select(1, idx);
         const torch::Tensor gemb = net_->encode(goal_table).index_select(0, gi.reshape({-1})).view({T, per, -1});
+        const auto t_recurrent = learn::Clock::now();
+        timing_.update_encode += std::chrono::duration<double>(t_recurrent - t_encode).count();
         auto [logits, values] = net_->unroll(femb, gemb, ro.previous.slice(0, 0, T).index_select(1, idx),
                                              ro.masks.slice(0, 0, T).index_select(1, idx), ro.h0.index_select(0, idx));
         const PpoTerms terms =
             ppoLoss(logits, ro.actions.index_select(1, idx), ro.log_probs.index_select(1, idx), values,
                     ro.values.slice(0, 0, T).index_select(1, idx), adv.index_select(1, idx),
                     returns.index_select(1, idx), coef);
+        const auto t_backward = learn::Clock::now();
+        timing_.update_recurrent += std::chrono::duration<double>(t_backward - t_recurrent).count();
         optimizer_->zero_grad();
         terms.total.backward();
         torch::nn::utils::clip_grad_norm_(net_->parameters(), p_.max_grad_norm);
         optimizer_->step();
+        timing_.update_backward += learn::secondsSince(t_backward);
         last_entropy_ = terms.entropy.item<double>();
       }
     }
