@@ -1,3 +1,9 @@
+# The stage runner of `reproduce --retrain` (a library of its own: its test
+# runs shell stages without the CLI).
+add_library(navbench_pipeline STATIC StagePipeline.cpp)
+navbench_include_root(navbench_pipeline apps)
+target_link_libraries(navbench_pipeline PUBLIC navbench_core nlohmann_json::nlohmann_json PRIVATE navbench_warnings)
+
 # The navbench CLI: one cmd_*.cpp per subcommand.
 add_executable(navbench
   main.cpp
@@ -10,6 +16,7 @@ add_executable(navbench
   cmd_report.cpp
   cmd_eval.cpp
   cmd_reproduce.cpp
+  RetrainStages.cpp
   cmd_bench_eval.cpp
   cmd_episodes.cpp
   cmd_scenes.cpp
@@ -21,7 +28,7 @@ add_executable(navbench
   Mpi.cpp
 )
 navbench_include_root(navbench apps)
-target_link_libraries(navbench PRIVATE navbench_warnings navbench_eval navbench_demos navbench_feudalnav
+target_link_libraries(navbench PRIVATE navbench_warnings navbench_pipeline navbench_eval navbench_demos navbench_feudalnav
   navbench_feudalnav_clusters navbench_sling CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 # configs/ (Table 1's and Table 2's rows) and the shipped models/ are read from the source tree.
 target_compile_definitions(navbench PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -5,6 +5,8 @@
 // eval run directory), writes RUN_DIR/table.{md,csv,tex} and prints the table.
 #include "eval/BenchmarkData.h"
 
+#include "apps/RetrainStages.h"
+
 #include "core/AtomicFile.h"
 #include "apps/AgentCatalog.h"
 #include "apps/Commands.h"
@@ -61,6 +63,12 @@ struct ReproduceOptions {
   bool mpi = false;                 ///< under mpirun: every run shared by the ranks (eval/EvalRun.h)
   std::string sim_config;           ///< --sim-config: sliding and noise for every run ("" = the defaults)
   SimSettings sim_settings;         ///< read from sim_config
+  bool retrain = false;             ///< --retrain: the whole pipeline (apps/RetrainStages.h)
+  std::string train_preset;         ///< --train-preset ("" = quick for --preset quick, else cpu)
+  int train_homes = 0;              ///< --train-homes (0 = the train preset's)
+  long long ddppo_steps = 0;        ///< --ddppo-steps (0 = the train preset's)
+  int train_epochs = 0;             ///< --train-epochs (0 = the train preset's)
+  bool plan = false;                ///< --plan: print the retrain plan only
 };
 
 /// One run of reproduce: an agent, its options file, its run directory name.
@@ -276,7 +284,49 @@ void writeAndPrintTable(const ReproduceOptions& o, const fs::path& out, const Re
   std::fflush(stdout);
 }
 
+/// The path of the running executable (what every retrain stage runs).
+std::string selfExecutable() {
+  std::error_code ec;
+  const fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) fail("cannot find the running executable (/proc/self/exe): {}", ec.message());
+  return p.string();
+}
+
+/// `--retrain`: every stage from the train homes to the report, resumable.
+void retrain(const ReproduceOptions& o) {
+  if (o.out.empty()) fail("--out RUN_DIR is required");
+  if (o.mpi) fail("--retrain runs its stages as processes of its own and cannot share them over MPI ranks: run it "
+                  "without --mpi (or run `reproduce --mpi --models RUN_DIR/models` on its trained models)");
+  if (o.table != 1 || !o.agents.empty() || !o.models.empty() || !o.sim_config.empty() || !o.data.empty())
+    fail("--retrain makes its own models, data and rows: --table, --agents, --models, --sim-config and --data do "
+         "not apply");
+  RetrainOptions r;
+  r.out = o.out;
+  r.preset = o.preset;
+  r.train_preset = o.train_preset;
+  r.table1_agents = table1Agents();
+  r.threads = o.threads;
+  r.batch = o.batch;
+  r.limit = o.limit;
+  r.train_homes = o.train_homes;
+  r.ddppo_steps = o.ddppo_steps;
+  r.train_epochs = o.train_epochs;
+  const std::vector<Stage> stages = retrainStages(r);
+  if (!o.plan) prepareRunDir(o, fs::path(o.out), true);
+  PipelineOptions p;
+  p.dir = o.out;
+  p.program = selfExecutable();
+  p.label = fmt::format("reproduce --retrain ({} episodes, {} training)", o.preset, retrainPreset(r));
+  p.plan_only = o.plan;
+  p.provenance = nlohmann::json::parse(processProvenanceJson());
+  runPipeline(stages, p);
+}
+
 void reproduce(const ReproduceOptions& o) {
+  if (o.retrain) {
+    retrain(o);
+    return;
+  }
   const auto t0 = Clock::now();
   if (o.out.empty()) fail("--out RUN_DIR is required");
   episodes::presetQuotas(o.preset);  // an unknown preset fails before anything is written
@@ -329,6 +379,19 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
       ->delimiter(',');
   cmd->add_option("--sim-config", o->sim_config, "YAML of sliding, actuation noise and pose noise for every run (configs/sim/)");
+  cmd->add_flag("--retrain", o->retrain,
+                "the whole paper from scratch: train homes, demonstrations, every learned agent, Tables 1 and 2, the "
+                "report, as resumable stages (RUN_DIR/pipeline.json)");
+  cmd->add_option("--train-preset", o->train_preset, "with --retrain: every trainer's preset, quick, cpu or paper "
+                  "(default: quick for --preset quick, else cpu)");
+  cmd->add_option("--train-homes", o->train_homes, "with --retrain: train homes (0 = quick 5, else 50)")
+      ->capture_default_str();
+  cmd->add_option("--ddppo-steps", o->ddppo_steps, "with --retrain: DD-PPO's steps (0 = the train preset's)")
+      ->capture_default_str();
+  cmd->add_option("--train-epochs", o->train_epochs,
+                  "with --retrain: BC's and NRNS's epochs (0 = the train preset's; a smoke test's knob)")
+      ->capture_default_str();
+  cmd->add_flag("--plan", o->plan, "with --retrain: print the stages, what is done and the estimates; run nothing");
   cmd->callback([o] { runOnRanks(o->mpi, [&] {
     if (!o->sim_config.empty()) o->sim_settings = readSimSettings(o->sim_config);
     reproduce(*o);

@@ -1,13 +1,16 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# navbench_add_test(NAME [CLI] [FIXTURE F] src... LIBS lib...) builds one
+# navbench_add_test(NAME [CLI] [FIXTURE F] [TIMEOUT S] src... LIBS lib...) builds one
 # gtest binary and registers each of its tests with CTest (requiring CTest
 # fixture F when given). Tests find fixtures via
 # NAVBENCH_TEST_DATA (tests/data) and the CLI via NAVBENCH_CLI; only tests
 # marked CLI depend on the navbench executable being built first.
 function(navbench_add_test name)
-  cmake_parse_arguments(ARG "CLI" "FIXTURE" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "CLI" "FIXTURE;TIMEOUT" "LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 600)
+  endif()
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE navbench_warnings ${ARG_LIBS} GTest::gtest_main Threads::Threads)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
@@ -21,7 +24,7 @@ function(navbench_add_test name)
   if(ARG_FIXTURE)
     set(fixture FIXTURES_REQUIRED ${ARG_FIXTURE})
   endif()
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 ${fixture})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT ${ARG_TIMEOUT} ${fixture})
 endfunction()
 
 navbench_add_test(test_core core/test_core.cpp LIBS navbench_core)
@@ -47,6 +50,7 @@ set_tests_properties(layering_source_tree layering_detects_violation layering_ac
 # names what made it and cites the shipped models' manifest hashes.
 navbench_add_test(test_committed_files results/test_committed_files.cpp LIBS navbench_core)
 target_compile_definitions(test_committed_files PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+navbench_add_test(test_stage_pipeline apps/test_stage_pipeline.cpp LIBS navbench_pipeline)
 navbench_add_test(test_pose sim/test_pose.cpp LIBS navbench_sim)
 navbench_add_test(test_collision_world sim/test_collision_world.cpp LIBS navbench_sim navbench_scenes)
 navbench_add_test(test_simulator_motion sim/test_simulator_motion.cpp LIBS navbench_sim navbench_scenes)
@@ -186,6 +190,8 @@ if(NAVBENCH_TORCH)
   target_compile_definitions(test_bc_agents PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}"
     NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # DD-PPO's arithmetic, environment and trainer (its test-home refusal reads the fixture).
+  # The whole paper retrained on the quick presets (reproduce --retrain), killed and resumed.
+  navbench_add_test(test_retrain CLI TIMEOUT 900 apps/test_retrain.cpp LIBS nlohmann_json::nlohmann_json)
   navbench_add_test(test_ddppo FIXTURE eval_quick agents/test_ddppo.cpp LIBS navbench_ddppo_train navbench_scenes)
   target_compile_definitions(test_ddppo PRIVATE NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
   # The shipped DD-PPO policy, likewise.

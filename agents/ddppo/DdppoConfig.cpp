@@ -31,10 +31,12 @@ DdppoPreset ddppoPreset(const std::string& name) {
     p.checkpoint_every = 5'000;
   } else if (name == "cpu") {
     // 64 x 64: the 2-core budget (bench ddppo: 128 x 128 trains at under
-    // half the rate).
+    // half the rate). 16 envs x 64 steps (Habitat's rollout length) update on
+    // the same 1,024 steps as 8 x 128 and train 20-30% faster: the update's
+    // GRU unrolls half as far.
     p.shape.size = 64;
-    p.num_envs = 8;
-    p.rollout = 128;
+    p.num_envs = 16;
+    p.rollout = 64;
   } else if (name == "paper") {
     // Habitat's DD-PPO ImageNav: 64-step rollouts, 4 envs a worker (its
     // ResNet-50, LSTM 512 and 256x256 frames are not reproduced).

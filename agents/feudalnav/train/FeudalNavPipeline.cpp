@@ -236,7 +236,7 @@ void trainFeudalNavModel(const TrainFeudalNavOptions& o) {
   w.provenance = provenance;
   std::fprintf(stderr, "train feudalnav: worker-cl ...\n");
   const WorkerTrainResult worker = trainWorker(data, w);
-  std::printf("worker-cl: held-out accuracy %.3f\n", worker.figures.value("held_out_accuracy", 0.0));
+  std::printf("worker-cl: held-out accuracy %.3f\n", heldOutFigure(worker.figures, "held_out_accuracy"));
 
   // Stage 4: the goal thresholds, on episodes in the train homes.
   GoalCalibrationRequest g;

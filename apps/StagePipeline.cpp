@@ -1,0 +1,318 @@
+#include "apps/StagePipeline.h"
+
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "core/Hash.h"
+
+#include <fmt/format.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+namespace fs = std::filesystem;
+
+namespace navbench::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string hex16(uint64_t v) { return fmt::format("{:016x}", v); }
+
+fs::path manifestPath(const std::string& dir, const Stage& s) { return fs::path(dir) / "stages" / (s.name + ".json"); }
+
+/// The manifest, or null when there is none; a corrupt one is an error
+/// naming it (deleting it makes the stage run afresh).
+nlohmann::json readManifest(const fs::path& path) {
+  if (!fs::exists(path)) return nullptr;
+  std::ifstream in(path);
+  const nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("key") || !j.contains("state"))
+    fail("'{}' is not a stage manifest (delete it to rerun the stage)", path.string());
+  return j;
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  std::tm tm{};
+  gmtime_r(&t, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string duration(double s) {
+  if (!(s >= 0)) return "?";
+  const long t = std::lround(s);
+  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, (t % 3600) / 60);
+  if (t >= 60) return fmt::format("{}m{:02d}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
+
+/// Holds DIR/.lock for the pipeline's life: two pipelines in one DIR would
+/// run the same stage twice.
+class DirLock {
+ public:
+  explicit DirLock(const fs::path& dir) {
+    const fs::path path = dir / ".lock";
+    fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) fail("cannot open '{}': {}", path.string(), std::strerror(errno));
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fail("'{}' is in use by another pipeline (its lock '{}' is held)", dir.string(), path.string());
+    }
+  }
+  ~DirLock() { ::close(fd_); }
+  DirLock(const DirLock&) = delete;
+  DirLock& operator=(const DirLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
+}  // namespace
+
+std::vector<std::string> stageKeys(const std::vector<Stage>& stages) {
+  std::map<std::string, std::string> key_of;
+  std::vector<std::string> keys;
+  for (const Stage& s : stages) {
+    if (s.name.empty() || s.name.find('/') != std::string::npos) fail("pipeline: bad stage name '{}'", s.name);
+    if (key_of.count(s.name)) fail("pipeline: stage '{}' is listed twice", s.name);
+    Fnv1a h;
+    h.add(s.name).add(s.settings.dump());
+    for (const std::string& a : s.command) h.add(a);
+    h.add("inputs");
+    for (const std::string& in : s.inputs) {
+      const auto it = key_of.find(in);
+      if (it == key_of.end()) fail("pipeline: stage '{}' reads '{}', which is not an earlier stage", s.name, in);
+      h.add(in).add(it->second);
+    }
+    keys.push_back(hex16(h.value()));
+    key_of[s.name] = keys.back();
+  }
+  return keys;
+}
+
+StageState stageState(const std::string& dir, const Stage& stage, const std::string& key) {
+  const nlohmann::json m = readManifest(manifestPath(dir, stage));
+  if (m.is_null() || m["key"] != key) return StageState::Fresh;
+  return m["state"] == "done" ? StageState::Done : StageState::Resume;
+}
+
+int runLogged(const std::string& program, const std::vector<std::string>& args, const std::string& cwd,
+              const std::string& log, const std::function<std::string()>& prefix) {
+  int fds[2];
+  if (::pipe2(fds, O_CLOEXEC) != 0) fail("pipe: {}", std::strerror(errno));
+  std::vector<std::string> argv_s{program};
+  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_s) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) fail("fork: {}", std::strerror(errno));
+  if (pid == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed pipeline leaves no stage running
+    if (::getppid() != parent) ::_exit(127);
+    ::dup2(fds[1], STDOUT_FILENO);
+    ::dup2(fds[1], STDERR_FILENO);
+    if (!cwd.empty() && ::chdir(cwd.c_str()) != 0) {
+      const std::string msg = fmt::format("cannot enter '{}': {}\n", cwd, std::strerror(errno));
+      [[maybe_unused]] auto w = ::write(STDERR_FILENO, msg.data(), msg.size());
+      ::_exit(127);
+    }
+    ::execv(program.c_str(), argv.data());
+    const std::string msg = fmt::format("cannot run '{}': {}\n", program, std::strerror(errno));
+    [[maybe_unused]] auto w = ::write(STDERR_FILENO, msg.data(), msg.size());
+    ::_exit(127);
+  }
+  ::close(fds[1]);
+  std::ofstream out(log, std::ios::app);
+  std::string line;
+  char buf[4096];
+  const auto emit = [&] {
+    out << line << '\n';
+    out.flush();
+    std::fprintf(stderr, "%s%s\n", prefix().c_str(), line.c_str());
+    line.clear();
+  };
+  for (;;) {
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    for (ssize_t i = 0; i < n; ++i) {
+      if (buf[i] == '\n' || buf[i] == '\r') {
+        if (!line.empty()) emit();
+      } else {
+        line += buf[i];
+      }
+    }
+  }
+  if (!line.empty()) emit();
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
+}
+
+void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& o) {
+  const std::vector<std::string> keys = stageKeys(stages);
+  const fs::path dir(o.dir);
+
+  for (const Stage& s : stages) {
+    const fs::path rel = fs::absolute(s.output).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal());
+    if (s.output.empty() || rel.empty() || rel == "." || *rel.begin() == "..")
+      fail("pipeline: stage '{}' writes '{}', which is not inside '{}'", s.name, s.output, o.dir);
+  }
+  std::vector<StageState> states;
+  for (size_t i = 0; i < stages.size(); ++i) states.push_back(stageState(o.dir, stages[i], keys[i]));
+
+  // pipeline.json: what every stage ran on and how long it took, across
+  // sittings (wall times add up over attempts).
+  const fs::path record_path = dir / "pipeline.json";
+  nlohmann::json record = nlohmann::json::object();
+  if (fs::exists(record_path)) {
+    std::ifstream in(record_path);
+    record = nlohmann::json::parse(in, nullptr, false);
+    if (record.is_discarded() || !record.is_object()) record = nlohmann::json::object();
+  }
+  nlohmann::json& sittings = record["sittings"];
+  if (!sittings.is_array()) sittings = nlohmann::json::array();
+  sittings.push_back({{"started", utcNow()}, {"provenance", o.provenance}});
+  const auto stageRecord = [&](size_t i) {
+    nlohmann::json ins = nlohmann::json::object();
+    for (const std::string& in : stages[i].inputs)
+      for (size_t k = 0; k < i; ++k)
+        if (stages[k].name == in) ins[in] = keys[k];
+    const nlohmann::json m = readManifest(manifestPath(o.dir, stages[i]));
+    return nlohmann::json{{"name", stages[i].name},
+                          {"key", keys[i]},
+                          {"state", m.is_null() ? "pending" : m["state"]},
+                          {"inputs", ins},
+                          {"settings", stages[i].settings},
+                          {"command", stages[i].command},
+                          {"output", stages[i].output},
+                          {"estimate_s", stages[i].estimate_s},
+                          {"attempts", m.is_null() ? 0 : m.value("attempts", 0)},
+                          {"wall_s", m.is_null() ? 0.0 : m.value("wall_s", 0.0)}};
+  };
+  const auto writeRecord = [&] {
+    nlohmann::json list = nlohmann::json::array();
+    double total = 0;
+    for (size_t i = 0; i < stages.size(); ++i) {
+      list.push_back(stageRecord(i));
+      total += list.back()["wall_s"].get<double>();
+    }
+    record["stages"] = list;
+    record["wall_s"] = total;
+    writeFileAtomic(record_path.string(), record.dump(2) + "\n");
+  };
+
+  // The plan. Estimates are reference-machine seconds, scaled by how this
+  // machine did on the stages it has run (reference x 1 before any).
+  double done_est = 0, done_wall = 0;
+  const auto factor = [&] { return done_est > 60 ? std::clamp(done_wall / done_est, 0.2, 5.0) : 1.0; };
+  for (size_t i = 0; i < stages.size(); ++i)
+    if (states[i] == StageState::Done) {
+      const nlohmann::json m = readManifest(manifestPath(o.dir, stages[i]));
+      done_est += stages[i].estimate_s;
+      done_wall += m.value("wall_s", 0.0);
+    }
+  double todo = 0;
+  size_t to_run = 0;
+  for (size_t i = 0; i < stages.size(); ++i)
+    if (states[i] != StageState::Done) {
+      todo += stages[i].estimate_s;
+      ++to_run;
+    }
+  std::fprintf(stderr, "%s: %zu stages, %zu to run, about %s (reference 2-core times x %.2f)\n", o.label.c_str(),
+               stages.size(), to_run, duration(todo * factor()).c_str(), factor());
+  for (size_t i = 0; i < stages.size(); ++i) {
+    const char* what = states[i] == StageState::Done                                     ? "done"
+                       : states[i] == StageState::Resume && !stages[i].restart_when_killed ? "resume"
+                                                                                           : "run";
+    std::fprintf(stderr, "  %2zu. %-22s %-7s %9s  %s\n", i + 1, stages[i].name.c_str(), what,
+                 states[i] == StageState::Done ? "" : duration(stages[i].estimate_s * factor()).c_str(),
+                 stages[i].summary.c_str());
+  }
+  std::fflush(stderr);
+  if (o.plan_only) return;
+  fs::create_directories(dir / "stages");
+  fs::create_directories(dir / "logs");
+  const DirLock lock(dir);
+  // Read again under the lock: another pipeline may have finished stages.
+  for (size_t i = 0; i < stages.size(); ++i) states[i] = stageState(o.dir, stages[i], keys[i]);
+  writeRecord();
+
+  double remaining = todo;
+  for (size_t i = 0; i < stages.size(); ++i) {
+    const Stage& s = stages[i];
+    if (states[i] == StageState::Done) continue;
+    // Inputs re-run in this sitting change nothing here: keys are of settings.
+    const fs::path mpath = manifestPath(o.dir, s);
+    nlohmann::json m = readManifest(mpath);
+    const bool resume = states[i] == StageState::Resume && !s.restart_when_killed;
+    if (!resume) {
+      std::error_code ec;
+      if (!s.output.empty()) fs::remove_all(s.output, ec);
+      if (ec) fail("stage {}: cannot remove its old output '{}': {}", s.name, s.output, ec.message());
+      m = {{"stage", s.name}, {"key", keys[i]}, {"attempts", 0}, {"wall_s", 0.0}};
+    }
+    m["state"] = "running";
+    m["attempts"] = m.value("attempts", 0) + 1;
+    m["command"] = s.command;
+    m["started"] = utcNow();
+    writeFileAtomic(mpath.string(), m.dump(2) + "\n");
+    remaining -= s.estimate_s;
+
+    const auto t0 = Clock::now();
+    const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
+    std::vector<std::string> args = s.command;
+    if (resume) args.insert(args.end(), s.resume_args.begin(), s.resume_args.end());
+    std::fprintf(stderr, "%s: [%zu/%zu] %s%s: %s\n", o.label.c_str(), i + 1, stages.size(), s.name.c_str(),
+                 resume ? " (resumed)" : "", s.summary.c_str());
+    if (s.before) s.before();
+    const std::string log = (dir / "logs" / (s.name + ".log")).string();
+    const std::string tag = fmt::format("[{}/{} {}", i + 1, stages.size(), s.name);
+    const int code = runLogged(o.program, args, o.dir, log, [&] {
+      const double f = factor();
+      const double eta = std::max(0.0, s.estimate_s * f - elapsed()) + remaining * f;
+      return fmt::format("{} {}, pipeline ETA {}] ", tag, duration(elapsed()), duration(eta));
+    });
+    const double wall = elapsed();
+    m["wall_s"] = m.value("wall_s", 0.0) + wall;
+    if (code != 0) {
+      writeFileAtomic(mpath.string(), m.dump(2) + "\n");
+      writeRecord();
+      fail("stage {} failed (exit {}); its output is in '{}'. Rerun with --resume to continue it", s.name, code, log);
+    }
+    m["state"] = "done";
+    m["finished"] = utcNow();
+    writeFileAtomic(mpath.string(), m.dump(2) + "\n");
+    done_est += s.estimate_s;
+    done_wall += wall;
+    writeRecord();
+    std::fprintf(stderr, "%s: [%zu/%zu] %s done in %s\n", o.label.c_str(), i + 1, stages.size(), s.name.c_str(),
+                 duration(wall).c_str());
+  }
+  sittings.back()["finished"] = utcNow();
+  writeRecord();
+}
+
+}  // namespace navbench::app
