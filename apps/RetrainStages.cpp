@@ -114,6 +114,7 @@ std::vector<Stage> retrainStages(const RetrainOptions& o) {
             "11", "--threads", threads, "--out", "train/rl_episodes"},
            {}, {{"homes", "all but every tenth"}}, "train/rl_episodes", [dir] { linkHomes(dir, "rl_homes", false); },
            ref.episodes};
+  rl.shards = true;
   add(rl);
   Stage val{"val_episodes", "validation episodes in the held-out train homes (DD-PPO's learning curve)",
             {"train_homes"},
@@ -121,6 +122,7 @@ std::vector<Stage> retrainStages(const RetrainOptions& o) {
              "0", "--threads", threads, "--out", "train/val_episodes"},
             {}, {{"homes", "every tenth"}}, "train/val_episodes", [dir] { linkHomes(dir, "val_homes", true); },
             ref.episodes};
+  val.shards = true;
   add(val);
   trainer("hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator, the map's sigma",
           {"train_homes", "demos_exploration"}, {"train", "hlm", "--demos", "train/demos_exploration"}, "train/hlm",
@@ -177,10 +179,13 @@ std::vector<Stage> retrainStages(const RetrainOptions& o) {
   const std::string episodes_dir = fmt::format("data/episodes/{}-s0-n14", o.preset);
   add({"test_homes", "the 14 test homes", {}, {"scenes", "generate", "--set", "test", "--out", "data/scenes"}, {},
        homes_version, "data/scenes", {}, 30});
-  add({"test_episodes", fmt::format("the {} preset's test episodes", o.preset), {"test_homes"},
-       {"episodes", "generate", "--scenes", "data/scenes", "--preset", o.preset, "--seed", "0", "--threads", threads,
-        "--out", episodes_dir},
-       {}, {}, episodes_dir, {}, o.preset == "paper" ? 120.0 : 10.0});
+  Stage test_episodes{"test_episodes", fmt::format("the {} preset's test episodes", o.preset),
+                      {"test_homes"},
+                      {"episodes", "generate", "--scenes", "data/scenes", "--preset", o.preset, "--seed", "0",
+                       "--threads", threads, "--out", episodes_dir},
+                      {}, {}, episodes_dir, {}, o.preset == "paper" ? 120.0 : 10.0};
+  test_episodes.shards = true;
+  add(test_episodes);
 
   std::vector<std::string> eval_common = {"--preset", o.preset, "--data", "data", "--threads", threads, "--batch",
                                           batch, "--progress", "log"};
@@ -190,8 +195,10 @@ std::vector<Stage> retrainStages(const RetrainOptions& o) {
                               nlohmann::json settings = nlohmann::json::object(), std::function<void()> before = {}) {
     cmd.insert(cmd.end(), eval_common.begin(), eval_common.end());
     cmd.insert(cmd.end(), {"--out", out});
-    add({name, summary, std::move(inputs), std::move(cmd), {"--resume"}, std::move(settings), out, std::move(before),
-         est});
+    Stage st{name, summary, std::move(inputs), std::move(cmd), {"--resume"}, std::move(settings), out, std::move(before),
+             est};
+    st.shards = true;
+    add(std::move(st));
   };
   std::vector<std::string> agents;
   for (const std::string& a : o.table1_agents) agents.push_back(a);

@@ -135,7 +135,7 @@ int runLogged(const std::string& program, const std::vector<std::string>& args, 
       [[maybe_unused]] auto w = ::write(STDERR_FILENO, msg.data(), msg.size());
       ::_exit(127);
     }
-    ::execv(program.c_str(), argv.data());
+    ::execvp(program.c_str(), argv.data());
     const std::string msg = fmt::format("cannot run '{}': {}\n", program, std::strerror(errno));
     [[maybe_unused]] auto w = ::write(STDERR_FILENO, msg.data(), msg.size());
     ::_exit(127);
@@ -249,7 +249,7 @@ void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& o) {
                                                                                            : "run";
     std::fprintf(stderr, "  %2zu. %-22s %-7s %9s  %s\n", i + 1, stages[i].name.c_str(), what,
                  states[i] == StageState::Done ? "" : duration(stages[i].estimate_s * factor()).c_str(),
-                 stages[i].summary.c_str());
+                 (stages[i].summary + (stages[i].shards && !o.launcher.empty() ? " [over ranks]" : "")).c_str());
   }
   std::fflush(stderr);
   if (o.plan_only) return;
@@ -285,12 +285,19 @@ void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& o) {
     const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
     std::vector<std::string> args = s.command;
     if (resume) args.insert(args.end(), s.resume_args.begin(), s.resume_args.end());
+    std::string program = o.program;
+    if (s.shards && !o.launcher.empty()) {
+      args.insert(args.begin(), o.program);
+      args.insert(args.begin(), o.launcher.begin() + 1, o.launcher.end());
+      args.push_back("--mpi");
+      program = o.launcher.front();
+    }
     std::fprintf(stderr, "%s: [%zu/%zu] %s%s: %s\n", o.label.c_str(), i + 1, stages.size(), s.name.c_str(),
                  resume ? " (resumed)" : "", s.summary.c_str());
     if (s.before) s.before();
     const std::string log = (dir / "logs" / (s.name + ".log")).string();
     const std::string tag = fmt::format("[{}/{} {}", i + 1, stages.size(), s.name);
-    const int code = runLogged(o.program, args, o.dir, log, [&] {
+    const int code = runLogged(program, args, o.dir, log, [&] {
       const double f = factor();
       const double eta = std::max(0.0, s.estimate_s * f - elapsed()) + remaining * f;
       return fmt::format("{} {}, pipeline ETA {}] ", tag, duration(elapsed()), duration(eta));

@@ -32,6 +32,10 @@ struct Stage {
   std::function<void()> before;          ///< runs before the command (may be empty)
   double estimate_s = 0;                 ///< on the reference machine (2 cores)
   bool restart_when_killed = false;
+  /// Runs under PipelineOptions::launcher with `--mpi` appended when one is
+  /// given (evaluations and episode generation: their output is the same on
+  /// any number of ranks, so the key ignores it).
+  bool shards = false;
 };
 
 struct PipelineOptions {
@@ -39,6 +43,9 @@ struct PipelineOptions {
   std::string program;     ///< what every stage's command runs (navbench itself)
   std::string label = "pipeline";
   bool plan_only = false;  ///< print the plan, run nothing
+  /// Words that start a sharding stage's command, e.g. {"mpirun", "-n", "4"}
+  /// (empty: every stage is one process).
+  std::vector<std::string> launcher;
   nlohmann::json provenance = nlohmann::json::object();  ///< recorded in pipeline.json
 };
 
@@ -56,7 +63,7 @@ StageState stageState(const std::string& dir, const Stage& stage, const std::str
 /// navbench::Error naming the stage and its log.
 void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& options);
 
-/// Runs `program args...` in `cwd`, its stdout and stderr copied line by
+/// Runs `program args...` (found on PATH when it has no slash) in `cwd`, its stdout and stderr copied line by
 /// line to `log` and to our stderr behind `prefix()` (re-evaluated per line,
 /// for the ETA); returns its exit status (128 + signal when killed). The
 /// child dies with its parent.

@@ -69,6 +69,7 @@ struct ReproduceOptions {
   long long ddppo_steps = 0;        ///< --ddppo-steps (0 = the train preset's)
   int train_epochs = 0;             ///< --train-epochs (0 = the train preset's)
   bool plan = false;                ///< --plan: print the retrain plan only
+  std::string launcher;             ///< --launcher: what starts a retrain stage that shards, e.g. "mpirun -n 4"
 };
 
 /// One run of reproduce: an agent, its options file, its run directory name.
@@ -295,8 +296,8 @@ std::string selfExecutable() {
 /// `--retrain`: every stage from the train homes to the report, resumable.
 void retrain(const ReproduceOptions& o) {
   if (o.out.empty()) fail("--out RUN_DIR is required");
-  if (o.mpi) fail("--retrain runs its stages as processes of its own and cannot share them over MPI ranks: run it "
-                  "without --mpi (or run `reproduce --mpi --models RUN_DIR/models` on its trained models)");
+  if (o.mpi) fail("--retrain runs its stages as processes of its own: give --launcher \"mpirun -n N\" (not --mpi) to "
+                  "share its evaluations and episode generation over ranks");
   if (o.table != 1 || !o.agents.empty() || !o.models.empty() || !o.sim_config.empty() || !o.data.empty())
     fail("--retrain makes its own models, data and rows: --table, --agents, --models, --sim-config and --data do "
          "not apply");
@@ -318,6 +319,8 @@ void retrain(const ReproduceOptions& o) {
   p.program = selfExecutable();
   p.label = fmt::format("reproduce --retrain ({} episodes, {} training)", o.preset, retrainPreset(r));
   p.plan_only = o.plan;
+  std::istringstream words(o.launcher);
+  for (std::string w; words >> w;) p.launcher.push_back(w);
   p.provenance = nlohmann::json::parse(processProvenanceJson());
   runPipeline(stages, p);
 }
@@ -391,6 +394,9 @@ void registerReproduceCommand(CLI::App& app) {
   cmd->add_option("--train-epochs", o->train_epochs,
                   "with --retrain: BC's and NRNS's epochs (0 = the train preset's; a smoke test's knob)")
       ->capture_default_str();
+  cmd->add_option("--launcher", o->launcher,
+                  "with --retrain: the command that starts the evaluations and episode generation over MPI ranks, "
+                  "e.g. \"mpirun -n 4\" (they get --mpi; training runs in one process)");
   cmd->add_flag("--plan", o->plan, "with --retrain: print the stages, what is done and the estimates; run nothing");
   cmd->callback([o] { runOnRanks(o->mpi, [&] {
     if (!o->sim_config.empty()) o->sim_settings = readSimSettings(o->sim_config);

@@ -176,6 +176,23 @@ TEST_F(StagePipelineTest, ASecondPipelineInTheSameDirectoryIsRefused) {
   EXPECT_EQ(runs(), "a\n");
 }
 
+TEST_F(StagePipelineTest, ShardingStagesRunUnderTheLauncherWithMpiAndKeepTheirKeys) {
+  // The launcher here is env, which sets a variable and runs the rest.
+  Stage shard = shell("eval", "echo \"$LAUNCHED $1\" > eval/how");
+  shard.shards = true;
+  Stage train = shell("train", "echo \"${LAUNCHED:-plain} $1\" > train/how");
+  PipelineOptions o = options();
+  o.launcher = {"env", "LAUNCHED=yes"};
+  const auto keys = stageKeys({train, shard});
+  runPipeline({train, shard}, o);
+  EXPECT_EQ(read(dir_ / "eval" / "how"), "yes --mpi\n");
+  EXPECT_EQ(read(dir_ / "train" / "how"), "plain \n");
+  // Without a launcher the same stages are up to date: ranks do not change results.
+  EXPECT_EQ(manifest("eval")["key"], keys[1]);
+  runPipeline({train, shard}, options());
+  EXPECT_EQ(runs(), "train\neval\n");
+}
+
 TEST_F(StagePipelineTest, ThePlanRunsNothing) {
   PipelineOptions o = options();
   o.plan_only = true;
