@@ -3,6 +3,8 @@
 // the main job. Generates what is missing (test homes, the preset's episodes),
 // evaluates every registered agent into RUN_DIR/<agent>/ (each a complete
 // eval run directory), writes RUN_DIR/table.{md,csv,tex} and prints the table.
+// With --retrain it first trains every learned agent from scratch, as the
+// resumable stages of apps/RetrainStages.h, and evaluates those models.
 #include "eval/BenchmarkData.h"
 
 #include "apps/RetrainStages.h"
@@ -301,6 +303,9 @@ void retrain(const ReproduceOptions& o) {
   if (o.table != 1 || !o.agents.empty() || !o.models.empty() || !o.sim_config.empty() || !o.data.empty())
     fail("--retrain makes its own models, data and rows: --table, --agents, --models, --sim-config and --data do "
          "not apply");
+  if (o.seed != 0 || o.scene_count != -1 || o.width != 640 || o.height != 480 || o.trajectories || o.compute_threads != 0)
+    fail("--retrain evaluates on the protocol's 640x480 camera and the preset's seed-0 episodes in all 14 test homes: "
+         "--seed, --scene-count, --width, --height, --trajectories and --compute-threads do not apply");
   RetrainOptions r;
   r.out = o.out;
   r.preset = o.preset;

@@ -167,8 +167,12 @@ TEST(Retrain, BadOptionsAreNamedErrors) {
   const auto table = runCli("reproduce --retrain --plan --table 2 --out /nonexistent/x");
   EXPECT_NE(table.code, 0);
   EXPECT_NE(table.output.find("--retrain makes its own models"), std::string::npos) << table.output;
+  const auto seed = runCli("reproduce --retrain --plan --seed 3 --out /nonexistent/x");
+  EXPECT_NE(seed.code, 0);
+  EXPECT_NE(seed.output.find("--seed, --scene-count, --width"), std::string::npos) << seed.output;
   const auto mpi = runCli("reproduce --retrain --mpi --out /nonexistent/x");
   EXPECT_NE(mpi.code, 0);
+  EXPECT_NE(mpi.output.find("--launcher"), std::string::npos) << mpi.output;
 }
 
 }  // namespace
