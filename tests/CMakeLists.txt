@@ -150,6 +150,10 @@ target_compile_definitions(test_eval PRIVATE NAVBENCH_CLI="$<TARGET_FILE:navbenc
   NAVBENCH_EVAL_DATA="${NAVBENCH_EVAL_DATA}")
 add_dependencies(test_eval navbench)
 gtest_discover_tests(test_eval DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXTURES_REQUIRED eval_quick)
+# scripts/committed-run.sh: a run kept in git between sittings, saved, restored and resumed.
+add_test(NAME committed_run_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_committed_run.sh
+  $<TARGET_FILE:navbench> ${NAVBENCH_EVAL_DATA})
+set_tests_properties(committed_run_script PROPERTIES FIXTURES_REQUIRED eval_quick TIMEOUT 300)
 add_executable(test_trajectories eval/test_trajectories.cpp)
 target_include_directories(test_trajectories PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_trajectories PRIVATE navbench_warnings navbench_eval nlohmann_json::nlohmann_json
