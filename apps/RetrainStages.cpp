@@ -18,13 +18,14 @@ namespace {
 
 // Reference seconds on the 2-core VM the committed results come from
 // (results/*/README.md); `cpu` from those runs, `quick` from the pipeline
-// test, `paper` scaled from `cpu` by the presets' sizes (rough: never run).
+// test (which cuts BC's and NRNS's epochs to 2 and DD-PPO to 2,048 steps),
+// `paper` scaled from `cpu` by the presets' sizes (rough: never run).
 struct Reference {
   double homes_per_home, explore, shortest_path, episodes, hlm, feudalnav, waynets, bc_gru, bc_metric_map, nrns;
   double ddppo_steps_per_s;
 };
 Reference reference(const std::string& train_preset) {
-  if (train_preset == "quick") return {2, 20, 10, 5, 60, 60, 60, 20, 20, 60, 300};
+  if (train_preset == "quick") return {0.4, 5, 5, 1.5, 10, 12, 8, 4, 7, 6, 340};
   if (train_preset == "cpu") return {2, 120, 36, 30, 1800, 931, 1208, 541, 461, 877, 600};
   return {2, 120, 60, 30, 1800 * 60, 931 * 60, 1208 * 60, 541 * 20, 461 * 20, 877 * 20, 150};
 }
@@ -45,7 +46,8 @@ void linkHomes(const fs::path& dir, const std::string& name, bool held_out) {
   for (const auto& e : fs::directory_iterator(dir / "train" / "homes"))
     if (e.path().extension() == ".glb") homes.push_back(e.path().stem().string());
   std::sort(homes.begin(), homes.end());
-  if (homes.size() < 2) fail("retrain: '{}' holds {} train homes; two or more are needed", (dir / "train/homes").string(), homes.size());
+  if (homes.size() < 2)
+    fail("retrain: '{}' holds {} train homes; two or more are needed", (dir / "train/homes").string(), homes.size());
   const fs::path to = dir / "train" / name;
   fs::remove_all(to);
   fs::create_directories(to);
@@ -54,10 +56,195 @@ void linkHomes(const fs::path& dir, const std::string& name, bool held_out) {
     if (val != held_out) continue;
     for (const char* ext : {".glb", ".json"}) {
       const std::string file = homes[i] + ext;
-      if (fs::exists(dir / "train" / "homes" / file))
-        fs::create_symlink(fs::path("..") / "homes" / file, to / file);
+      if (fs::exists(dir / "train" / "homes" / file)) fs::create_symlink(fs::path("..") / "homes" / file, to / file);
     }
   }
+}
+/// What the stages are built from; each part of the pipeline adds its own.
+/// Commands run inside DIR, so every path is relative to it and a moved DIR
+/// keeps its keys.
+struct Plan {
+  const RetrainOptions& o;
+  std::string tp;  ///< the train preset
+  Reference ref;
+  fs::path dir;
+  bool quick;
+  std::string threads, batch;
+  std::vector<Stage> stages;
+
+  /// A generator (homes, demonstrations, episodes, the report): a killed one
+  /// runs afresh.
+  Stage& generator(std::string name, std::string summary, std::vector<std::string> inputs,
+                   std::vector<std::string> cmd, const std::string& out, double est) {
+    Stage st;
+    st.name = std::move(name);
+    st.summary = std::move(summary);
+    st.inputs = std::move(inputs);
+    st.command = std::move(cmd);
+    st.output = (dir / out).string();
+    st.estimate_s = est;
+    st.restart_when_killed = true;
+    stages.push_back(std::move(st));
+    return stages.back();
+  }
+
+  /// A command that continues a killed attempt with --resume.
+  Stage& resumable(std::string name, std::string summary, std::vector<std::string> inputs,
+                   std::vector<std::string> cmd, const std::string& out, double est) {
+    Stage& st = generator(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
+    st.resume_args = {"--resume"};
+    st.restart_when_killed = false;
+    return st;
+  }
+
+  /// A trainer in the train homes on the train preset.
+  Stage& trainer(std::string name, std::string summary, std::vector<std::string> inputs, std::vector<std::string> cmd,
+                 const std::string& out, double est) {
+    cmd.insert(cmd.end(), {"--scenes", "train/homes", "--preset", tp, "--threads", threads, "--out", out});
+    if (o.train_epochs > 0 && (cmd[1].rfind("bc_", 0) == 0 || cmd[1] == "nrns"))
+      cmd.insert(cmd.end(), {"--epochs", std::to_string(o.train_epochs)});  // the trainers that take --epochs
+    return resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
+  }
+
+  /// A reproduce run on the test data; it shards over ranks.
+  Stage& evaluation(std::string name, std::string summary, std::vector<std::string> inputs,
+                    std::vector<std::string> cmd, const std::string& out, double est) {
+    cmd.insert(cmd.end(), {"--preset", o.preset, "--data", "data", "--threads", threads, "--batch", batch,
+                           "--progress", "log", "--out", out});
+    if (o.limit > 0) cmd.insert(cmd.end(), {"--limit", std::to_string(o.limit)});
+    Stage& st = resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
+    st.shards = true;
+    return st;
+  }
+};
+
+const nlohmann::json kHomesVersion = {{"home_generator", scenes::kHomeGeneratorVersion}};
+
+/// Train homes, demonstrations and RL episodes.
+void addDataStages(Plan& p) {
+  const int homes = p.o.train_homes > 0 ? p.o.train_homes : p.quick ? 5 : 50;
+  p.generator("train_homes", fmt::format("the {} train homes", homes), {},
+              {"scenes", "generate", "--set", "train", "--count", std::to_string(homes), "--out", "train/homes"},
+              "train/homes", p.ref.homes_per_home * homes)
+      .settings = kHomesVersion;
+  p.generator("demos_exploration", "the click expert's exploration in the train homes (FeudalNav's demonstrations)",
+              {"train_homes"},
+              {"demos", "generate", "--scenes", "train/homes", "--preset", p.quick ? "quick" : "paper", "--threads",
+               p.threads, "--out", "train/demos_exploration"},
+              "train/demos_exploration", p.ref.explore);
+  p.generator("demos_shortest_path", "shortest-path walks of train-home episodes (BC's and NRNS's data)",
+              {"train_homes"},
+              {"demos", "generate", "--kind", "shortest-path", "--scenes", "train/homes", "--preset", p.tp,
+               "--threads", p.threads, "--out", "train/demos_shortest_path"},
+              "train/demos_shortest_path", p.ref.shortest_path);
+  const fs::path dir = p.dir;
+  Stage& rl = p.generator("rl_episodes", "RL's image-goal episodes in the train homes that are not validation homes",
+                          {"train_homes"},
+                          {"episodes", "generate", "--scenes", "train/rl_homes", "--preset",
+                           p.quick ? "quick" : "paper", "--seed", "11", "--threads", p.threads, "--out",
+                           "train/rl_episodes"},
+                          "train/rl_episodes", p.ref.episodes);
+  rl.settings = {{"homes", "all but every tenth"}};
+  rl.before = [dir] { linkHomes(dir, "rl_homes", false); };
+  rl.shards = true;
+  Stage& val = p.generator("val_episodes", "validation episodes in the held-out train homes (DD-PPO's learning curve)",
+                           {"train_homes"},
+                           {"episodes", "generate", "--scenes", "train/val_homes", "--preset",
+                            p.quick ? "quick" : "medium", "--seed", "0", "--threads", p.threads, "--out",
+                            "train/val_episodes"},
+                           "train/val_episodes", p.ref.episodes);
+  val.settings = {{"homes", "every tenth"}};
+  val.before = [dir] { linkHomes(dir, "val_homes", true); };
+  val.shards = true;
+}
+
+/// Every learned agent, on the data stages' output.
+void addTrainingStages(Plan& p) {
+  const Reference& ref = p.ref;
+  p.trainer("hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator, the map's sigma",
+            {"train_homes", "demos_exploration"}, {"train", "hlm", "--demos", "train/demos_exploration"}, "train/hlm",
+            ref.hlm);
+  p.trainer("feudalnav", "FeudalNav: WayNet H/RGBD-M (heatmap head), Cl worker, goal thresholds",
+            {"train_homes", "demos_exploration", "hlm"},
+            {"train", "feudalnav", "--demos", "train/demos_exploration", "--hlm", "train/hlm", "--waynet-head",
+             "heatmap"},
+            "models/feudalnav-cpu", ref.feudalnav);
+  // Table 2's model: the agent's model plus the eight other WayNets on a
+  // quarter of the decisions an epoch (as the shipped ablation was trained);
+  // it starts from a copy of the agent's, so its own command always resumes.
+  const fs::path dir = p.dir;
+  p.trainer("feudalnav_table2", "Table 2's eight other WayNets beside the agent's (a quarter of the frames an epoch)",
+            {"train_homes", "demos_exploration", "feudalnav"},
+            {"train", "feudalnav", "--demos", "train/demos_exploration", "--hlm", "train/hlm", "--waynet-head",
+             "heatmap", "--waynets", "all", "--frame-fraction", "0.25", "--resume"},
+            "train/feudalnav-table2", ref.waynets)
+      .before = [dir] {
+    const fs::path to = dir / "train" / "feudalnav-table2";
+    if (!fs::exists(to)) fs::copy(dir / "models" / "feudalnav-cpu", to, fs::copy_options::recursive);
+  };
+  for (const char* bc : {"bc_gru", "bc_metric_map"})
+    p.trainer(bc, fmt::format("behaviour cloning, {} (the HLM's encoder, frozen)", bc),
+              {"train_homes", "demos_shortest_path", "hlm"},
+              {"train", bc, "--demos", "train/demos_shortest_path", "--encoder", "train/hlm"},
+              fmt::format("models/{}-cpu", bc), std::string(bc) == "bc_gru" ? ref.bc_gru : ref.bc_metric_map);
+  p.trainer("nrns", "NRNS: distance GCN, switch and goal heads", {"train_homes", "demos_shortest_path", "hlm"},
+            {"train", "nrns", "--demos", "train/demos_shortest_path", "--encoder", "train/hlm"}, "models/nrns-cpu",
+            ref.nrns);
+  p.trainer("nrns_noise", "NRNS w/ noise: the graph built on noisy odometry (nrns-noise.yaml's sensor)",
+            {"train_homes", "demos_shortest_path", "hlm"},
+            {"train", "nrns", "--demos", "train/demos_shortest_path", "--encoder", "train/hlm", "--pose-noise-std",
+             "0.01"},
+            "train/nrns-noise", ref.nrns);
+  const long long steps =
+      p.o.ddppo_steps > 0 ? p.o.ddppo_steps : p.quick ? 20'000 : p.tp == "cpu" ? 10'000'000 : 100'000'000;
+  p.trainer("ddppo", fmt::format("DD-PPO, {} steps in the train homes", steps),
+            {"train_homes", "rl_episodes", "val_episodes"},
+            {"train", "ddppo", "--episodes", "train/rl_episodes", "--val-episodes", "train/val_episodes",
+             "--val-limit", p.quick ? "2" : "10", "--steps", std::to_string(steps), "--torch-threads", "1"},
+            "models/ddppo-cpu", static_cast<double>(steps) / ref.ddppo_steps_per_s);
+}
+
+/// The test homes and episodes where reproduce looks for them, Tables 1 and
+/// 2 on the models just trained, the report.
+void addTestStages(Plan& p) {
+  const RetrainOptions& o = p.o;
+  const std::string episodes_dir = fmt::format("data/episodes/{}-s0-n14", o.preset);
+  p.generator("test_homes", "the 14 test homes", {}, {"scenes", "generate", "--set", "test", "--out", "data/scenes"},
+              "data/scenes", 30)
+      .settings = kHomesVersion;
+  p.generator("test_episodes", fmt::format("the {} preset's test episodes", o.preset), {"test_homes"},
+              {"episodes", "generate", "--scenes", "data/scenes", "--preset", o.preset, "--seed", "0", "--threads",
+               p.threads, "--out", episodes_dir},
+              episodes_dir, o.preset == "paper" ? 120.0 : 10.0)
+      .shards = true;
+
+  std::string agent_list;
+  for (const std::string& a : o.table1_agents) agent_list += (agent_list.empty() ? "" : ",") + a;
+  p.evaluation("table1", fmt::format("Table 1: {} rows on the models just trained", o.table1_agents.size()),
+               {"test_episodes", "feudalnav", "bc_gru", "bc_metric_map", "nrns", "ddppo"},
+               {"reproduce", "--table", "1", "--agents", agent_list, "--models", "models"}, "table1",
+               evalSeconds(o, o.table1_agents.size()));
+  const std::string sim = NAVBENCH_SOURCE_DIR "/configs/sim/nrns-noise.yaml";
+  const fs::path dir = p.dir;
+  Stage& noise = p.evaluation("table1_nrns_noise", "Table 1's NRNS w/ noise: its noise model under nrns-noise.yaml",
+                              {"test_episodes", "nrns_noise"},
+                              {"reproduce", "--table", "1", "--agents", "nrns", "--models", "train/nrns-noise",
+                               "--sim-config", "train/nrns-noise.yaml"},
+                              "table1-noise", evalSeconds(o, 1));
+  noise.settings = {{"sim_config_fnv1a", fileFnv1aHex(sim)}};
+  noise.before = [dir, sim] {
+    fs::copy_file(sim, dir / "train" / "nrns-noise.yaml", fs::copy_options::overwrite_existing);
+  };
+  p.evaluation("table2", "Table 2: FeudalNav's 11 ablation rows", {"test_episodes", "feudalnav_table2"},
+               {"reproduce", "--table", "2", "--models", "train/feudalnav-table2"}, "table2", evalSeconds(o, 11));
+
+  std::vector<std::string> report = {"report"};
+  for (std::string row : o.table1_agents) {
+    std::replace(row.begin(), row.end(), ':', '-');  // py:module:Class runs in a directory of that name
+    report.push_back("table1/" + row);
+  }
+  report.insert(report.end(), {"table1-noise/nrns", "--out", "report", "--title", "navbench: the paper retrained"});
+  p.generator("report", "the HTML report of Table 1's runs", {"table1", "table1_nrns_noise"}, report, "report", 5);
 }
 
 }  // namespace
@@ -71,168 +258,13 @@ std::vector<Stage> retrainStages(const RetrainOptions& o) {
   const std::string tp = retrainPreset(o);
   if (tp != "quick" && tp != "cpu" && tp != "paper") fail("--train-preset must be quick, cpu or paper, got '{}'", tp);
   episodes::presetQuotas(o.preset);  // an unknown test preset fails here
-  const Reference ref = reference(tp);
-  const fs::path dir = fs::absolute(o.out);
-  const bool quick = tp == "quick";
-  const int homes = o.train_homes > 0 ? o.train_homes : quick ? 5 : 50;
-  const std::string threads = std::to_string(o.threads);
-  const std::string batch = std::to_string(o.batch);
-  const nlohmann::json homes_version = {{"home_generator", scenes::kHomeGeneratorVersion}};
-
-  std::vector<Stage> s;
-  // Commands run inside DIR, so every path below is relative to it and a
-  // moved DIR keeps its keys.
-  // A stage without resume_args is a generator: a killed one runs afresh.
-  const auto add = [&](Stage st) {
-    st.output = (dir / st.output).string();
-    st.restart_when_killed = st.resume_args.empty();
-    s.push_back(std::move(st));
-  };
-  const std::vector<std::string> train_common = {"--scenes", "train/homes", "--preset", tp, "--threads", threads};
-  const auto trainer = [&](const std::string& name, const std::string& summary, std::vector<std::string> inputs,
-                           std::vector<std::string> cmd, const std::string& out, double est) {
-    cmd.insert(cmd.end(), train_common.begin(), train_common.end());
-    cmd.insert(cmd.end(), {"--out", out});
-    add({name, summary, std::move(inputs), std::move(cmd), {"--resume"}, {}, out, {}, est});
-  };
-
-  add({"train_homes", fmt::format("the {} train homes", homes), {},
-       {"scenes", "generate", "--set", "train", "--count", std::to_string(homes), "--out", "train/homes"}, {},
-       homes_version, "train/homes", {}, ref.homes_per_home * homes});
-  add({"demos_exploration", "the click expert's exploration in the train homes (FeudalNav's demonstrations)",
-       {"train_homes"},
-       {"demos", "generate", "--scenes", "train/homes", "--preset", quick ? "quick" : "paper", "--threads", threads,
-        "--out", "train/demos_exploration"},
-       {}, {}, "train/demos_exploration", {}, ref.explore});
-  add({"demos_shortest_path", "shortest-path walks of train-home episodes (BC's and NRNS's data)", {"train_homes"},
-       {"demos", "generate", "--kind", "shortest-path", "--scenes", "train/homes", "--preset", tp, "--threads",
-        threads, "--out", "train/demos_shortest_path"},
-       {}, {}, "train/demos_shortest_path", {}, ref.shortest_path});
-  Stage rl{"rl_episodes", "RL's image-goal episodes in the train homes that are not validation homes",
-           {"train_homes"},
-           {"episodes", "generate", "--scenes", "train/rl_homes", "--preset", quick ? "quick" : "paper", "--seed",
-            "11", "--threads", threads, "--out", "train/rl_episodes"},
-           {}, {{"homes", "all but every tenth"}}, "train/rl_episodes", [dir] { linkHomes(dir, "rl_homes", false); },
-           ref.episodes};
-  rl.shards = true;
-  add(rl);
-  Stage val{"val_episodes", "validation episodes in the held-out train homes (DD-PPO's learning curve)",
-            {"train_homes"},
-            {"episodes", "generate", "--scenes", "train/val_homes", "--preset", quick ? "quick" : "medium", "--seed",
-             "0", "--threads", threads, "--out", "train/val_episodes"},
-            {}, {{"homes", "every tenth"}}, "train/val_episodes", [dir] { linkHomes(dir, "val_homes", true); },
-            ref.episodes};
-  val.shards = true;
-  add(val);
-  trainer("hlm", "FeudalNav's high-level manager: clusters, SMoG, isomap, imitator, the map's sigma",
-          {"train_homes", "demos_exploration"}, {"train", "hlm", "--demos", "train/demos_exploration"}, "train/hlm",
-          ref.hlm);
-  trainer("feudalnav", "FeudalNav: WayNet H/RGBD-M (heatmap head), Cl worker, goal thresholds",
-          {"train_homes", "demos_exploration", "hlm"},
-          {"train", "feudalnav", "--demos", "train/demos_exploration", "--hlm", "train/hlm", "--waynet-head", "heatmap"},
-          "models/feudalnav-cpu", ref.feudalnav);
-  {
-    // Table 2's model: the agent's model plus the eight other WayNets on a
-    // quarter of the decisions an epoch (as the shipped ablation was trained).
-    Stage t2{"feudalnav_table2", "Table 2's eight other WayNets beside the agent's (a quarter of the frames an epoch)",
-             {"train_homes", "demos_exploration", "feudalnav"},
-             {"train", "feudalnav", "--demos", "train/demos_exploration", "--scenes", "train/homes", "--preset", tp,
-              "--threads", threads, "--hlm", "train/hlm", "--waynet-head", "heatmap", "--waynets", "all",
-              "--frame-fraction", "0.25", "--out", "train/feudalnav-table2", "--resume"},
-             {"--resume"}, {}, "train/feudalnav-table2",
-             [dir] {
-               const fs::path to = dir / "train" / "feudalnav-table2";
-               if (!fs::exists(to)) fs::copy(dir / "models" / "feudalnav-cpu", to, fs::copy_options::recursive);
-             },
-             ref.waynets};
-    add(t2);
-  }
-  // --train-epochs caps the trainers that take --epochs (BC's and NRNS's).
-  const auto epochs = [&](std::vector<std::string> cmd) {
-    if (o.train_epochs > 0) cmd.insert(cmd.end(), {"--epochs", std::to_string(o.train_epochs)});
-    return cmd;
-  };
-  for (const char* bc : {"bc_gru", "bc_metric_map"})
-    trainer(bc, fmt::format("behaviour cloning, {} (the HLM's encoder, frozen)", bc),
-            {"train_homes", "demos_shortest_path", "hlm"},
-            epochs({"train", bc, "--demos", "train/demos_shortest_path", "--encoder", "train/hlm"}),
-            fmt::format("models/{}-cpu", bc), std::string(bc) == "bc_gru" ? ref.bc_gru : ref.bc_metric_map);
-  trainer("nrns", "NRNS: distance GCN, switch and goal heads", {"train_homes", "demos_shortest_path", "hlm"},
-          epochs({"train", "nrns", "--demos", "train/demos_shortest_path", "--encoder", "train/hlm"}),
-          "models/nrns-cpu", ref.nrns);
-  trainer("nrns_noise", "NRNS w/ noise: the graph built on noisy odometry (nrns-noise.yaml's sensor)",
-          {"train_homes", "demos_shortest_path", "hlm"},
-          epochs({"train", "nrns", "--demos", "train/demos_shortest_path", "--encoder", "train/hlm",
-                  "--pose-noise-std", "0.01"}),
-          "train/nrns-noise", ref.nrns);
-  {
-    const long long steps = o.ddppo_steps > 0 ? o.ddppo_steps : quick ? 20'000 : tp == "cpu" ? 10'000'000 : 100'000'000;
-    std::vector<std::string> cmd = {"train", "ddppo", "--episodes", "train/rl_episodes", "--val-episodes",
-                                    "train/val_episodes", "--val-limit", quick ? "2" : "10", "--steps",
-                                    std::to_string(steps), "--torch-threads", "1"};
-    trainer("ddppo", fmt::format("DD-PPO, {} steps in the train homes", steps),
-            {"train_homes", "rl_episodes", "val_episodes"}, cmd, "models/ddppo-cpu",
-            static_cast<double>(steps) / ref.ddppo_steps_per_s);
-  }
-
-  // The test side: homes and episodes where reproduce looks for them.
-  const std::string episodes_dir = fmt::format("data/episodes/{}-s0-n14", o.preset);
-  add({"test_homes", "the 14 test homes", {}, {"scenes", "generate", "--set", "test", "--out", "data/scenes"}, {},
-       homes_version, "data/scenes", {}, 30});
-  Stage test_episodes{"test_episodes", fmt::format("the {} preset's test episodes", o.preset),
-                      {"test_homes"},
-                      {"episodes", "generate", "--scenes", "data/scenes", "--preset", o.preset, "--seed", "0",
-                       "--threads", threads, "--out", episodes_dir},
-                      {}, {}, episodes_dir, {}, o.preset == "paper" ? 120.0 : 10.0};
-  test_episodes.shards = true;
-  add(test_episodes);
-
-  std::vector<std::string> eval_common = {"--preset", o.preset, "--data", "data", "--threads", threads, "--batch",
-                                          batch, "--progress", "log"};
-  if (o.limit > 0) eval_common.insert(eval_common.end(), {"--limit", std::to_string(o.limit)});
-  const auto evaluation = [&](const std::string& name, const std::string& summary, std::vector<std::string> inputs,
-                              std::vector<std::string> cmd, const std::string& out, double est,
-                              nlohmann::json settings = nlohmann::json::object(), std::function<void()> before = {}) {
-    cmd.insert(cmd.end(), eval_common.begin(), eval_common.end());
-    cmd.insert(cmd.end(), {"--out", out});
-    Stage st{name, summary, std::move(inputs), std::move(cmd), {"--resume"}, std::move(settings), out, std::move(before),
-             est};
-    st.shards = true;
-    add(std::move(st));
-  };
-  std::vector<std::string> agents;
-  for (const std::string& a : o.table1_agents) agents.push_back(a);
-  std::string agent_list;
-  for (const std::string& a : agents) agent_list += (agent_list.empty() ? "" : ",") + a;
-  evaluation("table1", fmt::format("Table 1: {} rows on the models just trained", agents.size()),
-             {"test_episodes", "feudalnav", "bc_gru", "bc_metric_map", "nrns", "ddppo"},
-             {"reproduce", "--table", "1", "--agents", agent_list, "--models", "models"}, "table1",
-             evalSeconds(o, agents.size()));
-  {
-    const std::string sim = NAVBENCH_SOURCE_DIR "/configs/sim/nrns-noise.yaml";
-    evaluation("table1_nrns_noise", "Table 1's NRNS w/ noise: its noise model under nrns-noise.yaml",
-               {"test_episodes", "nrns_noise"},
-               {"reproduce", "--table", "1", "--agents", "nrns", "--models", "train/nrns-noise", "--sim-config",
-                "train/nrns-noise.yaml"},
-               "table1-noise", evalSeconds(o, 1), {{"sim_config_fnv1a", fileFnv1aHex(sim)}},
-               [dir, sim] {
-                 fs::copy_file(sim, dir / "train" / "nrns-noise.yaml", fs::copy_options::overwrite_existing);
-               });
-  }
-  evaluation("table2", "Table 2: FeudalNav's 11 ablation rows", {"test_episodes", "feudalnav_table2"},
-             {"reproduce", "--table", "2", "--models", "train/feudalnav-table2"}, "table2", evalSeconds(o, 11));
-  {
-    std::vector<std::string> cmd = {"report"};
-    for (const std::string& a : agents) {
-      std::string d = a;
-      std::replace(d.begin(), d.end(), ':', '-');
-      cmd.push_back("table1/" + d);
-    }
-    cmd.insert(cmd.end(), {"table1-noise/nrns", "--out", "report", "--title", "navbench: the paper retrained"});
-    add({"report", "the HTML report of Table 1's runs", {"table1", "table1_nrns_noise"}, cmd, {}, {}, "report", {},
-         5});
-  }
-  return s;
+  Plan p{o, tp, reference(tp), fs::absolute(o.out), tp == "quick", std::to_string(o.threads), std::to_string(o.batch),
+         {}};
+  p.stages.reserve(32);  // the stages are returned by reference while they are added
+  addDataStages(p);
+  addTrainingStages(p);
+  addTestStages(p);
+  return std::move(p.stages);
 }
 
 }  // namespace navbench::app

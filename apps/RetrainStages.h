@@ -9,25 +9,25 @@
 //            so `reproduce --models DIR/models` runs every row on them
 //   data/    test homes and the preset's episodes (reproduce's --data)
 //   table1/ table1-noise/ table2/ report/   the evaluations
-#include "apps/StagePipeline.h"
-
 #include <string>
 #include <vector>
+
+#include "apps/StagePipeline.h"
 
 namespace navbench::app {
 
 struct RetrainOptions {
   std::string out;
-  std::string preset = "quick";   ///< the test episodes' (quick, medium, paper)
-  std::string train_preset;       ///< every trainer's; "" = quick for --preset quick, else cpu
+  std::string preset = "quick";            ///< the test episodes' (quick, medium, paper)
+  std::string train_preset;                ///< every trainer's; "" = quick for --preset quick, else cpu
   std::vector<std::string> table1_agents;  ///< Table 1's rows (configs/table1.yaml)
   int threads = 2;
   int batch = 4;
-  int limit = 0;                  ///< test episodes per split (0 = all)
-  int train_homes = 0;            ///< 0 = the train preset's (quick 5, else 50)
-  long long ddppo_steps = 0;      ///< 0 = the train preset's
-  int train_epochs = 0;           ///< BC's and NRNS's epochs (0 = the train preset's): a smoke test's knob
-  std::string program;            ///< the navbench executable (for the HLM copy, the source tree)
+  int limit = 0;              ///< test episodes per split (0 = all)
+  int train_homes = 0;        ///< 0 = the train preset's (quick 5, else 50)
+  long long ddppo_steps = 0;  ///< 0 = the train preset's
+  int train_epochs = 0;       ///< BC's and NRNS's epochs (0 = the train preset's): a smoke test's knob
+  std::string program;        ///< the navbench executable (for the HLM copy, the source tree)
 };
 
 /// The resolved train preset of `o`.

@@ -1,12 +1,7 @@
 #include "apps/StagePipeline.h"
 
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Hash.h"
-
-#include <fmt/format.h>
-
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
@@ -22,6 +17,10 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "core/Hash.h"
 
 namespace fs = std::filesystem;
 
@@ -171,135 +170,163 @@ int runLogged(const std::string& program, const std::vector<std::string>& args, 
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
 }
 
-void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& o) {
-  const std::vector<std::string> keys = stageKeys(stages);
-  const fs::path dir(o.dir);
+namespace {
 
-  for (const Stage& s : stages) {
-    const fs::path rel = fs::absolute(s.output).lexically_normal().lexically_relative(fs::absolute(dir).lexically_normal());
-    if (s.output.empty() || rel.empty() || rel == "." || *rel.begin() == "..")
-      fail("pipeline: stage '{}' writes '{}', which is not inside '{}'", s.name, s.output, o.dir);
+/// One sitting of a pipeline: the stages' keys and states, pipeline.json,
+/// and the estimate's scale (reference seconds x how this machine did on
+/// the stages it has finished; x 1 before any).
+class Sitting {
+ public:
+  Sitting(const std::vector<Stage>& stages, const PipelineOptions& o)
+      : stages_(stages), o_(o), dir_(o.dir), keys_(stageKeys(stages)) {
+    for (const Stage& s : stages_) {
+      const fs::path rel =
+          fs::absolute(s.output).lexically_normal().lexically_relative(fs::absolute(dir_).lexically_normal());
+      if (s.output.empty() || rel.empty() || rel == "." || *rel.begin() == "..")
+        fail("pipeline: stage '{}' writes '{}', which is not inside '{}'", s.name, s.output, o.dir);
+    }
+    readStates();
   }
-  std::vector<StageState> states;
-  for (size_t i = 0; i < stages.size(); ++i) states.push_back(stageState(o.dir, stages[i], keys[i]));
 
-  // pipeline.json: what every stage ran on and how long it took, across
-  // sittings (wall times add up over attempts).
-  const fs::path record_path = dir / "pipeline.json";
-  nlohmann::json record = nlohmann::json::object();
-  if (fs::exists(record_path)) {
-    std::ifstream in(record_path);
-    record = nlohmann::json::parse(in, nullptr, false);
-    if (record.is_discarded() || !record.is_object()) record = nlohmann::json::object();
+  void readStates() {
+    states_.clear();
+    done_est_ = done_wall_ = 0;
+    for (size_t i = 0; i < stages_.size(); ++i) {
+      states_.push_back(stageState(o_.dir, stages_[i], keys_[i]));
+      if (states_[i] != StageState::Done) continue;
+      done_est_ += stages_[i].estimate_s;
+      done_wall_ += readManifest(manifestPath(o_.dir, stages_[i])).value("wall_s", 0.0);
+    }
   }
-  nlohmann::json& sittings = record["sittings"];
-  if (!sittings.is_array()) sittings = nlohmann::json::array();
-  sittings.push_back({{"started", utcNow()}, {"provenance", o.provenance}});
-  const auto stageRecord = [&](size_t i) {
+
+  void printPlan() const {
+    double todo = 0;
+    size_t to_run = 0;
+    for (size_t i = 0; i < stages_.size(); ++i)
+      if (states_[i] != StageState::Done) {
+        todo += stages_[i].estimate_s;
+        ++to_run;
+      }
+    std::fprintf(stderr, "%s: %zu stages, %zu to run, about %s (reference 2-core times x %.2f)\n", o_.label.c_str(),
+                 stages_.size(), to_run, duration(todo * factor()).c_str(), factor());
+    for (size_t i = 0; i < stages_.size(); ++i) {
+      const Stage& s = stages_[i];
+      const char* what = states_[i] == StageState::Done                               ? "done"
+                         : states_[i] == StageState::Resume && !s.restart_when_killed ? "resume"
+                                                                                      : "run";
+      std::fprintf(stderr, "  %2zu. %-22s %-7s %9s  %s\n", i + 1, s.name.c_str(), what,
+                   states_[i] == StageState::Done ? "" : duration(s.estimate_s * factor()).c_str(),
+                   (s.summary + (s.shards && !o_.launcher.empty() ? " [over ranks]" : "")).c_str());
+    }
+    std::fflush(stderr);
+  }
+
+  /// Runs what is not done, under DIR's lock.
+  void run() {
+    fs::create_directories(dir_ / "stages");
+    fs::create_directories(dir_ / "logs");
+    const DirLock lock(dir_);
+    readStates();  // again under the lock: another pipeline may have finished stages
+    readRecord();
+    writeRecord();
+    double remaining = 0;
+    for (size_t i = 0; i < stages_.size(); ++i)
+      if (states_[i] != StageState::Done) remaining += stages_[i].estimate_s;
+    for (size_t i = 0; i < stages_.size(); ++i) {
+      if (states_[i] == StageState::Done) continue;
+      remaining -= stages_[i].estimate_s;
+      runStage(i, remaining);
+    }
+    record_["sittings"].back()["finished"] = utcNow();
+    writeRecord();
+  }
+
+ private:
+  double factor() const { return done_est_ > 60 ? std::clamp(done_wall_ / done_est_, 0.2, 5.0) : 1.0; }
+
+  /// pipeline.json: what every stage ran on and how long it took, across
+  /// sittings (wall times add up over attempts).
+  void readRecord() {
+    const fs::path path = dir_ / "pipeline.json";
+    if (fs::exists(path)) {
+      std::ifstream in(path);
+      record_ = nlohmann::json::parse(in, nullptr, false);
+    }
+    if (record_.is_discarded() || !record_.is_object()) record_ = nlohmann::json::object();
+    if (!record_["sittings"].is_array()) record_["sittings"] = nlohmann::json::array();
+    record_["sittings"].push_back({{"started", utcNow()}, {"provenance", o_.provenance}});
+  }
+
+  nlohmann::json stageRecord(size_t i) const {
+    const Stage& s = stages_[i];
     nlohmann::json ins = nlohmann::json::object();
-    for (const std::string& in : stages[i].inputs)
+    for (const std::string& in : s.inputs)
       for (size_t k = 0; k < i; ++k)
-        if (stages[k].name == in) ins[in] = keys[k];
-    const nlohmann::json m = readManifest(manifestPath(o.dir, stages[i]));
-    return nlohmann::json{{"name", stages[i].name},
-                          {"key", keys[i]},
-                          {"state", m.is_null() ? "pending" : m["state"]},
-                          {"inputs", ins},
-                          {"settings", stages[i].settings},
-                          {"command", stages[i].command},
-                          {"output", stages[i].output},
-                          {"estimate_s", stages[i].estimate_s},
-                          {"attempts", m.is_null() ? 0 : m.value("attempts", 0)},
-                          {"wall_s", m.is_null() ? 0.0 : m.value("wall_s", 0.0)}};
-  };
-  const auto writeRecord = [&] {
+        if (stages_[k].name == in) ins[in] = keys_[k];
+    const nlohmann::json m = readManifest(manifestPath(o_.dir, s));
+    return {{"name", s.name},
+            {"key", keys_[i]},
+            {"state", m.is_null() ? "pending" : m["state"]},
+            {"inputs", ins},
+            {"settings", s.settings},
+            {"command", s.command},
+            {"output", s.output},
+            {"estimate_s", s.estimate_s},
+            {"attempts", m.is_null() ? 0 : m.value("attempts", 0)},
+            {"wall_s", m.is_null() ? 0.0 : m.value("wall_s", 0.0)}};
+  }
+
+  void writeRecord() {
     nlohmann::json list = nlohmann::json::array();
     double total = 0;
-    for (size_t i = 0; i < stages.size(); ++i) {
+    for (size_t i = 0; i < stages_.size(); ++i) {
       list.push_back(stageRecord(i));
       total += list.back()["wall_s"].get<double>();
     }
-    record["stages"] = list;
-    record["wall_s"] = total;
-    writeFileAtomic(record_path.string(), record.dump(2) + "\n");
-  };
-
-  // The plan. Estimates are reference-machine seconds, scaled by how this
-  // machine did on the stages it has run (reference x 1 before any).
-  double done_est = 0, done_wall = 0;
-  const auto factor = [&] { return done_est > 60 ? std::clamp(done_wall / done_est, 0.2, 5.0) : 1.0; };
-  for (size_t i = 0; i < stages.size(); ++i)
-    if (states[i] == StageState::Done) {
-      const nlohmann::json m = readManifest(manifestPath(o.dir, stages[i]));
-      done_est += stages[i].estimate_s;
-      done_wall += m.value("wall_s", 0.0);
-    }
-  double todo = 0;
-  size_t to_run = 0;
-  for (size_t i = 0; i < stages.size(); ++i)
-    if (states[i] != StageState::Done) {
-      todo += stages[i].estimate_s;
-      ++to_run;
-    }
-  std::fprintf(stderr, "%s: %zu stages, %zu to run, about %s (reference 2-core times x %.2f)\n", o.label.c_str(),
-               stages.size(), to_run, duration(todo * factor()).c_str(), factor());
-  for (size_t i = 0; i < stages.size(); ++i) {
-    const char* what = states[i] == StageState::Done                                     ? "done"
-                       : states[i] == StageState::Resume && !stages[i].restart_when_killed ? "resume"
-                                                                                           : "run";
-    std::fprintf(stderr, "  %2zu. %-22s %-7s %9s  %s\n", i + 1, stages[i].name.c_str(), what,
-                 states[i] == StageState::Done ? "" : duration(stages[i].estimate_s * factor()).c_str(),
-                 (stages[i].summary + (stages[i].shards && !o.launcher.empty() ? " [over ranks]" : "")).c_str());
+    record_["stages"] = list;
+    record_["wall_s"] = total;
+    writeFileAtomic((dir_ / "pipeline.json").string(), record_.dump(2) + "\n");
   }
-  std::fflush(stderr);
-  if (o.plan_only) return;
-  fs::create_directories(dir / "stages");
-  fs::create_directories(dir / "logs");
-  const DirLock lock(dir);
-  // Read again under the lock: another pipeline may have finished stages.
-  for (size_t i = 0; i < stages.size(); ++i) states[i] = stageState(o.dir, stages[i], keys[i]);
-  writeRecord();
 
-  double remaining = todo;
-  for (size_t i = 0; i < stages.size(); ++i) {
-    const Stage& s = stages[i];
-    if (states[i] == StageState::Done) continue;
-    // Inputs re-run in this sitting change nothing here: keys are of settings.
-    const fs::path mpath = manifestPath(o.dir, s);
+  /// The program and arguments of stage `s`: its command, the resume
+  /// arguments when it continues, under the launcher when it shards.
+  std::pair<std::string, std::vector<std::string>> commandOf(const Stage& s, bool resume) const {
+    std::vector<std::string> args = s.command;
+    if (resume) args.insert(args.end(), s.resume_args.begin(), s.resume_args.end());
+    if (!s.shards || o_.launcher.empty()) return {o_.program, args};
+    args.insert(args.begin(), o_.program);
+    args.insert(args.begin(), o_.launcher.begin() + 1, o_.launcher.end());
+    args.push_back("--mpi");
+    return {o_.launcher.front(), args};
+  }
+
+  void runStage(size_t i, double remaining) {
+    const Stage& s = stages_[i];
+    const fs::path mpath = manifestPath(o_.dir, s);
     nlohmann::json m = readManifest(mpath);
-    const bool resume = states[i] == StageState::Resume && !s.restart_when_killed;
+    const bool resume = states_[i] == StageState::Resume && !s.restart_when_killed;
     if (!resume) {
       std::error_code ec;
-      if (!s.output.empty()) fs::remove_all(s.output, ec);
+      fs::remove_all(s.output, ec);
       if (ec) fail("stage {}: cannot remove its old output '{}': {}", s.name, s.output, ec.message());
-      m = {{"stage", s.name}, {"key", keys[i]}, {"attempts", 0}, {"wall_s", 0.0}};
+      m = {{"stage", s.name}, {"key", keys_[i]}, {"attempts", 0}, {"wall_s", 0.0}};
     }
     m["state"] = "running";
     m["attempts"] = m.value("attempts", 0) + 1;
     m["command"] = s.command;
     m["started"] = utcNow();
     writeFileAtomic(mpath.string(), m.dump(2) + "\n");
-    remaining -= s.estimate_s;
 
     const auto t0 = Clock::now();
     const auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
-    std::vector<std::string> args = s.command;
-    if (resume) args.insert(args.end(), s.resume_args.begin(), s.resume_args.end());
-    std::string program = o.program;
-    if (s.shards && !o.launcher.empty()) {
-      args.insert(args.begin(), o.program);
-      args.insert(args.begin(), o.launcher.begin() + 1, o.launcher.end());
-      args.push_back("--mpi");
-      program = o.launcher.front();
-    }
-    std::fprintf(stderr, "%s: [%zu/%zu] %s%s: %s\n", o.label.c_str(), i + 1, stages.size(), s.name.c_str(),
+    const auto [program, args] = commandOf(s, resume);
+    std::fprintf(stderr, "%s: [%zu/%zu] %s%s: %s\n", o_.label.c_str(), i + 1, stages_.size(), s.name.c_str(),
                  resume ? " (resumed)" : "", s.summary.c_str());
     if (s.before) s.before();
-    const std::string log = (dir / "logs" / (s.name + ".log")).string();
-    const std::string tag = fmt::format("[{}/{} {}", i + 1, stages.size(), s.name);
-    const int code = runLogged(program, args, o.dir, log, [&] {
-      const double f = factor();
-      const double eta = std::max(0.0, s.estimate_s * f - elapsed()) + remaining * f;
+    const std::string log = (dir_ / "logs" / (s.name + ".log")).string();
+    const std::string tag = fmt::format("[{}/{} {}", i + 1, stages_.size(), s.name);
+    const int code = runLogged(program, args, o_.dir, log, [&] {
+      const double eta = std::max(0.0, s.estimate_s * factor() - elapsed()) + remaining * factor();
       return fmt::format("{} {}, pipeline ETA {}] ", tag, duration(elapsed()), duration(eta));
     });
     const double wall = elapsed();
@@ -312,14 +339,28 @@ void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& o) {
     m["state"] = "done";
     m["finished"] = utcNow();
     writeFileAtomic(mpath.string(), m.dump(2) + "\n");
-    done_est += s.estimate_s;
-    done_wall += wall;
+    done_est_ += s.estimate_s;
+    done_wall_ += wall;
     writeRecord();
-    std::fprintf(stderr, "%s: [%zu/%zu] %s done in %s\n", o.label.c_str(), i + 1, stages.size(), s.name.c_str(),
+    std::fprintf(stderr, "%s: [%zu/%zu] %s done in %s\n", o_.label.c_str(), i + 1, stages_.size(), s.name.c_str(),
                  duration(wall).c_str());
   }
-  sittings.back()["finished"] = utcNow();
-  writeRecord();
+
+  const std::vector<Stage>& stages_;
+  const PipelineOptions& o_;
+  const fs::path dir_;
+  const std::vector<std::string> keys_;
+  std::vector<StageState> states_;
+  double done_est_ = 0, done_wall_ = 0;
+  nlohmann::json record_ = nlohmann::json::object();
+};
+
+}  // namespace
+
+void runPipeline(const std::vector<Stage>& stages, const PipelineOptions& o) {
+  Sitting sitting(stages, o);
+  sitting.printPlan();
+  if (!o.plan_only) sitting.run();
 }
 
 }  // namespace navbench::app

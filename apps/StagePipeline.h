@@ -13,24 +13,23 @@
 //   - Any other key: the output is removed and the stage runs afresh.
 // DIR/pipeline.json records every stage's key, inputs, attempts and wall
 // time, and the revision. DIR/logs/<name>.log keeps each command's output.
-#include <nlohmann/json.hpp>
-
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace navbench::app {
 
 struct Stage {
-  std::string name;                      ///< its id (a file name)
-  std::string summary;                   ///< one line for the plan
-  std::vector<std::string> inputs;       ///< earlier stages whose outputs it reads
-  std::vector<std::string> command;      ///< the program's arguments (the program is the pipeline's)
-  std::vector<std::string> resume_args;  ///< appended when a killed attempt is continued
+  std::string name;                                    ///< its id (a file name)
+  std::string summary;                                 ///< one line for the plan
+  std::vector<std::string> inputs;                     ///< earlier stages whose outputs it reads
+  std::vector<std::string> command;                    ///< the program's arguments (the program is the pipeline's)
+  std::vector<std::string> resume_args;                ///< appended when a killed attempt is continued
   nlohmann::json settings = nlohmann::json::object();  ///< what else decides its output
-  std::string output;                    ///< the directory it writes, removed when its key changes
-  std::function<void()> before;          ///< runs before the command (may be empty)
-  double estimate_s = 0;                 ///< on the reference machine (2 cores)
+  std::string output;                                  ///< the directory it writes, removed when its key changes
+  std::function<void()> before;                        ///< runs before the command (may be empty)
+  double estimate_s = 0;                               ///< on the reference machine (2 cores)
   bool restart_when_killed = false;
   /// Runs under PipelineOptions::launcher with `--mpi` appended when one is
   /// given (evaluations and episode generation: their output is the same on
@@ -39,8 +38,8 @@ struct Stage {
 };
 
 struct PipelineOptions {
-  std::string dir;         ///< holds stages/, logs/, pipeline.json; commands run in it
-  std::string program;     ///< what every stage's command runs (navbench itself)
+  std::string dir;      ///< holds stages/, logs/, pipeline.json; commands run in it
+  std::string program;  ///< what every stage's command runs (navbench itself)
   std::string label = "pipeline";
   bool plan_only = false;  ///< print the plan, run nothing
   /// Words that start a sharding stage's command, e.g. {"mpirun", "-n", "4"}

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include <chrono>
+#include <cstdio>
 #include <csignal>
 #include <fcntl.h>
 #include <filesystem>
@@ -116,6 +117,8 @@ TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
     wall += s["wall_s"].get<double>();
   }
   EXPECT_NEAR(record["wall_s"].get<double>(), wall, 1e-6);
+  for (const auto& s : record["stages"])  // the figures apps/RetrainStages.cpp's quick reference comes from
+    std::printf("stage %-20s %7.1f s\n", s["name"].get<std::string>().c_str(), s["wall_s"].get<double>());
   EXPECT_EQ(record["sittings"].size(), 2u);  // the refused run wrote nothing
   EXPECT_TRUE(record["sittings"][0]["provenance"].contains("git_revision"));
   for (const char* before_kill : {"train_homes", "demos_exploration", "demos_shortest_path"})
