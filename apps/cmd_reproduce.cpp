@@ -253,9 +253,13 @@ ReproduceResults runAll(const RunContext& c) {
 
 double secondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-/// Table 2 beside the paper's rows; printed only (the run dirs hold the records).
+/// Table 2: our rows written to RUN_DIR/table.{md,csv,tex}, printed with the
+/// paper's rows beside them.
 void printAblationTable(const ReproduceOptions& o, const fs::path& out, ReproduceResults& results,
                         Clock::time_point t0) {
+  writeFileAtomic((out / "table.md").string(), metrics::formatAblationTable(results.ablation, metrics::TableFormat::Markdown));
+  writeFileAtomic((out / "table.csv").string(), metrics::formatAblationTable(results.ablation, metrics::TableFormat::Csv));
+  writeFileAtomic((out / "table.tex").string(), metrics::formatAblationTable(results.ablation, metrics::TableFormat::Latex));
   for (const auto& row : metrics::paperAblationRows()) results.ablation.push_back(row);
   const double seconds = secondsSince(t0);
   std::printf("%s", metrics::formatAblationTable(results.ablation, metrics::TableFormat::Markdown).c_str());

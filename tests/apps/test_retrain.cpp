@@ -141,6 +141,9 @@ TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
   EXPECT_TRUE(fs::exists(dir / "table1-noise" / "nrns" / "episodes.jsonl"));
   for (const char* row : {"feudalnav-H-rgbd-m-cl", "feudalnav-none-rgb-det", "feudalnav-C-3rgbd-m-det"})
     EXPECT_TRUE(fs::exists(dir / "table2" / row / "episodes.jsonl")) << row;
+  const std::string table2 = readFile(dir / "table2" / "table.md");
+  EXPECT_NE(table2.find("RGBD-M"), std::string::npos) << table2;  // the module columns
+  EXPECT_EQ(table2.find("(paper)"), std::string::npos) << table2;  // our rows only; the printed table adds the paper's
   EXPECT_TRUE(fs::exists(dir / "report" / "index.html"));
   // The records of Table 1's FeudalNav ran on the retrained model, not the shipped one.
   EXPECT_NE(readFile(dir / "table1" / "feudalnav" / "provenance.json").find(fs::absolute(dir / "models").string()),
