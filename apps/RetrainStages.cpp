@@ -32,8 +32,8 @@ Reference reference(const std::string& train_preset) {
 
 /// Seconds an evaluation row takes here: 1.8 s a test episode (Table 1's
 /// learned rows on `medium`, 600 episodes in about 1,100 s with 2 threads).
-double evalSeconds(const RetrainOptions& o, size_t rows) {
-  const int per_split = o.preset == "quick" ? 10 : o.preset == "medium" ? 100 : 968;
+double evalSeconds(const RetrainOptions& o, const std::string& preset, size_t rows) {
+  const int per_split = preset == "quick" ? 10 : preset == "medium" ? 100 : 968;
   const int n = o.limit > 0 ? std::min(o.limit, per_split) : per_split;
   return 1.8 * 6 * n * static_cast<double>(rows);
 }
@@ -106,10 +106,10 @@ struct Plan {
     return resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
   }
 
-  /// A reproduce run on the test data; it shards over ranks.
+  /// A reproduce run on the test data of `preset`; it shards over ranks.
   Stage& evaluation(std::string name, std::string summary, std::vector<std::string> inputs,
-                    std::vector<std::string> cmd, const std::string& out, double est) {
-    cmd.insert(cmd.end(), {"--preset", o.preset, "--data", "data", "--threads", threads, "--batch", batch,
+                    std::vector<std::string> cmd, const std::string& preset, const std::string& out, double est) {
+    cmd.insert(cmd.end(), {"--preset", preset, "--data", "data", "--threads", threads, "--batch", batch,
                            "--progress", "log", "--out", out});
     if (o.limit > 0) cmd.insert(cmd.end(), {"--limit", std::to_string(o.limit)});
     Stage& st = resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
@@ -208,35 +208,42 @@ void addTrainingStages(Plan& p) {
 /// 2 on the models just trained, the report.
 void addTestStages(Plan& p) {
   const RetrainOptions& o = p.o;
-  const std::string episodes_dir = fmt::format("data/episodes/{}-s0-n14", o.preset);
+  const std::string t2 = retrainTable2Preset(o);
   p.generator("test_homes", "the 14 test homes", {}, {"scenes", "generate", "--set", "test", "--out", "data/scenes"},
               "data/scenes", 30)
       .settings = kHomesVersion;
-  p.generator("test_episodes", fmt::format("the {} preset's test episodes", o.preset), {"test_homes"},
-              {"episodes", "generate", "--scenes", "data/scenes", "--preset", o.preset, "--seed", "0", "--threads",
-               p.threads, "--out", episodes_dir},
-              episodes_dir, o.preset == "paper" ? 120.0 : 10.0)
-      .shards = true;
+  const auto episodes = [&](const std::string& name, const std::string& preset) {
+    const std::string out = fmt::format("data/episodes/{}-s0-n14", preset);
+    p.generator(name, fmt::format("the {} preset's test episodes", preset), {"test_homes"},
+                {"episodes", "generate", "--scenes", "data/scenes", "--preset", preset, "--seed", "0", "--threads",
+                 p.threads, "--out", out},
+                out, preset == "paper" ? 120.0 : 10.0)
+        .shards = true;
+  };
+  episodes("test_episodes", o.preset);
+  if (t2 != o.preset) episodes("test_episodes_table2", t2);
 
   std::string agent_list;
   for (const std::string& a : o.table1_agents) agent_list += (agent_list.empty() ? "" : ",") + a;
   p.evaluation("table1", fmt::format("Table 1: {} rows on the models just trained", o.table1_agents.size()),
                {"test_episodes", "feudalnav", "bc_gru", "bc_metric_map", "nrns", "ddppo"},
-               {"reproduce", "--table", "1", "--agents", agent_list, "--models", "models"}, "table1",
-               evalSeconds(o, o.table1_agents.size()));
+               {"reproduce", "--table", "1", "--agents", agent_list, "--models", "models"}, o.preset, "table1",
+               evalSeconds(o, o.preset, o.table1_agents.size()));
   const std::string sim = NAVBENCH_SOURCE_DIR "/configs/sim/nrns-noise.yaml";
   const fs::path dir = p.dir;
   Stage& noise = p.evaluation("table1_nrns_noise", "Table 1's NRNS w/ noise: its noise model under nrns-noise.yaml",
                               {"test_episodes", "nrns_noise"},
                               {"reproduce", "--table", "1", "--agents", "nrns", "--models", "train/nrns-noise",
                                "--sim-config", "train/nrns-noise.yaml"},
-                              "table1-noise", evalSeconds(o, 1));
+                              o.preset, "table1-noise", evalSeconds(o, o.preset, 1));
   noise.settings = {{"sim_config_fnv1a", fileFnv1aHex(sim)}};
   noise.before = [dir, sim] {
     fs::copy_file(sim, dir / "train" / "nrns-noise.yaml", fs::copy_options::overwrite_existing);
   };
-  p.evaluation("table2", "Table 2: FeudalNav's 11 ablation rows", {"test_episodes", "feudalnav_table2"},
-               {"reproduce", "--table", "2", "--models", "train/feudalnav-table2"}, "table2", evalSeconds(o, 11));
+  p.evaluation("table2", fmt::format("Table 2: FeudalNav's 11 ablation rows on the {} episodes", t2),
+               {t2 == o.preset ? "test_episodes" : "test_episodes_table2", "feudalnav_table2"},
+               {"reproduce", "--table", "2", "--models", "train/feudalnav-table2"}, t2, "table2",
+               evalSeconds(o, t2, 11));
 
   std::vector<std::string> report = {"report"};
   for (std::string row : o.table1_agents) {
@@ -254,10 +261,16 @@ std::string retrainPreset(const RetrainOptions& o) {
   return o.preset == "quick" ? "quick" : "cpu";
 }
 
+std::string retrainTable2Preset(const RetrainOptions& o) {
+  if (!o.table2_preset.empty()) return o.table2_preset;
+  return o.preset == "paper" ? "medium" : o.preset;
+}
+
 std::vector<Stage> retrainStages(const RetrainOptions& o) {
   const std::string tp = retrainPreset(o);
   if (tp != "quick" && tp != "cpu" && tp != "paper") fail("--train-preset must be quick, cpu or paper, got '{}'", tp);
   episodes::presetQuotas(o.preset);  // an unknown test preset fails here
+  episodes::presetQuotas(retrainTable2Preset(o));
   Plan p{o, tp, reference(tp), fs::absolute(o.out), tp == "quick", std::to_string(o.threads), std::to_string(o.batch),
          {}};
   p.stages.reserve(32);  // the stages are returned by reference while they are added

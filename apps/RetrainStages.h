@@ -20,6 +20,7 @@ struct RetrainOptions {
   std::string out;
   std::string preset = "quick";            ///< the test episodes' (quick, medium, paper)
   std::string train_preset;                ///< every trainer's; "" = quick for --preset quick, else cpu
+  std::string table2_preset;               ///< Table 2's episodes; "" = medium for --preset paper, else --preset
   std::vector<std::string> table1_agents;  ///< Table 1's rows (configs/table1.yaml)
   int threads = 2;
   int batch = 4;
@@ -32,6 +33,9 @@ struct RetrainOptions {
 
 /// The resolved train preset of `o`.
 std::string retrainPreset(const RetrainOptions& o);
+
+/// The resolved preset of Table 2's episodes.
+std::string retrainTable2Preset(const RetrainOptions& o);
 
 /// Every stage in order. Throws navbench::Error for an unknown preset.
 std::vector<Stage> retrainStages(const RetrainOptions& o);

@@ -67,6 +67,7 @@ struct ReproduceOptions {
   SimSettings sim_settings;         ///< read from sim_config
   bool retrain = false;             ///< --retrain: the whole pipeline (apps/RetrainStages.h)
   std::string train_preset;         ///< --train-preset ("" = quick for --preset quick, else cpu)
+  std::string table2_preset;        ///< --table2-preset ("" = medium for --preset paper, else --preset)
   int train_homes = 0;              ///< --train-homes (0 = the train preset's)
   long long ddppo_steps = 0;        ///< --ddppo-steps (0 = the train preset's)
   int train_epochs = 0;             ///< --train-epochs (0 = the train preset's)
@@ -314,6 +315,7 @@ void retrain(const ReproduceOptions& o) {
   r.out = o.out;
   r.preset = o.preset;
   r.train_preset = o.train_preset;
+  r.table2_preset = o.table2_preset;
   r.table1_agents = table1Agents();
   r.threads = o.threads;
   r.batch = o.batch;
@@ -396,6 +398,9 @@ void registerReproduceCommand(CLI::App& app) {
                 "report, as resumable stages (RUN_DIR/pipeline.json)");
   cmd->add_option("--train-preset", o->train_preset, "with --retrain: every trainer's preset, quick, cpu or paper "
                   "(default: quick for --preset quick, else cpu)");
+  cmd->add_option("--table2-preset", o->table2_preset,
+                  "with --retrain: Table 2's episodes, quick, medium or paper (default: medium for --preset paper, "
+                  "else --preset)");
   cmd->add_option("--train-homes", o->train_homes, "with --retrain: train homes (0 = quick 5, else 50)")
       ->capture_default_str();
   cmd->add_option("--ddppo-steps", o->ddppo_steps, "with --retrain: DD-PPO's steps (0 = the train preset's)")
