@@ -166,6 +166,21 @@ TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
   fs::remove(log);
 }
 
+TEST(Retrain, PaperPlanRunsTable2OnMediumUnlessAsked) {
+  const auto paper = runCli("reproduce --retrain --plan --preset paper --out /nonexistent/x");
+  ASSERT_EQ(paper.code, 0) << paper.output;
+  EXPECT_NE(paper.output.find("20 stages, 20 to run"), std::string::npos) << paper.output;
+  EXPECT_EQ(planned(paper.output, "test_episodes_table2"), "run") << paper.output;
+  EXPECT_NE(paper.output.find("11 ablation rows on the medium episodes"), std::string::npos) << paper.output;
+  EXPECT_NE(paper.output.find("DD-PPO, 10000000 steps"), std::string::npos) << paper.output;  // cpu training
+  const auto all_paper = runCli("reproduce --retrain --plan --preset paper --table2-preset paper --out /nonexistent/x");
+  EXPECT_NE(all_paper.output.find("19 stages, 19 to run"), std::string::npos) << all_paper.output;
+  EXPECT_EQ(planned(all_paper.output, "test_episodes_table2"), "missing") << all_paper.output;
+  const auto bad = runCli("reproduce --retrain --plan --preset paper --table2-preset huge --out /nonexistent/x");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("huge"), std::string::npos) << bad.output;
+}
+
 TEST(Retrain, BadOptionsAreNamedErrors) {
   const auto tp = runCli("reproduce --retrain --plan --train-preset huge --out /nonexistent/x");
   EXPECT_NE(tp.code, 0);
