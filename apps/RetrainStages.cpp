@@ -60,6 +60,7 @@ void linkHomes(const fs::path& dir, const std::string& name, bool held_out) {
     }
   }
 }
+
 /// What the stages are built from; each part of the pipeline adds its own.
 /// Commands run inside DIR, so every path is relative to it and a moved DIR
 /// keeps its keys.

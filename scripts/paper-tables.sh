@@ -7,7 +7,11 @@
 # saves them back when it ends or is interrupted, with table.md and its
 # header. Commit results/<preset>/table<N>/ after each sitting.
 # Environment: THREADS (2), BATCH (4), NAVBENCH (build/apps/navbench);
-# LIMIT (episodes per split) and COMMITTED (where records are kept) for trials.
+# AGENTS (Table 1's rows, comma-separated; default configs/table1.yaml's),
+# COMPUTE_THREADS (per worker; default cores / THREADS); LIMIT (episodes per
+# split) and COMMITTED (where records are kept) for trials. A row whose model
+# is still training (models/ddppo-cpu) belongs in a later call: a resume
+# checks the model's path, not its weights.
 set -euo pipefail
 [ $# -eq 2 ] || { sed -n '2,9p' "$0" >&2; exit 2; }
 table=$1 preset=$2
@@ -33,7 +37,7 @@ print('%016x' % h)" "$m")"
   n=$(cat "$run"/*/episodes.jsonl | wc -l)
   {
     echo "<!-- navbench table"
-    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
+    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
     echo "revision: $(git rev-parse HEAD)"
     echo "models: ${models%, }"
     echo "-->"
@@ -44,5 +48,8 @@ print('%016x' % h)" "$m")"
 }
 bash scripts/committed-run.sh restore "$committed" "$run"
 trap save EXIT
+trap 'exit 143' TERM
+trap 'exit 130' INT
 OMP_WAIT_POLICY=passive "$navbench" reproduce --table "$table" --preset "$preset" --data "runs/$preset-data" \
-  --out "$run" --threads "${THREADS:-2}" --batch "${BATCH:-4}" --progress log --resume ${LIMIT:+--limit "$LIMIT"}
+  --out "$run" --threads "${THREADS:-2}" --batch "${BATCH:-4}" --progress log --resume ${LIMIT:+--limit "$LIMIT"} \
+  ${AGENTS:+--agents "$AGENTS"} ${COMPUTE_THREADS:+--compute-threads "$COMPUTE_THREADS"}
