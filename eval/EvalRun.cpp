@@ -284,6 +284,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   }
   if (!o.sim_settings.isDefault()) session.sim_settings_json = simSettingsJson(o.sim_settings);
   session.ranks = shard.ranks;
+  dir.checkModelFilesUnchanged(session.model_files);  // every rank: they fail together, before any barrier
   if (lead) dir.writeProvenance(session);
 
   outcome.stats = runEvaluation(spec, req);

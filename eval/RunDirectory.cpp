@@ -302,6 +302,26 @@ RunConfig readRunConfig(const fs::path& run_dir) {
   return config;
 }
 
+void RunDirectory::checkModelFilesUnchanged(const std::vector<ModelFileRecord>& now) const {
+  const fs::path path = dir_ / kProvenanceFile;
+  if (!resumed_ || !fs::exists(path)) return;
+  nlohmann::json doc;
+  try {
+    doc = nlohmann::json::parse(readText(path));
+  } catch (const nlohmann::json::exception&) {
+    return;  // unreadable: writeProvenance starts it afresh
+  }
+  if (!doc.is_object() || !doc.contains("model_files") || !doc["model_files"].is_array()) return;
+  for (const auto& was : doc["model_files"]) {
+    if (!was.is_object() || !was.contains("path") || !was.contains("fnv1a64")) continue;
+    for (const ModelFileRecord& m : now)
+      if (m.path == was["path"] && m.fnv1a64 != was["fnv1a64"])
+        fail("cannot resume '{}': the model file '{}' has changed since the run began (fnv1a64 {} then, {} now), so "
+             "its records so far are another model's; use a new --out",
+             dir_.string(), m.path, was["fnv1a64"].get<std::string>(), m.fnv1a64);
+  }
+}
+
 void RunDirectory::writeProvenance(const SessionProvenance& s) const {
   nlohmann::ordered_json session = processProvenance();
   session["agent"] = s.agent;

@@ -75,6 +75,12 @@ class RunDirectory {
   /// followed by `session`. On resume the earlier provenance is kept and this
   /// session is appended under "resumed_sessions".
   void writeProvenance(const SessionProvenance& session) const;
+  /// On resume: throws navbench::Error naming the file when a model file the
+  /// run began with has other bytes now (the records so far are another
+  /// model's: continuing would mix two models in one row). A file the first
+  /// session did not record, or a run from before model files were
+  /// recorded, passes.
+  void checkModelFilesUnchanged(const std::vector<ModelFileRecord>& now) const;
   /// Adds the figures of the finished session (renderer backend, episodes and
   /// steps run, wall, scene-load and agent seconds) to its provenance entry; a
   /// sharded run's `stats` are every rank's together, and `per_rank` each

@@ -60,4 +60,27 @@ TEST(DdppoShipped, RefusesATamperedPolicy) {
 }
 
 }  // namespace
+TEST(DdppoShipped, ARunIsNotResumedWithOtherWeights) {
+  // The shipped model moves on as its run is shipped again: a run begun with
+  // one policy must not be finished by another.
+  const fs::path dir = fs::path(::testing::TempDir()) / "ddppo_reshipped";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  fs::copy_file(kModels + "/ddppo-cpu/model.json", dir / "model.json");
+  fs::copy_file(kModels + "/ddppo-cpu/policy.pt", dir / "policy.pt");
+  const fs::path cfg = dir / "agent.yaml";
+  std::ofstream(cfg) << "model: " << (dir / "model.json").string() << "\n";
+  const std::string eval = "eval --agent ddppo --agent-config " + cfg.string() + " --episodes " + kData +
+                           "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 1 --progress quiet --out " +
+                           (dir / "run").string();
+  ASSERT_EQ(testing::runCli(eval).code, 0);
+  const testing::CliResult same = testing::runCli(eval + " --resume");
+  EXPECT_EQ(same.code, 0) << same.output;
+  std::ofstream(dir / "model.json", std::ios::app) << "\n";  // another manifest (a re-shipped model)
+  const testing::CliResult other = testing::runCli(eval + " --resume");
+  EXPECT_NE(other.code, 0);
+  EXPECT_NE(other.output.find("has changed since the run began"), std::string::npos) << other.output;
+  EXPECT_NE(other.output.find("model.json"), std::string::npos) << other.output;
+}
+
 }  // namespace navbench
