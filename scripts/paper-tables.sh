@@ -11,7 +11,7 @@
 # COMPUTE_THREADS (per worker; default cores / THREADS); LIMIT (episodes per
 # split) and COMMITTED (where records are kept) for trials. A row whose model
 # is still training (models/ddppo-cpu) belongs in a later call: a resume
-# checks the model's path, not its weights.
+# refuses a model file whose bytes changed since the run began.
 set -euo pipefail
 [ $# -eq 2 ] || { sed -n '2,9p' "$0" >&2; exit 2; }
 table=$1 preset=$2
