@@ -9,10 +9,10 @@
 //            so `reproduce --models DIR/models` runs every row on them
 //   data/    test homes and the preset's episodes (reproduce's --data)
 //   table1/ table1-noise/ table2/ report/   the evaluations
+#include "apps/StagePipeline.h"
+
 #include <string>
 #include <vector>
-
-#include "apps/StagePipeline.h"
 
 namespace navbench::app {
 
@@ -28,7 +28,6 @@ struct RetrainOptions {
   int train_homes = 0;        ///< 0 = the train preset's (quick 5, else 50)
   long long ddppo_steps = 0;  ///< 0 = the train preset's
   int train_epochs = 0;       ///< BC's and NRNS's epochs (0 = the train preset's): a smoke test's knob
-  std::string program;        ///< the navbench executable (for the HLM copy, the source tree)
 };
 
 /// The resolved train preset of `o`.

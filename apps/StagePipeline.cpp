@@ -1,7 +1,12 @@
 #include "apps/StagePipeline.h"
 
-#include <fcntl.h>
+#include "core/AtomicFile.h"
+#include "core/Error.h"
+#include "core/Hash.h"
+
 #include <fmt/format.h>
+
+#include <fcntl.h>
 #include <signal.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
@@ -17,10 +22,6 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
-
-#include "core/AtomicFile.h"
-#include "core/Error.h"
-#include "core/Hash.h"
 
 namespace fs = std::filesystem;
 

@@ -13,8 +13,9 @@
 //   - Any other key: the output is removed and the stage runs afresh.
 // DIR/pipeline.json records every stage's key, inputs, attempts and wall
 // time, and the revision. DIR/logs/<name>.log keeps each command's output.
-#include <functional>
 #include <nlohmann/json.hpp>
+
+#include <functional>
 #include <string>
 #include <vector>
 
