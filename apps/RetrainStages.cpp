@@ -101,19 +101,21 @@ struct Plan {
   /// A trainer in the train homes on the train preset.
   Stage& trainer(std::string name, std::string summary, std::vector<std::string> inputs, std::vector<std::string> cmd,
                  const std::string& out, double est) {
-    cmd.insert(cmd.end(), {"--scenes", "train/homes", "--preset", tp, "--threads", threads, "--out", out});
+    cmd.insert(cmd.end(), {"--scenes", "train/homes", "--preset", tp, "--out", out});
     if (o.train_epochs > 0 && (cmd[1].rfind("bc_", 0) == 0 || cmd[1] == "nrns"))
       cmd.insert(cmd.end(), {"--epochs", std::to_string(o.train_epochs)});  // the trainers that take --epochs
-    return resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
+    Stage& st = resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
+    st.runtime_args = {"--threads", threads};
+    return st;
   }
 
   /// A reproduce run on the test data of `preset`; it shards over ranks.
   Stage& evaluation(std::string name, std::string summary, std::vector<std::string> inputs,
                     std::vector<std::string> cmd, const std::string& preset, const std::string& out, double est) {
-    cmd.insert(cmd.end(), {"--preset", preset, "--data", "data", "--threads", threads, "--batch", batch,
-                           "--progress", "log", "--out", out});
+    cmd.insert(cmd.end(), {"--preset", preset, "--data", "data", "--out", out});
     if (o.limit > 0) cmd.insert(cmd.end(), {"--limit", std::to_string(o.limit)});
     Stage& st = resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
+    st.runtime_args = {"--threads", threads, "--batch", batch, "--progress", "log"};
     st.shards = true;
     return st;
   }
@@ -130,33 +132,36 @@ void addDataStages(Plan& p) {
       .settings = kHomesVersion;
   p.generator("demos_exploration", "the click expert's exploration in the train homes (FeudalNav's demonstrations)",
               {"train_homes"},
-              {"demos", "generate", "--scenes", "train/homes", "--preset", p.quick ? "quick" : "paper", "--threads",
-               p.threads, "--out", "train/demos_exploration"},
-              "train/demos_exploration", p.ref.explore);
+              {"demos", "generate", "--scenes", "train/homes", "--preset", p.quick ? "quick" : "paper", "--out", "train/demos_exploration"},
+              "train/demos_exploration", p.ref.explore)
+      .runtime_args = {"--threads", p.threads};
   p.generator("demos_shortest_path", "shortest-path walks of train-home episodes (BC's and NRNS's data)",
               {"train_homes"},
               {"demos", "generate", "--kind", "shortest-path", "--scenes", "train/homes", "--preset", p.tp,
-               "--threads", p.threads, "--out", "train/demos_shortest_path"},
-              "train/demos_shortest_path", p.ref.shortest_path);
+               "--out", "train/demos_shortest_path"},
+              "train/demos_shortest_path", p.ref.shortest_path)
+      .runtime_args = {"--threads", p.threads};
   const fs::path dir = p.dir;
   Stage& rl = p.generator("rl_episodes", "RL's image-goal episodes in the train homes that are not validation homes",
                           {"train_homes"},
                           {"episodes", "generate", "--scenes", "train/rl_homes", "--preset",
-                           p.quick ? "quick" : "paper", "--seed", "11", "--threads", p.threads, "--out",
+                           p.quick ? "quick" : "paper", "--seed", "11", "--out",
                            "train/rl_episodes"},
                           "train/rl_episodes", p.ref.episodes);
   rl.settings = {{"homes", "all but every tenth"}};
   rl.before = [dir] { linkHomes(dir, "rl_homes", false); };
   rl.shards = true;
+  rl.runtime_args = {"--threads", p.threads};
   Stage& val = p.generator("val_episodes", "validation episodes in the held-out train homes (DD-PPO's learning curve)",
                            {"train_homes"},
                            {"episodes", "generate", "--scenes", "train/val_homes", "--preset",
-                            p.quick ? "quick" : "medium", "--seed", "0", "--threads", p.threads, "--out",
+                            p.quick ? "quick" : "medium", "--seed", "0", "--out",
                             "train/val_episodes"},
                            "train/val_episodes", p.ref.episodes);
   val.settings = {{"homes", "every tenth"}};
   val.before = [dir] { linkHomes(dir, "val_homes", true); };
   val.shards = true;
+  val.runtime_args = {"--threads", p.threads};
 }
 
 /// Every learned agent, on the data stages' output.
@@ -216,10 +221,10 @@ void addTestStages(Plan& p) {
   const auto episodes = [&](const std::string& name, const std::string& preset) {
     const std::string out = fmt::format("data/episodes/{}-s0-n14", preset);
     p.generator(name, fmt::format("the {} preset's test episodes", preset), {"test_homes"},
-                {"episodes", "generate", "--scenes", "data/scenes", "--preset", preset, "--seed", "0", "--threads",
-                 p.threads, "--out", out},
-                out, preset == "paper" ? 120.0 : 10.0)
-        .shards = true;
+                {"episodes", "generate", "--scenes", "data/scenes", "--preset", preset, "--seed", "0", "--out", out},
+                out, preset == "paper" ? 120.0 : 10.0);
+    p.stages.back().shards = true;
+    p.stages.back().runtime_args = {"--threads", p.threads};
   };
   episodes("test_episodes", o.preset);
   if (t2 != o.preset) episodes("test_episodes_table2", t2);

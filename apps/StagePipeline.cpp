@@ -124,7 +124,12 @@ int runLogged(const std::string& program, const std::vector<std::string>& args, 
   argv.push_back(nullptr);
   const pid_t parent = ::getpid();
   const pid_t pid = ::fork();
-  if (pid < 0) fail("fork: {}", std::strerror(errno));
+  if (pid < 0) {
+    const int e = errno;
+    ::close(fds[0]);
+    ::close(fds[1]);
+    fail("fork: {}", std::strerror(e));
+  }
   if (pid == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // a killed pipeline leaves no stage running
     if (::getppid() != parent) ::_exit(127);
@@ -165,7 +170,9 @@ int runLogged(const std::string& program, const std::vector<std::string>& args, 
   if (!line.empty()) emit();
   ::close(fds[0]);
   int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  for (;;) {
+    if (::waitpid(pid, &status, 0) == pid) break;
+    if (errno != EINTR) fail("waiting for '{}': {}", program, std::strerror(errno));  // never taken for done
   }
   if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
   return WIFEXITED(status) ? WEXITSTATUS(status) : 1;
@@ -212,8 +219,10 @@ class Sitting {
                  stages_.size(), to_run, duration(todo * factor()).c_str(), factor());
     for (size_t i = 0; i < stages_.size(); ++i) {
       const Stage& s = stages_[i];
+      const bool had_output = states_[i] == StageState::Fresh && fs::exists(s.output);
       const char* what = states_[i] == StageState::Done                               ? "done"
                          : states_[i] == StageState::Resume && !s.restart_when_killed ? "resume"
+                         : had_output                                                 ? "redo"
                                                                                       : "run";
       std::fprintf(stderr, "  %2zu. %-22s %-7s %9s  %s\n", i + 1, s.name.c_str(), what,
                    states_[i] == StageState::Done ? "" : duration(s.estimate_s * factor()).c_str(),
@@ -293,6 +302,7 @@ class Sitting {
   /// arguments when it continues, under the launcher when it shards.
   std::pair<std::string, std::vector<std::string>> commandOf(const Stage& s, bool resume) const {
     std::vector<std::string> args = s.command;
+    args.insert(args.end(), s.runtime_args.begin(), s.runtime_args.end());
     if (resume) args.insert(args.end(), s.resume_args.begin(), s.resume_args.end());
     if (!s.shards || o_.launcher.empty()) return {o_.program, args};
     args.insert(args.begin(), o_.program);
@@ -335,7 +345,8 @@ class Sitting {
     if (code != 0) {
       writeFileAtomic(mpath.string(), m.dump(2) + "\n");
       writeRecord();
-      fail("stage {} failed (exit {}); its output is in '{}'. Rerun with --resume to continue it", s.name, code, log);
+      fail("stage {} failed (exit {}); its output is in '{}'. Rerun with --resume to {}", s.name, code, log,
+           s.restart_when_killed ? "run it again (it starts over)" : "continue it");
     }
     m["state"] = "done";
     m["finished"] = utcNow();

@@ -10,7 +10,8 @@
 //     episode level (the trainers and evaluators resume); one that sets
 //     `restart_when_killed` (the generators: fast, and they write whole
 //     directories) runs afresh.
-//   - Any other key: the output is removed and the stage runs afresh.
+//   - Any other key: the output is removed and the stage runs afresh (the
+//     plan says "redo" where an old output will go).
 // DIR/pipeline.json records every stage's key, inputs, attempts and wall
 // time, and the revision. DIR/logs/<name>.log keeps each command's output.
 #include <nlohmann/json.hpp>
@@ -27,6 +28,9 @@ struct Stage {
   std::vector<std::string> inputs;                     ///< earlier stages whose outputs it reads
   std::vector<std::string> command;                    ///< the program's arguments (the program is the pipeline's)
   std::vector<std::string> resume_args;                ///< appended when a killed attempt is continued
+  /// Appended but not hashed: what changes how fast, not what (threads,
+  /// batch, progress style), so a resume on another machine keeps its keys.
+  std::vector<std::string> runtime_args;
   nlohmann::json settings = nlohmann::json::object();  ///< what else decides its output
   std::string output;                                  ///< the directory it writes, removed when its key changes
   std::function<void()> before;                        ///< runs before the command (may be empty)

@@ -18,7 +18,9 @@
 # this checkout (e.g. --data runs/paper-data), from the same seeds.
 set -euo pipefail
 [ $# -eq 3 ] || { sed -n '2,17p' "$0" >&2; exit 2; }
-root=$(cd "$(dirname "$0")/.." && pwd)
+root=$(cd "$(dirname "$0")/.." && pwd -P)  # as navbench writes paths: symbolic links resolved
+re_root=$(printf '%s' "$root" | sed 's/[][\.*^$|&]/\\&/g')     # the path as a sed pattern
+sub_root=$(printf '%s' "$root" | sed 's/[|&\]/\\&/g')          # and as a replacement
 mode=$1 from=$2 to=$3
 [ -d "$from" ] || { echo "committed-run: '$from' is not a directory" >&2; exit 1; }
 records() { # records in a row directory (0 when none)
@@ -31,14 +33,15 @@ case $mode in
   save)
     for row in "$from"/*/; do
       row=${row%/}
-      [ -f "$row/config.yaml" ] || continue  # not a run directory (configs/, data/)
+      [ -f "$row/config.yaml" ] || continue     # not a run directory (configs/, data/)
+      [ -f "$row/episodes.jsonl" ] || continue  # begun, no record yet (or an MPI run's rank logs)
       name=$(basename "$row")
       mkdir -p "$to/$name"
       gzip -nc "$row/episodes.jsonl" > "$to/$name/episodes.jsonl.gz.tmp"
       mv "$to/$name/episodes.jsonl.gz.tmp" "$to/$name/episodes.jsonl.gz"
-      sed "s|$root|\$NAVBENCH_ROOT|g" "$row/config.yaml" > "$to/$name/config.yaml"
+      sed "s|$re_root|\$NAVBENCH_ROOT|g" "$row/config.yaml" > "$to/$name/config.yaml"
       for f in provenance.json summary.json table.csv; do
-        if [ -f "$row/$f" ]; then sed "s|$root|\$NAVBENCH_ROOT|g" "$row/$f" > "$to/$name/$f"; fi
+        if [ -f "$row/$f" ]; then sed "s|$re_root|\$NAVBENCH_ROOT|g" "$row/$f" > "$to/$name/$f"; fi
       done
       echo "saved $name: $(records "$row") records"
     done
@@ -55,7 +58,7 @@ case $mode in
       mkdir -p "$to/$name"
       gzip -dc "$row/episodes.jsonl.gz" > "$to/$name/episodes.jsonl"
       for f in config.yaml provenance.json; do
-        if [ -f "$row/$f" ]; then sed "s|\$NAVBENCH_ROOT|$root|g" "$row/$f" > "$to/$name/$f"; fi
+        if [ -f "$row/$f" ]; then sed "s|\$NAVBENCH_ROOT|$sub_root|g" "$row/$f" > "$to/$name/$f"; fi
       done
       echo "restored $name: $committed records"
     done

@@ -18,7 +18,7 @@ table=$1 preset=$2
 root=$(cd "$(dirname "$0")/.." && pwd)
 navbench=${NAVBENCH:-$root/build/apps/navbench}
 cd "$root"
-run=runs/$preset-table$table${LIMIT:+-limit$LIMIT} committed=${COMMITTED:-results/$preset/table$table}
+run=runs/$preset-table$table${LIMIT:+-limit$LIMIT} committed=${COMMITTED:-results/$preset/table$table${LIMIT:+-limit$LIMIT}}
 mkdir -p "$run" "$committed"
 save() {
   bash scripts/committed-run.sh save "$run" "$committed"
@@ -48,8 +48,12 @@ print('%016x' % h)" "$m")"
 }
 bash scripts/committed-run.sh restore "$committed" "$run"
 trap save EXIT
-trap 'exit 143' TERM
-trap 'exit 130' INT
+# In the background, so that TERM and INT reach it now (bash defers a trap
+# while a foreground child runs) and the records are saved once it stops.
 OMP_WAIT_POLICY=passive "$navbench" reproduce --table "$table" --preset "$preset" --data "runs/$preset-data" \
   --out "$run" --threads "${THREADS:-2}" --batch "${BATCH:-4}" --progress log --resume ${LIMIT:+--limit "$LIMIT"} \
-  ${AGENTS:+--agents "$AGENTS"} ${COMPUTE_THREADS:+--compute-threads "$COMPUTE_THREADS"}
+  ${AGENTS:+--agents "$AGENTS"} ${COMPUTE_THREADS:+--compute-threads "$COMPUTE_THREADS"} &
+pid=$!
+trap 'kill -TERM $pid 2> /dev/null; wait $pid; exit 143' TERM
+trap 'kill -INT $pid 2> /dev/null; wait $pid; exit 130' INT
+wait $pid

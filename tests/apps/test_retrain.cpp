@@ -149,18 +149,21 @@ TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
   EXPECT_NE(readFile(dir / "table1" / "feudalnav" / "provenance.json").find(fs::absolute(dir / "models").string()),
             std::string::npos);
 
-  // Up to date: nothing to run. A changed input invalidates what is downstream of it only.
+  // Up to date: nothing to run, on any number of threads. A changed input
+  // invalidates what is downstream of it only.
   const auto again = runCli(args + " --resume --plan");
   EXPECT_NE(again.output.find("19 stages, 0 to run"), std::string::npos) << again.output;
+  const auto one_thread = runCli(args + " --resume --plan --threads 1 --batch 1");
+  EXPECT_NE(one_thread.output.find("19 stages, 0 to run"), std::string::npos) << one_thread.output;
   const auto more_episodes = runCli(common + "--limit 2 --plan --out " + dir.string());
   for (const std::string& s : kStages) {
     const bool eval = s == "table1" || s == "table1_nrns_noise" || s == "table2" || s == "report";
-    EXPECT_EQ(planned(more_episodes.output, s), eval ? "run" : "done") << s << "\n" << more_episodes.output;
+    EXPECT_EQ(planned(more_episodes.output, s), eval ? "redo" : "done") << s << "\n" << more_episodes.output;
   }
   const auto more_homes = runCli(common + "--limit 1 --train-homes 6 --plan --out " + dir.string());
   for (const std::string& s : kStages) {
     const bool test_side = s == "test_homes" || s == "test_episodes";
-    EXPECT_EQ(planned(more_homes.output, s), test_side ? "done" : "run") << s << "\n" << more_homes.output;
+    EXPECT_EQ(planned(more_homes.output, s), test_side ? "done" : "redo") << s << "\n" << more_homes.output;
   }
   fs::remove_all(dir);
   fs::remove(log);

@@ -110,7 +110,7 @@ TEST_F(StagePipelineTest, RunsOnceThenSkipsAndRerunsWhatAChangeInvalidates) {
 
 TEST_F(StagePipelineTest, AKilledStageContinuesWithItsResumeArgumentsAndKeepsItsOutput) {
   // The first attempt leaves partial work and dies; the second is told to resume.
-  Stage s = shell("train", "touch train/epoch1 && if [ \"$1\" = --resume ]; then touch train/done; else exit 9; fi");
+  Stage s = shell("train", "if [ \"$1\" = --resume ]; then touch train/done; else touch train/epoch1; exit 9; fi");
   s.resume_args = {"--resume"};
   std::vector<Stage> stages = {shell("data", "true"), s};
   try {
@@ -191,6 +191,18 @@ TEST_F(StagePipelineTest, ShardingStagesRunUnderTheLauncherWithMpiAndKeepTheirKe
   EXPECT_EQ(manifest("eval")["key"], keys[1]);
   runPipeline({train, shard}, options());
   EXPECT_EQ(runs(), "train\neval\n");
+}
+
+TEST_F(StagePipelineTest, RuntimeArgumentsArePassedButNotHashed) {
+  Stage s = shell("eval", "echo \"$1 $2\" > eval/threads");
+  s.runtime_args = {"--threads", "2"};
+  const auto key = stageKeys({s});
+  runPipeline({s}, options());
+  EXPECT_EQ(read(dir_ / "eval" / "threads"), "--threads 2\n");
+  s.runtime_args = {"--threads", "16"};  // a bigger machine: same key, nothing to redo
+  EXPECT_EQ(stageKeys({s}), key);
+  runPipeline({s}, options());
+  EXPECT_EQ(runs(), "eval\n");
 }
 
 TEST_F(StagePipelineTest, ThePlanRunsNothing) {
