@@ -25,7 +25,18 @@ save() {
   local rows=() models
   for d in "$run"/*/; do [ -f "$d/episodes.jsonl" ] && rows+=("${d%/}"); done
   [ ${#rows[@]} -gt 0 ] || return 0
-  models=$(for m in models/*/model.json; do
+  # The shipped models of the rows here (a row "x+sling" runs x's model).
+  local cited=()
+  for d in "${rows[@]}"; do
+    local base
+    base=$(basename "$d")
+    base=${base%%+*}
+    if [ -f "models/$base-cpu/model.json" ] && [[ " ${cited[*]-} " != *" models/$base-cpu/model.json "* ]]; then
+      cited+=("models/$base-cpu/model.json")
+    fi
+  done
+  models=$(for m in "${cited[@]-}"; do
+    [ -n "$m" ] || continue
     printf '%s %s, ' "$(basename "$(dirname "$m")")" "$(/usr/bin/python3 -c "
 import sys
 h = 0xcbf29ce484222325
@@ -37,9 +48,9 @@ print('%016x' % h)" "$m")"
   n=$(cat "$run"/*/episodes.jsonl | wc -l)
   {
     echo "<!-- navbench table"
-    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
+    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}${COMPUTE_THREADS:+ --compute-threads $COMPUTE_THREADS}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
     echo "revision: $(git rev-parse HEAD)"
-    echo "models: ${models%, }"
+    echo "models: ${models:-none}" | sed 's/, $//'
     echo "-->"
     "$navbench" table --table "$table" "${rows[@]}" --with-paper
   } > "$committed/table.md.tmp"

@@ -153,7 +153,9 @@ TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
   // invalidates what is downstream of it only.
   const auto again = runCli(args + " --resume --plan");
   EXPECT_NE(again.output.find("19 stages, 0 to run"), std::string::npos) << again.output;
-  const auto one_thread = runCli(args + " --resume --plan --threads 1 --batch 1");
+  const auto one_thread = runCli(
+      "reproduce --retrain --preset quick --threads 1 --batch 1 --ddppo-steps 2048 --train-epochs 2 --limit 1 --resume "
+      "--plan --out " + dir.string());
   EXPECT_NE(one_thread.output.find("19 stages, 0 to run"), std::string::npos) << one_thread.output;
   const auto more_episodes = runCli(common + "--limit 2 --plan --out " + dir.string());
   for (const std::string& s : kStages) {
