@@ -1,8 +1,10 @@
-# The stage runner of `reproduce --retrain` (a library of its own: its test
-# runs shell stages without the CLI).
-add_library(navbench_pipeline STATIC StagePipeline.cpp)
+# `reproduce --retrain`: the stage runner and the stages (a library of its
+# own: its test runs shell stages without the CLI).
+add_library(navbench_pipeline STATIC StagePipeline.cpp RetrainStages.cpp)
 navbench_include_root(navbench_pipeline apps)
-target_link_libraries(navbench_pipeline PUBLIC navbench_core nlohmann_json::nlohmann_json PRIVATE navbench_warnings)
+target_link_libraries(navbench_pipeline PUBLIC navbench_core nlohmann_json::nlohmann_json
+  PRIVATE navbench_warnings navbench_episodes navbench_scenes)
+target_compile_definitions(navbench_pipeline PRIVATE NAVBENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The navbench CLI: one cmd_*.cpp per subcommand.
 add_executable(navbench
@@ -16,7 +18,6 @@ add_executable(navbench
   cmd_report.cpp
   cmd_eval.cpp
   cmd_reproduce.cpp
-  RetrainStages.cpp
   cmd_bench_eval.cpp
   cmd_episodes.cpp
   cmd_scenes.cpp

@@ -98,6 +98,17 @@ struct Plan {
     return st;
   }
 
+  /// `episodes generate` in `scenes` (it shards over ranks).
+  Stage& episodes(std::string name, std::string summary, std::vector<std::string> inputs, const std::string& scenes,
+                  const std::string& preset, const std::string& seed, const std::string& out, double est) {
+    Stage& st = generator(std::move(name), std::move(summary), std::move(inputs),
+                          {"episodes", "generate", "--scenes", scenes, "--preset", preset, "--seed", seed, "--out", out},
+                          out, est);
+    st.shards = true;
+    st.runtime_args = {"--threads", threads};
+    return st;
+  }
+
   /// A trainer in the train homes on the train preset.
   Stage& trainer(std::string name, std::string summary, std::vector<std::string> inputs, std::vector<std::string> cmd,
                  const std::string& out, double est) {
@@ -142,26 +153,16 @@ void addDataStages(Plan& p) {
               "train/demos_shortest_path", p.ref.shortest_path)
       .runtime_args = {"--threads", p.threads};
   const fs::path dir = p.dir;
-  Stage& rl = p.generator("rl_episodes", "RL's image-goal episodes in the train homes that are not validation homes",
-                          {"train_homes"},
-                          {"episodes", "generate", "--scenes", "train/rl_homes", "--preset",
-                           p.quick ? "quick" : "paper", "--seed", "11", "--out",
-                           "train/rl_episodes"},
-                          "train/rl_episodes", p.ref.episodes);
+  Stage& rl = p.episodes("rl_episodes", "RL's image-goal episodes in the train homes that are not validation homes",
+                         {"train_homes"}, "train/rl_homes", p.quick ? "quick" : "paper", "11", "train/rl_episodes",
+                         p.ref.episodes);
   rl.settings = {{"homes", "all but every tenth"}};
   rl.before = [dir] { linkHomes(dir, "rl_homes", false); };
-  rl.shards = true;
-  rl.runtime_args = {"--threads", p.threads};
-  Stage& val = p.generator("val_episodes", "validation episodes in the held-out train homes (DD-PPO's learning curve)",
-                           {"train_homes"},
-                           {"episodes", "generate", "--scenes", "train/val_homes", "--preset",
-                            p.quick ? "quick" : "medium", "--seed", "0", "--out",
-                            "train/val_episodes"},
-                           "train/val_episodes", p.ref.episodes);
+  Stage& val = p.episodes("val_episodes", "validation episodes in the held-out train homes (DD-PPO's learning curve)",
+                          {"train_homes"}, "train/val_homes", p.quick ? "quick" : "medium", "0", "train/val_episodes",
+                          p.ref.episodes);
   val.settings = {{"homes", "every tenth"}};
   val.before = [dir] { linkHomes(dir, "val_homes", true); };
-  val.shards = true;
-  val.runtime_args = {"--threads", p.threads};
 }
 
 /// Every learned agent, on the data stages' output.
@@ -218,16 +219,12 @@ void addTestStages(Plan& p) {
   p.generator("test_homes", "the 14 test homes", {}, {"scenes", "generate", "--set", "test", "--out", "data/scenes"},
               "data/scenes", 30)
       .settings = kHomesVersion;
-  const auto episodes = [&](const std::string& name, const std::string& preset) {
-    const std::string out = fmt::format("data/episodes/{}-s0-n14", preset);
-    p.generator(name, fmt::format("the {} preset's test episodes", preset), {"test_homes"},
-                {"episodes", "generate", "--scenes", "data/scenes", "--preset", preset, "--seed", "0", "--out", out},
-                out, preset == "paper" ? 120.0 : 10.0);
-    p.stages.back().shards = true;
-    p.stages.back().runtime_args = {"--threads", p.threads};
+  const auto test_episodes = [&](const std::string& name, const std::string& preset) {
+    p.episodes(name, fmt::format("the {} preset's test episodes", preset), {"test_homes"}, "data/scenes", preset, "0",
+               fmt::format("data/episodes/{}-s0-n14", preset), preset == "paper" ? 120.0 : 10.0);
   };
-  episodes("test_episodes", o.preset);
-  if (t2 != o.preset) episodes("test_episodes_table2", t2);
+  test_episodes("test_episodes", o.preset);
+  if (t2 != o.preset) test_episodes("test_episodes_table2", t2);
 
   std::string agent_list;
   for (const std::string& a : o.table1_agents) agent_list += (agent_list.empty() ? "" : ",") + a;

@@ -3,6 +3,7 @@
 #include "core/AtomicFile.h"
 #include "core/Error.h"
 #include "core/Hash.h"
+#include "core/Progress.h"
 
 #include <fmt/format.h>
 
@@ -53,14 +54,6 @@ std::string utcNow() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
-}
-
-std::string duration(double s) {
-  if (!(s >= 0)) return "?";
-  const long t = std::lround(s);
-  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, (t % 3600) / 60);
-  if (t >= 60) return fmt::format("{}m{:02d}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
 }
 
 /// Holds DIR/.lock for the pipeline's life: two pipelines in one DIR would
@@ -216,7 +209,7 @@ class Sitting {
         ++to_run;
       }
     std::fprintf(stderr, "%s: %zu stages, %zu to run, about %s (reference 2-core times x %.2f)\n", o_.label.c_str(),
-                 stages_.size(), to_run, duration(todo * factor()).c_str(), factor());
+                 stages_.size(), to_run, shortDuration(todo * factor()).c_str(), factor());
     for (size_t i = 0; i < stages_.size(); ++i) {
       const Stage& s = stages_[i];
       const bool had_output = states_[i] == StageState::Fresh && fs::exists(s.output);
@@ -225,7 +218,7 @@ class Sitting {
                          : had_output                                                 ? "redo"
                                                                                       : "run";
       std::fprintf(stderr, "  %2zu. %-22s %-7s %9s  %s\n", i + 1, s.name.c_str(), what,
-                   states_[i] == StageState::Done ? "" : duration(s.estimate_s * factor()).c_str(),
+                   states_[i] == StageState::Done ? "" : shortDuration(s.estimate_s * factor()).c_str(),
                    (s.summary + (s.shards && !o_.launcher.empty() ? " [over ranks]" : "")).c_str());
     }
     std::fflush(stderr);
@@ -338,7 +331,7 @@ class Sitting {
     const std::string tag = fmt::format("[{}/{} {}", i + 1, stages_.size(), s.name);
     const int code = runLogged(program, args, o_.dir, log, [&] {
       const double eta = std::max(0.0, s.estimate_s * factor() - elapsed()) + remaining * factor();
-      return fmt::format("{} {}, pipeline ETA {}] ", tag, duration(elapsed()), duration(eta));
+      return fmt::format("{} {}, pipeline ETA {}] ", tag, shortDuration(elapsed()), shortDuration(eta));
     });
     const double wall = elapsed();
     m["wall_s"] = m.value("wall_s", 0.0) + wall;
@@ -355,7 +348,7 @@ class Sitting {
     done_wall_ += wall;
     writeRecord();
     std::fprintf(stderr, "%s: [%zu/%zu] %s done in %s\n", o_.label.c_str(), i + 1, stages_.size(), s.name.c_str(),
-                 duration(wall).c_str());
+                 shortDuration(wall).c_str());
   }
 
   const std::vector<Stage>& stages_;

@@ -7,6 +7,7 @@
 #include "episodes/EpisodeGenerator.h"
 #include "scenes/MeshLoader.h"
 #include "core/Error.h"
+#include "core/Progress.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -32,13 +33,6 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-std::string formatDuration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long s = static_cast<long>(seconds + 0.5);
-  if (s >= 3600) return fmt::format("{}h{:02d}m", s / 3600, (s / 60) % 60);
-  if (s >= 60) return fmt::format("{}m{:02d}s", s / 60, s % 60);
-  return fmt::format("{}s", s);
-}
 
 /// Scene files directly in `dir` (.glb, .gltf, .obj, .ply), sorted by name.
 std::vector<fs::path> sceneFiles(const std::string& dir) {
@@ -104,12 +98,12 @@ episodes::GeneratorProgress generationProgress(const episodes::GeneratorShard& s
     const double eta = rate > 0 ? (total - done) / rate : -1.0;
     if (ranks > 1) {
       std::fprintf(stderr, "navbench: %sepisodes %d of ~%d, %.2f episodes/s, elapsed %s\n", who.c_str(), done,
-                   total / ranks, rate, formatDuration(elapsed).c_str());
+                   total / ranks, rate, shortDuration(elapsed).c_str());
       return;
     }
     std::fprintf(stderr, "navbench: episodes %d/%d (%.1f%%), %.2f episodes/s, elapsed %s, ETA %s\n", done, total,
-                 total > 0 ? 100.0 * done / total : 100.0, rate, formatDuration(elapsed).c_str(),
-                 formatDuration(eta).c_str());
+                 total > 0 ? 100.0 * done / total : 100.0, rate, shortDuration(elapsed).c_str(),
+                 shortDuration(eta).c_str());
   };
 }
 
@@ -184,8 +178,8 @@ void runGenerate(const GenerateOptions& o) {
   } else {
     std::printf("wrote %zu episodes (%s preset, seed %llu, %zu scenes) to %s in %s (scene preparation %s)\n",
                 eps.size(), o.preset.c_str(), static_cast<unsigned long long>(o.seed), scenes.size(),
-                o.out_dir.c_str(), formatDuration(generate_seconds + prepare_seconds).c_str(),
-                formatDuration(prepare_seconds).c_str());
+                o.out_dir.c_str(), shortDuration(generate_seconds + prepare_seconds).c_str(),
+                shortDuration(prepare_seconds).c_str());
   }
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+
 #include <unistd.h>
 
 namespace navbench {
@@ -16,6 +18,14 @@ std::string formatDuration(double s) {
 }
 
 }  // namespace
+
+std::string shortDuration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long long t = std::llround(seconds);
+  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, (t % 3600) / 60);
+  if (t >= 60) return fmt::format("{}m{:02d}s", t / 60, t % 60);
+  return fmt::format("{}s", t);
+}
 
 Progress::Progress(std::string label, size_t total, size_t already_done, Style style, std::FILE* out,
                    double log_interval_s)

@@ -48,4 +48,8 @@ class Progress {
   mutable std::mutex mutex_;
 };
 
+/// A duration for progress lines and plans: "1h02m", "3m05s", "12s"; "?"
+/// when negative or not finite (no estimate yet).
+std::string shortDuration(double seconds);
+
 }  // namespace navbench

@@ -3,6 +3,7 @@
 #include "core/AtomicFile.h"
 
 #include "core/Error.h"
+#include "core/Progress.h"
 #include "core/SeededRng.h"
 #include "learn/TorchIo.h"
 
@@ -29,15 +30,6 @@ namespace {
 
 std::string epochDir(int epoch) { return fmt::format("epoch_{:04d}", epoch); }
 
-/// "1h02m", "3m05s", "12s".
-std::string duration(double s) {
-  if (!std::isfinite(s) || s < 0) return "?";
-  const long t = std::lround(s);
-  if (t >= 3600) return fmt::format("{}h{:02d}m", t / 3600, (t % 3600) / 60);
-  if (t >= 60) return fmt::format("{}m{:02d}s", t / 60, t % 60);
-  return fmt::format("{}s", t);
-}
-
 /// The progress line: redrawn in place on a terminal, a log line every 10 s
 /// (and at each epoch's end) otherwise.
 class TrainProgress {
@@ -53,7 +45,7 @@ class TrainProgress {
     const double rate = elapsed > 0 ? static_cast<double>(done_here) / elapsed : 0.0;
     const std::string line =
         fmt::format("{}: epoch {}/{} it {}/{} loss {:.5f} {:.1f} it/s ETA {}", label_, epoch, epochs_, it, iterations_,
-                    loss, rate, rate > 0 ? duration(static_cast<double>(left) / rate) : std::string("?"));
+                    loss, rate, rate > 0 ? shortDuration(static_cast<double>(left) / rate) : std::string("?"));
     if (tty_)
       std::fprintf(stderr, "\r\033[K%s%s", line.c_str(), end_of_epoch ? "\n" : "");
     else

@@ -6,6 +6,7 @@
 #include "agents/ddppo/train/Ppo.h"
 #include "core/AtomicFile.h"
 #include "core/Error.h"
+#include "core/Progress.h"
 #include "core/FileHash.h"
 #include "core/ParallelFor.h"
 #include "core/PortablePath.h"
@@ -119,12 +120,6 @@ std::string newestCheckpoint(const fs::path& dir) {
     if (name > best) best = name;
   }
   return best.empty() ? best : (dir / "checkpoints" / best).string();
-}
-
-std::string duration(double seconds) {
-  if (!std::isfinite(seconds) || seconds < 0) return "?";
-  const long long s = std::llround(seconds);
-  return s >= 3600 ? fmt::format("{}h{:02d}m", s / 3600, (s % 3600) / 60) : fmt::format("{}m{:02d}s", s / 60, s % 60);
 }
 
 class DdppoRun {
@@ -428,7 +423,7 @@ class DdppoRun {
     std::fprintf(stderr, "%sddppo: %lld/%lld steps (%.1f%%), %.0f steps/s, return %.2f, success %.1f%% (last %zu), "
                  "entropy %.2f, ETA %s%s",
                  tty ? "\r" : "", steps_, p_.steps, 100.0 * static_cast<double>(steps_) / static_cast<double>(p_.steps),
-                 rate, ret, 100.0 * success, window_.size(), last_entropy_, duration(eta).c_str(),
+                 rate, ret, 100.0 * success, window_.size(), last_entropy_, shortDuration(eta).c_str(),
                  tty && !last ? "" : "\n");
   }
 
