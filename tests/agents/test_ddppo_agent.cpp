@@ -4,6 +4,7 @@
 // weights exactly, alone and in lockstep batches on two workers (its actions
 // are sampled from a generator seeded by the episode). Its manifest names
 // the steps it was trained for, and a tampered policy is refused.
+#include "support/CommittedRecords.h"
 #include "support/RunCli.h"
 #include "support/TestFiles.h"
 
@@ -22,22 +23,9 @@ const std::string kData = NAVBENCH_EVAL_DATA;
 const std::string kModels = std::string(NAVBENCH_SOURCE_DIR) + "/models";
 
 TEST(DdppoShipped, ReproducesItsCommittedRecordsAloneAndInBatches) {
-  const auto expected = testing::episodeRecords(kModels + "/ddppo-cpu/quick_records.jsonl");
-  ASSERT_EQ(expected.size(), 6u);
-  for (const std::string& name : {std::string("one"), std::string("batched")}) {
-    const fs::path out = fs::path(::testing::TempDir()) / ("ddppo_" + name);
-    fs::remove_all(out);
-    const testing::CliResult r = testing::runCli(
-        "eval --agent ddppo --episodes " + kData + "/episodes/quick-s0-n3 --scenes " + kData + "/scenes --limit 1 --out " +
-        out.string() + " --progress quiet " + (name == "one" ? "--threads 1" : "--threads 2 --batch 3"));
-    ASSERT_EQ(r.code, 0) << r.output;
-    const auto got = testing::episodeRecords(out / "episodes.jsonl");
-    ASSERT_EQ(got.size(), expected.size()) << name;
-    for (const auto& [key, record] : expected) {
-      ASSERT_TRUE(got.count(key)) << key;
-      EXPECT_EQ(got.at(key), record) << key << " " << name;
-    }
-  }
+  std::vector<fs::path> runs;
+  testing::expectCommittedRecords("ddppo", kModels + "/ddppo-cpu/quick_records.jsonl", kData, "ddppo", runs);
+  EXPECT_EQ(runs.size(), 2u);
 }
 
 TEST(DdppoShipped, RefusesATamperedPolicy) {
