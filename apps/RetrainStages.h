@@ -25,6 +25,7 @@ struct RetrainOptions {
   int threads = 2;
   int batch = 4;
   int limit = 0;              ///< test episodes per split (0 = all)
+  int max_steps = 500;        ///< actions before a test episode ends (NRNS: 500; fewer: a smoke test's knob)
   int train_homes = 0;        ///< 0 = the train preset's (quick 5, else 50)
   long long ddppo_steps = 0;  ///< 0 = the train preset's
   int train_epochs = 0;       ///< BC's and NRNS's epochs (0 = the train preset's): a smoke test's knob

@@ -41,6 +41,8 @@ void registerEvalCommand(CLI::App& app) {
                   "compute threads per worker (rasterizer); 0 = cores / --threads")
       ->capture_default_str();
   cmd->add_option("--limit", opts->limit, "at most N episodes per split (0 = all)")->capture_default_str();
+  cmd->add_option("--max-steps", opts->max_steps, "actions before an episode ends (NRNS: 500; fewer: a smoke test)")
+      ->capture_default_str();
   cmd->add_flag("--resume", opts->resume, "continue RUN_DIR, skipping finished episodes");
   cmd->add_flag("--trajectories", opts->trajectories,
                 "write a top-down picture of each episode run to RUN_DIR/trajectories/<split>/<id>.png");

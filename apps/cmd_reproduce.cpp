@@ -61,6 +61,7 @@ struct ReproduceOptions {
   int table = 1;       ///< 1: every agent; 2: FeudalNav's 11 ablation rows
   std::string models;  ///< --models: a model directory or one laid out like models/ ("" = the shipped ones)
   int limit = 0;       ///< episodes per split (0 = the preset's all)
+  int max_steps = 500; ///< actions before an episode ends (NRNS: 500)
   std::vector<std::string> agents;  ///< Table 1's agents (empty: configs/table1.yaml's); py:module:Class too
   bool mpi = false;                 ///< under mpirun: every run shared by the ranks (eval/EvalRun.h)
   std::string sim_config;           ///< --sim-config: sliding and noise for every run ("" = the defaults)
@@ -203,6 +204,7 @@ EvalRunOptions evalOptions(const RunContext& c, const ReproduceRun& run) {
   e.agent = run.agent;
   e.agent_config = run.config;
   e.limit = o.limit;
+  e.max_steps = o.max_steps;
   e.registry = &agentCatalog();
   e.batch = o.batch;
   e.compute_threads = o.compute_threads;
@@ -280,6 +282,7 @@ void writeAndPrintTable(const ReproduceOptions& o, const fs::path& out, const Re
       config.uses_pose = info->uses_pose;
       config.privileged = info->privileged;
       config.sim_label = simSettingsLabel(o.sim_settings);
+      config.max_steps = o.max_steps;
       row.agent = rowLabel(row.agent, config);
     }
   writeTables(out, rows);
@@ -320,6 +323,7 @@ void retrain(const ReproduceOptions& o) {
   r.threads = o.threads;
   r.batch = o.batch;
   r.limit = o.limit;
+  r.max_steps = o.max_steps;
   r.train_homes = o.train_homes;
   r.ddppo_steps = o.ddppo_steps;
   r.train_epochs = o.train_epochs;
@@ -337,6 +341,7 @@ void retrain(const ReproduceOptions& o) {
 }
 
 void reproduce(const ReproduceOptions& o) {
+  if (o.max_steps < 1) fail("--max-steps must be >= 1, got {}", o.max_steps);
   if (o.retrain) {
     retrain(o);
     return;
@@ -389,6 +394,8 @@ void registerReproduceCommand(CLI::App& app) {
                   "a model directory (each agent whose kind its model.json declares runs with it) or a directory "
                   "laid out like models/ (agent models by their shipped names); others use the shipped models");
   cmd->add_option("--limit", o->limit, "at most this many episodes per split (0 = all)")->capture_default_str();
+  cmd->add_option("--max-steps", o->max_steps, "actions before an episode ends (NRNS: 500; fewer: a smoke test)")
+      ->capture_default_str();
   cmd->add_flag("--mpi", o->mpi, "under mpirun: each run's episodes shared by the ranks; rank 0 writes the tables");
   cmd->add_option("--agents", o->agents, "Table 1's agents (default: every registered one), py:module:Class too")
       ->delimiter(',');

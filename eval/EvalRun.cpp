@@ -180,6 +180,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   if (o.threads < 1) fail("--threads must be >= 1, got {}", o.threads);
   if (o.batch < 1) fail("--batch must be >= 1, got {}", o.batch);
   if (o.limit < 0) fail("--limit must be >= 0, got {}", o.limit);
+  if (o.max_steps < 1) fail("--max-steps must be >= 1, got {}", o.max_steps);
   if (o.width < 1 || o.height < 1) fail("render size must be positive, got {}x{}", o.width, o.height);
   if (o.out.empty()) fail("--out RUN_DIR is required");
 
@@ -190,6 +191,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   req.episodes = loadEvalEpisodes(o.episodes_dir, o.scenes_dir, o.limit);
   req.threads = o.threads;
   req.batch = o.batch;
+  req.max_steps = o.max_steps;
   req.compute_threads = o.compute_threads;
   req.cache = o.cache;
   req.up = scenes::parseUpAxis(o.up);

@@ -120,10 +120,13 @@ struct RunConfig {
   std::map<std::string, std::string> table_columns;
   /// `sim_label`: the non-default sim settings it ran under ("" = defaults).
   std::string sim_label;
+  /// `protocol.max_steps`: the episodes' action budget (NRNS: 500).
+  int max_steps = 500;
 };
 
 /// A table row's agent label for a run: the agent, "(sim label)" when its
-/// sim settings are not the defaults, then the pose and privileged marks.
+/// sim settings are not the defaults, "(max N steps)" when its budget is not
+/// the protocol's 500, then the pose and privileged marks.
 std::string rowLabel(const std::string& agent, const RunConfig& config);
 
 /// Reads RUN_DIR/config.yaml. Throws navbench::Error naming the file when it

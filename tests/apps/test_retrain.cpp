@@ -54,8 +54,10 @@ const std::vector<std::string> kStages = {
 TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
   const fs::path dir = fs::temp_directory_path() / ("navbench_retrain_" + std::to_string(::getpid()));
   fs::remove_all(dir);
-  // The quick presets, with BC's and NRNS's epochs and DD-PPO's steps cut to a smoke test's.
-  const std::string common = "reproduce --retrain --preset quick --threads 2 --batch 2 --ddppo-steps 2048 --train-epochs 2 ";
+  // The quick presets, with BC's and NRNS's epochs, DD-PPO's steps and the
+  // test episodes' actions cut to a smoke test's.
+  const std::string base = "reproduce --retrain --preset quick --threads 2 --batch 2 --ddppo-steps 2048 --train-epochs 2 ";
+  const std::string common = base + "--max-steps 60 ";
   const std::string args = common + "--limit 1 --out " + dir.string();
 
   // The plan names every stage and runs nothing.
@@ -154,13 +156,15 @@ TEST(Retrain, QuickPipelineEndToEndResumesAfterAKill) {
   const auto again = runCli(args + " --resume --plan");
   EXPECT_NE(again.output.find("19 stages, 0 to run"), std::string::npos) << again.output;
   const auto one_thread = runCli(
-      "reproduce --retrain --preset quick --threads 1 --batch 1 --ddppo-steps 2048 --train-epochs 2 --limit 1 --resume "
-      "--plan --out " + dir.string());
+      "reproduce --retrain --preset quick --threads 1 --batch 1 --ddppo-steps 2048 --train-epochs 2 --max-steps 60 "
+      "--limit 1 --resume --plan --out " + dir.string());
   EXPECT_NE(one_thread.output.find("19 stages, 0 to run"), std::string::npos) << one_thread.output;
   const auto more_episodes = runCli(common + "--limit 2 --plan --out " + dir.string());
+  const auto protocol_steps = runCli(base + "--max-steps 500 --limit 1 --plan --out " + dir.string());
   for (const std::string& s : kStages) {
     const bool eval = s == "table1" || s == "table1_nrns_noise" || s == "table2" || s == "report";
     EXPECT_EQ(planned(more_episodes.output, s), eval ? "redo" : "done") << s << "\n" << more_episodes.output;
+    EXPECT_EQ(planned(protocol_steps.output, s), eval ? "redo" : "done") << s << "\n" << protocol_steps.output;
   }
   const auto more_homes = runCli(common + "--limit 1 --train-homes 6 --plan --out " + dir.string());
   for (const std::string& s : kStages) {
@@ -196,6 +200,9 @@ TEST(Retrain, BadOptionsAreNamedErrors) {
   const auto seed = runCli("reproduce --retrain --plan --seed 3 --out /nonexistent/x");
   EXPECT_NE(seed.code, 0);
   EXPECT_NE(seed.output.find("--seed, --scene-count, --width"), std::string::npos) << seed.output;
+  const auto steps = runCli("reproduce --retrain --plan --max-steps 0 --out /nonexistent/x");
+  EXPECT_NE(steps.code, 0);
+  EXPECT_NE(steps.output.find("--max-steps must be >= 1, got 0"), std::string::npos) << steps.output;
   const auto mpi = runCli("reproduce --retrain --mpi --out /nonexistent/x");
   EXPECT_NE(mpi.code, 0);
   EXPECT_NE(mpi.output.find("--launcher"), std::string::npos) << mpi.output;

@@ -197,6 +197,32 @@ TEST(EvalQuick, RandomRarelySucceeds) {
   EXPECT_EQ(r.stats.steps, static_cast<long long>(500 * r.records.size()));
 }
 
+TEST(EvalQuick, MaxStepsEndsEpisodesAndIsPartOfTheRun) {
+  const fs::path out = freshDir("max_steps");
+  eval::EvalRunOptions o = baseOptions("random", out);
+  o.limit = 1;
+  o.max_steps = 20;
+  const eval::EvalRunOutcome r = eval::runEvalToDirectory(o);
+  ASSERT_FALSE(r.records.empty());
+  for (const auto& rec : r.records) {
+    EXPECT_EQ(rec.steps, 20) << rec.episode_id;
+    EXPECT_EQ(rec.termination, metrics::Termination::Timeout) << rec.episode_id;
+  }
+  EXPECT_NE(readFile(out / "config.yaml").find("max_steps: 20"), std::string::npos);
+  EXPECT_NE(readFile(out / "table.md").find("random (max 20 steps)"), std::string::npos) << readFile(out / "table.md");
+  // A resume under the protocol's 500 would mix two budgets into one row.
+  o.resume = true;
+  o.max_steps = 500;
+  try {
+    eval::runEvalToDirectory(o);
+    ADD_FAILURE() << "a resume with another --max-steps was accepted";
+  } catch (const navbench::Error& e) {
+    EXPECT_NE(std::string(e.what()).find("protocol"), std::string::npos) << e.what();
+  }
+  o.max_steps = 0;
+  EXPECT_THROW(eval::runEvalToDirectory(o), navbench::Error);
+}
+
 TEST(EvalQuick, SameResultsWithOneAndTwoThreads) {
   auto o1 = baseOptions("random", freshDir("t1"));
   o1.threads = 1;
