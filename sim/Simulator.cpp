@@ -6,9 +6,24 @@ namespace navbench::sim {
 
 Simulator::Simulator(std::shared_ptr<const Scene> scene,
                      std::shared_ptr<const CollisionWorld> collision, SimulatorConfig config)
+    : Simulator(std::move(scene), std::move(collision), config, nullptr) {}
+
+Simulator::Simulator(std::shared_ptr<const Scene> scene, std::shared_ptr<const CollisionWorld> collision,
+                     SimulatorConfig config, std::shared_ptr<Renderer> renderer)
     : scene_(std::move(scene)), collision_(std::move(collision)), config_(config) {
   NAVBENCH_ASSERT(scene_ && collision_);
-  if (config_.render && (config_.rgb || config_.depth)) renderer_ = std::make_unique<Renderer>(*scene_, config_.camera);
+  if (!config_.render || !(config_.rgb || config_.depth)) return;
+  if (renderer) {
+    const CameraSpec& a = renderer->camera();
+    const CameraSpec& b = config_.camera;
+    if (a.width != b.width || a.height != b.height || a.hfov_deg != b.hfov_deg || a.near_m != b.near_m ||
+        a.far_m != b.far_m || a.cull_back_faces != b.cull_back_faces || a.mipmaps != b.mipmaps)
+      fail("Simulator: a shared renderer's camera ({}x{}, {} deg) is not this simulator's ({}x{}, {} deg)", a.width,
+           a.height, a.hfov_deg, b.width, b.height, b.hfov_deg);
+    renderer_ = std::move(renderer);
+  } else {
+    renderer_ = std::make_shared<Renderer>(*scene_, config_.camera);
+  }
 }
 
 Simulator::~Simulator() = default;
@@ -86,5 +101,6 @@ const SimulatorConfig& Simulator::config() const { return config_; }
 const Scene& Simulator::scene() const { return *scene_; }
 const CollisionWorld& Simulator::collision() const { return *collision_; }
 Renderer* Simulator::renderer() { return renderer_.get(); }
+std::shared_ptr<Renderer> Simulator::sharedRenderer() const { return renderer_; }
 
 }  // namespace navbench::sim

@@ -1,7 +1,9 @@
 #pragma once
 // One agent in one scene: reset(pose) / step(action) -> observation. Owns its
-// mutable state (pose, renderer, buffers); shares the immutable Scene and
-// CollisionWorld with other simulators. Use a Simulator from one thread only.
+// mutable state (pose, buffers); shares the immutable Scene and
+// CollisionWorld with other simulators, and may share its renderer with
+// simulators of the same scene on the same thread (an evaluator's batch).
+// Use a Simulator from one thread only.
 #include "sim/CollisionWorld.h"
 #include "sim/MotionNoise.h"
 #include "sim/Observation.h"
@@ -46,6 +48,13 @@ class Simulator {
   /// an EGL context is created on the calling thread.
   Simulator(std::shared_ptr<const Scene> scene, std::shared_ptr<const CollisionWorld> collision,
             SimulatorConfig config = {});
+  /// The same, drawing with `renderer` (null: one of its own), which another
+  /// simulator of this `scene` with the same camera made on this thread.
+  /// Every frame is drawn from scratch, so the images are the same as with a
+  /// renderer of its own; B simulators then hold one EGL context and one copy
+  /// of the textures instead of B. Throws navbench::Error for another camera.
+  Simulator(std::shared_ptr<const Scene> scene, std::shared_ptr<const CollisionWorld> collision,
+            SimulatorConfig config, std::shared_ptr<Renderer> renderer);
   ~Simulator();
 
   /// Places the agent (feet at pose.position) and renders. Throws
@@ -66,6 +75,8 @@ class Simulator {
   const CollisionWorld& collision() const;
   /// Null when config.render is false or no sensor is enabled.
   Renderer* renderer();
+  /// The renderer, for another simulator of this scene on this thread.
+  std::shared_ptr<Renderer> sharedRenderer() const;
 
  private:
   void renderInto(const Pose& pose, Observation& obs);
@@ -73,7 +84,7 @@ class Simulator {
   std::shared_ptr<const Scene> scene_;
   std::shared_ptr<const CollisionWorld> collision_;
   SimulatorConfig config_;
-  std::unique_ptr<Renderer> renderer_;
+  std::shared_ptr<Renderer> renderer_;
   Observation obs_;
   SeededRng noise_{0};
 };

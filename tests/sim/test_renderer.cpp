@@ -406,3 +406,49 @@ TEST(SimulatorSensors, RendersOnlyEnabledSensors) {
 }
 
 }  // namespace navbench::sim
+
+namespace navbench::sim {
+
+// Simulators of one scene sharing a renderer (an evaluator's batch) see what
+// each would see with its own: each frame is compared with a third
+// simulator's, bit for bit, and with the known distances; one simulator's
+// frame leaves the other's buffers alone.
+TEST(SimulatorSensors, SimulatorsSharingARendererSeeTheirOwnViews) {
+  auto scene = testing::share(roomWithPillar());
+  auto collision = std::make_shared<const CollisionWorld>(*scene);
+  SimulatorConfig config;
+  config.camera = smallCamera();
+  Simulator a(scene, collision, config);
+  Simulator b(scene, collision, config, a.sharedRenderer());
+  Simulator own(scene, collision, config);
+  ASSERT_EQ(a.renderer(), b.renderer());
+  ASSERT_NE(a.renderer(), own.renderer());
+  Pose pa;  // the origin facing the pillar, its face 1.8 m ahead
+  Pose pb;
+  pb.yaw = static_cast<float>(M_PI);  // the origin facing the south wall, 3 m away
+  const Observation& oa = a.reset(pa);
+  const Observation& ob = b.reset(pb);
+  EXPECT_NEAR(oa.depth.at<float>(kH / 2, kW / 2), 1.8f, 0.01f);  // b's frame did not overwrite a's
+  EXPECT_NEAR(ob.depth.at<float>(kH / 2, kW / 2), 3.0f, 0.01f);
+  const auto same = [&](const Observation& o, const Pose& p) {
+    const Observation& ref = own.reset(p);
+    EXPECT_EQ(cv::norm(o.rgb, ref.rgb, cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(o.depth, ref.depth, cv::NORM_INF), 0.0);
+  };
+  same(oa, pa);
+  same(ob, pb);
+  b.step(Action::TurnLeft);
+  a.step(Action::TurnRight);
+  same(b.step(Action::TurnLeft), b.pose());
+  // On the optical axis (between the two middle columns, where 1/depth is
+  // affine across a plane) the wall, 30 degrees off square, is 3 / cos 30 m.
+  const float axis = 2.0f / (1.0f / ob.depth.at<float>(kH / 2, kW / 2 - 1) + 1.0f / ob.depth.at<float>(kH / 2, kW / 2));
+  EXPECT_NEAR(axis, 3.0f / std::cos(degToRad(30.0f)), 0.005f);
+  same(oa, a.pose());
+
+  SimulatorConfig other = config;
+  other.camera.width = 64;
+  EXPECT_THROW(Simulator(scene, collision, other, a.sharedRenderer()), navbench::Error);
+}
+
+}  // namespace navbench::sim
