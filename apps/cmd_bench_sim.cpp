@@ -1,7 +1,9 @@
 // `navbench bench sim --scene FILE [--up y|z] [--width W --height H] [--steps N]
-//  [--threads K] [--seed S] [--json]`: full simulator steps per second
-// (collision + RGB-D render + readback), K simulators on K threads sharing one
-// Scene and one CollisionWorld, each driven by a seeded random walk.
+//  [--threads K] [--per-thread B [--own-renderers]] [--seed S] [--json]`: full
+// simulator steps per second (collision + RGB-D render + readback), K threads
+// sharing one Scene and one CollisionWorld, each stepping B simulators in
+// turn (an evaluator's batch; they share one renderer unless
+// --own-renderers), each driven by a seeded random walk.
 #include "apps/Commands.h"
 #include "core/ThreadBudget.h"
 #include "scenes/MeshLoader.h"
@@ -40,6 +42,8 @@ struct BenchSimOptions {
   int height = 480;
   int steps = 2000;
   int threads = 1;
+  int per_thread = 1;          ///< simulators a thread steps in turn
+  bool own_renderers = false;  ///< each of them with its own renderer (EGL context)
   uint64_t seed = 1;
   bool json = false;
 };
@@ -159,35 +163,49 @@ struct SimBench {
   std::atomic<long> done{0};  ///< timed steps so far, all threads
 };
 
-/// Thread t's walk: its own simulator, warm-up steps, the barrier, then
-/// o.steps timed steps. A simulator that cannot be made still reaches the
-/// barrier (with r.error set) so the others are not left waiting.
+/// Thread t's walk: its B simulators (walk seeds seed + t B + i), warm-up
+/// steps, the barrier, then o.steps timed steps, simulator after simulator.
+/// A simulator that cannot be made still reaches the barrier (with r.error
+/// set) so the others are not left waiting.
 void walkOnThread(SimBench& b, int t, WorkerResult& r) {
   r.moves.reserve(static_cast<size_t>(b.o.steps));
-  std::unique_ptr<sim::Simulator> simulator;
+  const int batch = b.o.per_thread;
+  std::vector<std::unique_ptr<sim::Simulator>> sims;
   try {
-    simulator = std::make_unique<sim::Simulator>(b.scene, b.world, b.config);
-    r.backend = simulator->renderer()->backendInfo();
+    for (int i = 0; i < batch; ++i)
+      sims.push_back(std::make_unique<sim::Simulator>(
+          b.scene, b.world, b.config, i > 0 && !b.o.own_renderers ? sims[0]->sharedRenderer() : nullptr));
+    r.backend = sims[0]->renderer()->backendInfo();
   } catch (const std::exception& e) {
     r.error = e.what();
   }
-  RandomWalk walk(b.o.seed + static_cast<uint64_t>(t));
-  bool collided = false;
-  if (simulator) {
-    simulator->reset(b.start);
-    for (int i = 0; i < kWarmupSteps; ++i) collided = simulator->step(walk.next(collided)).collided;
+  const bool ready = r.error.empty();
+  std::vector<RandomWalk> walks;
+  std::vector<char> hit(static_cast<size_t>(batch), 0);
+  for (int i = 0; i < batch; ++i) walks.emplace_back(b.o.seed + static_cast<uint64_t>(t * batch + i));
+  if (ready) {
+    for (int i = 0; i < batch; ++i) {
+      sims[static_cast<size_t>(i)]->reset(b.start);
+      for (int w = 0; w < kWarmupSteps; ++w) {
+        const size_t s = static_cast<size_t>(i);
+        hit[s] = sims[s]->step(walks[s].next(hit[s])).collided;
+      }
+    }
   }
   b.barrier.arriveAndWait();
-  if (!simulator) return;
+  if (!ready) return;
   for (int i = 0; i < b.o.steps; ++i) {
-    const sim::Action a = walk.next(collided);
+    const size_t s = static_cast<size_t>(i % batch);
+    sim::Simulator* simulator = sims[s].get();
+    const sim::Action a = walks[s].next(hit[s]);
     if (a == sim::Action::MoveForward) {
       // Kept for the collision replay, which times collision on its own.
       const sim::Pose& p = simulator->pose();
       r.moves.emplace_back(p.position, p.forward() * b.config.forward_step);
     }
     const sim::Observation& obs = simulator->step(a);
-    collided = obs.collided;
+    const bool collided = obs.collided;
+    hit[s] = collided;
     r.collisions += collided ? 1 : 0;
     const sim::RenderStats& stats = simulator->renderer()->lastStats();
     r.render_ms_sum += stats.render_ms;
@@ -250,6 +268,8 @@ nlohmann::json simFigures(const SimBench& b, const std::vector<WorkerResult>& re
   return {{"scene", o.scene},
           {"steps", total},
           {"threads", k},
+          {"per_thread", o.per_thread},
+          {"own_renderers", o.own_renderers},
           {"width", o.width},
           {"height", o.height},
           {"seconds", seconds},
@@ -270,6 +290,7 @@ void runBenchSim(const BenchSimOptions& o) {
   if (o.width <= 0 || o.height <= 0) fail("--width/--height {}x{} must be positive", o.width, o.height);
   if (o.steps <= 0) fail("--steps {} must be positive", o.steps);
   if (o.threads <= 0 || o.threads > 256) fail("--threads {} must be in 1..256", o.threads);
+  if (o.per_thread <= 0 || o.per_thread > 64) fail("--per-thread {} must be in 1..64", o.per_thread);
 
   SimBench b(o);
   b.scene = std::make_shared<const sim::Scene>(scenes::loadScene(o.scene, scenes::parseUpAxis(o.up)));
@@ -314,8 +335,13 @@ void registerBenchSimCommand(CLI::App& bench) {
   cmd->add_option("--width", opts->width, "image width in pixels")->capture_default_str();
   cmd->add_option("--height", opts->height, "image height in pixels")->capture_default_str();
   cmd->add_option("--steps", opts->steps, "timed steps per thread")->capture_default_str();
-  cmd->add_option("--threads", opts->threads, "simulators, one per thread")->capture_default_str();
-  cmd->add_option("--seed", opts->seed, "random walk seed (thread t uses seed + t)")->capture_default_str();
+  cmd->add_option("--threads", opts->threads, "threads, each stepping its own simulators")->capture_default_str();
+  cmd->add_option("--per-thread", opts->per_thread, "simulators a thread steps in turn (an evaluator's batch)")
+      ->capture_default_str();
+  cmd->add_flag("--own-renderers", opts->own_renderers,
+                "each of a thread's simulators with its own renderer (default: one shared, as the evaluator does)");
+  cmd->add_option("--seed", opts->seed, "random walk seed (simulator i of thread t uses seed + t B + i)")
+      ->capture_default_str();
   cmd->add_flag("--json", opts->json, "print one JSON object on one line");
   cmd->callback([opts] { runBenchSim(*opts); });
 }
