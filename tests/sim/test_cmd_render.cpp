@@ -64,3 +64,17 @@ TEST(CmdBenchSim, PrintsTheFiguresAsJson) {
     EXPECT_NE(r.output.find(key), std::string::npos) << key << " missing in " << r.output;
   }
 }
+
+TEST(CmdBenchSim, StepsBatchesWithASharedOrOwnRenderers) {
+  for (const char* own : {"", " --own-renderers"}) {
+    const Result r = run("bench sim --scene " + kRoom + " --up z --width 32 --height 24 --steps 40 --threads 2 " +
+                         "--per-thread 3 --json" + own);
+    ASSERT_EQ(r.code, 0) << r.output;
+    for (const char* key : {"\"steps\":80", "\"per_thread\":3", "\"triangles\":84"})
+      EXPECT_NE(r.output.find(key), std::string::npos) << key << " missing in " << r.output;
+    EXPECT_NE(r.output.find(*own ? "\"own_renderers\":true" : "\"own_renderers\":false"), std::string::npos) << r.output;
+  }
+  const Result bad = run("bench sim --scene " + kRoom + " --per-thread 0");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_NE(bad.output.find("--per-thread 0 must be in 1..64"), std::string::npos) << bad.output;
+}
