@@ -25,6 +25,12 @@ done
 [ "$ci" = 0 ] || [ "$sanitize" = 1 ] || { echo "test.sh: --ci goes with --sanitize" >&2; exit 2; }
 bash "$root/scripts/install-deps.sh"
 jobs=$(nproc)
+# ctest -j runs tests side by side, so libtorch's OpenMP threads outnumber
+# the free cores; spinning at each barrier they then wait for a thread that
+# is not running. Passive waiting (results do not depend on it) took the
+# quick retrain pipeline from 653 to 195 s beside a process holding one of
+# two cores.
+export OMP_WAIT_POLICY=${OMP_WAIT_POLICY:-PASSIVE}
 
 if [ "$sanitize" = 0 ]; then
   build=${build:-$root/build}
