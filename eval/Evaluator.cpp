@@ -280,7 +280,8 @@ class Worker {
     config.depth = config.depth && (spec_.sensors().depth || request_.render_all_sensors);
     // The slots on one home draw with one renderer, one frame after another
     // as they would with B: one context and one copy of the textures, and on
-    // llvmpipe 10-15% less time a frame than B contexts taking turns.
+    // llvmpipe about 10% less time a frame than B contexts taking turns
+    // (`bench sim --per-thread B [--own-renderers]`).
     std::shared_ptr<sim::Renderer> renderer;
     for (const Slot& other : slots_)
       if (&other != &slot && other.sim && other.resources && other.resources->path == path) {
