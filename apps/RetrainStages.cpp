@@ -36,7 +36,7 @@ Reference reference(const std::string& train_preset) {
 double evalSeconds(const RetrainOptions& o, const std::string& preset, size_t rows) {
   const int per_split = preset == "quick" ? 10 : preset == "medium" ? 100 : 968;
   const int n = o.limit > 0 ? std::min(o.limit, per_split) : per_split;
-  return 1.8 * 6 * n * static_cast<double>(rows) * std::min(1.0, o.max_steps / 500.0);
+  return 1.8 * 6 * n * static_cast<double>(rows) * std::min(1.0, static_cast<double>(o.max_steps) / kMaxEpisodeSteps);
 }
 
 /// DIR/train/<name>: symbolic links to the homes of DIR/train/homes that are
@@ -127,7 +127,7 @@ struct Plan {
     cmd.insert(cmd.end(), {"--preset", preset, "--data", "data", "--out", out});
     if (o.limit > 0) cmd.insert(cmd.end(), {"--limit", std::to_string(o.limit)});
     // Only when cut, so the protocol's runs keep the keys they were made with.
-    if (o.max_steps != 500) cmd.insert(cmd.end(), {"--max-steps", std::to_string(o.max_steps)});
+    if (o.max_steps != kMaxEpisodeSteps) cmd.insert(cmd.end(), {"--max-steps", std::to_string(o.max_steps)});
     Stage& st = resumable(std::move(name), std::move(summary), std::move(inputs), std::move(cmd), out, est);
     st.runtime_args = {"--threads", threads, "--batch", batch, "--progress", "log"};
     st.shards = true;

@@ -10,6 +10,7 @@
 //   data/    test homes and the preset's episodes (reproduce's --data)
 //   table1/ table1-noise/ table2/ report/   the evaluations
 #include "apps/StagePipeline.h"
+#include "core/Protocol.h"
 
 #include <string>
 #include <vector>
@@ -25,7 +26,7 @@ struct RetrainOptions {
   int threads = 2;
   int batch = 4;
   int limit = 0;              ///< test episodes per split (0 = all)
-  int max_steps = 500;        ///< actions before a test episode ends (NRNS: 500; fewer: a smoke test's knob)
+  int max_steps = kMaxEpisodeSteps;  ///< actions before a test episode ends (fewer: a smoke test's knob)
   int train_homes = 0;        ///< 0 = the train preset's (quick 5, else 50)
   long long ddppo_steps = 0;  ///< 0 = the train preset's
   int train_epochs = 0;       ///< BC's and NRNS's epochs (0 = the train preset's): a smoke test's knob

@@ -39,7 +39,7 @@ struct BenchOptions {
   int width = 640;
   int height = 480;
   int limit = 0;
-  int max_steps = 500;
+  int max_steps = kMaxEpisodeSteps;
   bool json = false;
   bool render = false;  ///< render RGB-D every step even for blind agents
 };

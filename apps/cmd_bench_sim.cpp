@@ -169,10 +169,10 @@ struct SimBench {
 /// set) so the others are not left waiting.
 void walkOnThread(SimBench& b, int t, WorkerResult& r) {
   r.moves.reserve(static_cast<size_t>(b.o.steps));
-  const int batch = b.o.per_thread;
+  const size_t batch = static_cast<size_t>(b.o.per_thread);
   std::vector<std::unique_ptr<sim::Simulator>> sims;
   try {
-    for (int i = 0; i < batch; ++i)
+    for (size_t i = 0; i < batch; ++i)
       sims.push_back(std::make_unique<sim::Simulator>(
           b.scene, b.world, b.config, i > 0 && !b.o.own_renderers ? sims[0]->sharedRenderer() : nullptr));
     r.backend = sims[0]->renderer()->backendInfo();
@@ -181,21 +181,18 @@ void walkOnThread(SimBench& b, int t, WorkerResult& r) {
   }
   const bool ready = r.error.empty();
   std::vector<RandomWalk> walks;
-  std::vector<char> hit(static_cast<size_t>(batch), 0);
-  for (int i = 0; i < batch; ++i) walks.emplace_back(b.o.seed + static_cast<uint64_t>(t * batch + i));
+  std::vector<char> hit(batch, 0);
+  for (size_t i = 0; i < batch; ++i) walks.emplace_back(b.o.seed + static_cast<uint64_t>(t) * batch + i);
   if (ready) {
-    for (int i = 0; i < batch; ++i) {
-      sims[static_cast<size_t>(i)]->reset(b.start);
-      for (int w = 0; w < kWarmupSteps; ++w) {
-        const size_t s = static_cast<size_t>(i);
-        hit[s] = sims[s]->step(walks[s].next(hit[s])).collided;
-      }
+    for (size_t i = 0; i < batch; ++i) {
+      sims[i]->reset(b.start);
+      for (int w = 0; w < kWarmupSteps; ++w) hit[i] = sims[i]->step(walks[i].next(hit[i])).collided;
     }
   }
   b.barrier.arriveAndWait();
   if (!ready) return;
   for (int i = 0; i < b.o.steps; ++i) {
-    const size_t s = static_cast<size_t>(i % batch);
+    const size_t s = static_cast<size_t>(i) % batch;
     sim::Simulator* simulator = sims[s].get();
     const sim::Action a = walks[s].next(hit[s]);
     if (a == sim::Action::MoveForward) {

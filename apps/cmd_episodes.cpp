@@ -33,7 +33,6 @@ double secondsSince(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-
 /// Scene files directly in `dir` (.glb, .gltf, .obj, .ply), sorted by name.
 std::vector<fs::path> sceneFiles(const std::string& dir) {
   if (!fs::is_directory(dir)) fail("--scenes {}: directory not found", dir);

@@ -61,7 +61,7 @@ struct ReproduceOptions {
   int table = 1;       ///< 1: every agent; 2: FeudalNav's 11 ablation rows
   std::string models;  ///< --models: a model directory or one laid out like models/ ("" = the shipped ones)
   int limit = 0;       ///< episodes per split (0 = the preset's all)
-  int max_steps = 500; ///< actions before an episode ends (NRNS: 500)
+  int max_steps = kMaxEpisodeSteps;  ///< actions before an episode ends
   std::vector<std::string> agents;  ///< Table 1's agents (empty: configs/table1.yaml's); py:module:Class too
   bool mpi = false;                 ///< under mpirun: every run shared by the ranks (eval/EvalRun.h)
   std::string sim_config;           ///< --sim-config: sliding and noise for every run ("" = the defaults)

@@ -23,4 +23,9 @@ struct Protocol {
 /// The protocol's defaults.
 inline constexpr Protocol kProtocol{};
 
+/// Actions before an episode ends (NRNS: 500). Not a Protocol field: the
+/// budget is the evaluator's (a smoke test may cut it), and agents are not
+/// told it.
+inline constexpr int kMaxEpisodeSteps = 500;
+
 }  // namespace navbench

@@ -29,10 +29,10 @@ struct EvalRunOptions {
   /// The CLI passes its registry with every linked agent target.
   const agents::AgentRegistry* registry = nullptr;
   int limit = 0;              ///< at most this many episodes per split (0 = all)
-  /// Actions before an episode ends: the protocol's 500 (NRNS). Recorded in
-  /// config.yaml's protocol, so a resume must keep it; fewer is a smoke
-  /// test's knob, not the paper's protocol.
-  int max_steps = 500;
+  /// Actions before an episode ends. Recorded in config.yaml's protocol, so
+  /// a resume must keep it; fewer than kMaxEpisodeSteps is a smoke test's
+  /// knob, not the paper's protocol.
+  int max_steps = kMaxEpisodeSteps;
   bool resume = false;
   int width = kProtocol.width;    ///< render size (the protocol's: 640x480)
   int height = kProtocol.height;

@@ -18,6 +18,7 @@
 // B (for agents deterministic per episode); records arrive in completion
 // order.
 #include "agents/AgentRegistry.h"
+#include "core/Protocol.h"
 #include "episodes/Episode.h"
 #include "metrics/EpisodeResult.h"
 #include "scenes/MeshLoader.h"
@@ -47,7 +48,7 @@ struct EvalRequest {
   /// Compute threads per worker (rasterizer, later torch intra-op); 0 =
   /// cores / K (core/ThreadBudget.h).
   int compute_threads = 0;
-  int max_steps = 500;    ///< NRNS: an episode ends after 500 actions
+  int max_steps = kMaxEpisodeSteps;  ///< an episode ends after this many actions
   /// Simulator settings (camera 640x480 HFOV 120 by default; agent 1.5 m x
   /// 0.1 m; sliding, no actuation noise). Actuation noise is seeded per episode.
   sim::SimulatorConfig sim;

@@ -291,11 +291,13 @@ RunConfig readRunConfig(const fs::path& run_dir) {
     if (!label.IsScalar()) fail("{}: 'sim_label' must be text, got {}", file.string(), flowText(label));
     config.sim_label = label.Scalar();
   }
-  if (const YAML::Node steps = root["protocol"]["max_steps"]) {
-    try {
-      config.max_steps = steps.as<int>();
-    } catch (const YAML::Exception&) {
-      fail("{}: 'protocol.max_steps' must be a whole number, got {}", file.string(), flowText(steps));
+  if (const YAML::Node protocol = root["protocol"]; protocol.IsMap()) {
+    if (const YAML::Node steps = protocol["max_steps"]) {
+      try {
+        config.max_steps = steps.as<int>();
+      } catch (const YAML::Exception&) {
+        fail("{}: 'protocol.max_steps' must be a whole number, got {}", file.string(), flowText(steps));
+      }
     }
   }
   if (const YAML::Node columns = root["table_columns"]) {
@@ -431,7 +433,7 @@ void RunDirectory::writeFile(const std::string& name, const std::string& text) c
 std::string rowLabel(const std::string& agent, const RunConfig& config) {
   std::string label = agent;
   if (!config.sim_label.empty()) label += " (" + config.sim_label + ")";
-  if (config.max_steps != 500) label += fmt::format(" (max {} steps)", config.max_steps);
+  if (config.max_steps != kMaxEpisodeSteps) label += fmt::format(" (max {} steps)", config.max_steps);
   if (config.uses_pose) label += metrics::kUsesPoseMark;
   if (config.privileged) label += metrics::kPrivilegedMark;
   return label;

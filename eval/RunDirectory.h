@@ -7,6 +7,7 @@
 //   table.md/.csv/.tex  the paper's Table 1 layout for this run
 // A run directory is never silently overwritten: a new run needs an empty or
 // missing directory, --resume needs the same config.yaml.
+#include "core/Protocol.h"
 #include "metrics/Aggregate.h"
 
 #include <cstddef>
@@ -120,13 +121,13 @@ struct RunConfig {
   std::map<std::string, std::string> table_columns;
   /// `sim_label`: the non-default sim settings it ran under ("" = defaults).
   std::string sim_label;
-  /// `protocol.max_steps`: the episodes' action budget (NRNS: 500).
-  int max_steps = 500;
+  /// `protocol.max_steps`: the episodes' action budget.
+  int max_steps = kMaxEpisodeSteps;
 };
 
 /// A table row's agent label for a run: the agent, "(sim label)" when its
 /// sim settings are not the defaults, "(max N steps)" when its budget is not
-/// the protocol's 500, then the pose and privileged marks.
+/// kMaxEpisodeSteps, then the pose and privileged marks.
 std::string rowLabel(const std::string& agent, const RunConfig& config);
 
 /// Reads RUN_DIR/config.yaml. Throws navbench::Error naming the file when it

@@ -38,7 +38,7 @@ struct RewardConfig {
 struct VectorEnvConfig {
   int num_envs = 4;     ///< B
   int threads = 1;      ///< K worker threads (1 <= K <= B)
-  int max_steps = 500;  ///< an episode ends (truncated) after this many actions
+  int max_steps = kMaxEpisodeSteps;  ///< an episode ends (truncated) after this many actions
   /// Camera, motion and noise of every env; the protocol's 640x480 by default.
   sim::SimulatorConfig sim;
   RewardConfig reward;
