@@ -8,32 +8,38 @@
 # header. Commit results/<preset>/table<N>/ after each sitting.
 # Environment: THREADS (2), BATCH (4), NAVBENCH (build/apps/navbench);
 # AGENTS (Table 1's rows, comma-separated; default configs/table1.yaml's),
-# COMPUTE_THREADS (per worker; default cores / THREADS); LIMIT (episodes per
-# split) and COMMITTED (where records are kept) for trials. A row whose model
-# is still training (models/ddppo-cpu) belongs in a later call: a resume
-# refuses a model file whose bytes changed since the run began.
+# COMPUTE_THREADS (per worker; default cores / THREADS); MODELS and
+# SIM_CONFIG (reproduce's --models and --sim-config) with NAME, which keeps
+# such a run apart (runs/<preset>-table<N>-NAME/, results/<preset>/table<N>-NAME/):
+#   NAME=noise AGENTS=nrns MODELS=models/nrns_noise-cpu \
+#     SIM_CONFIG=configs/sim/nrns-noise.yaml bash scripts/paper-tables.sh 1 paper   # NRNS w/ noise
+# LIMIT (episodes per split) and COMMITTED (where records are kept) for
+# trials. A row whose model is still training (models/ddppo-cpu) belongs in
+# a later call: a resume refuses a model file whose bytes changed since the
+# run began.
 set -euo pipefail
-[ $# -eq 2 ] || { sed -n '2,9p' "$0" >&2; exit 2; }
+[ $# -eq 2 ] || { sed -n '2,13p' "$0" >&2; exit 2; }
 table=$1 preset=$2
 root=$(cd "$(dirname "$0")/.." && pwd)
 navbench=${NAVBENCH:-$root/build/apps/navbench}
 cd "$root"
-run=runs/$preset-table$table${LIMIT:+-limit$LIMIT} committed=${COMMITTED:-results/$preset/table$table${LIMIT:+-limit$LIMIT}}
+suffix=${NAME:+-$NAME}${LIMIT:+-limit$LIMIT}
+run=runs/$preset-table$table$suffix committed=${COMMITTED:-results/$preset/table$table$suffix}
 mkdir -p "$run" "$committed"
 save() {
   bash scripts/committed-run.sh save "$run" "$committed"
   local rows=() models
   for d in "$run"/*/; do [ -f "$d/episodes.jsonl" ] && rows+=("${d%/}"); done
   [ ${#rows[@]} -gt 0 ] || return 0
-  # The shipped models of the rows here (a row "x+sling" runs x's model).
-  local cited=()
+  # The shipped models the rows ran (each row's config.yaml names its model;
+  # a row "x+sling" runs x's), by their directory under models/.
+  local cited=() real
+  real=$(pwd -P)
   for d in "${rows[@]}"; do
-    local base
-    base=$(basename "$d")
-    base=${base%%+*}
-    if [ -f "models/$base-cpu/model.json" ] && [[ " ${cited[*]-} " != *" models/$base-cpu/model.json "* ]]; then
-      cited+=("models/$base-cpu/model.json")
-    fi
+    local m
+    m=$(sed -n 's/^  model: //p' "$d/config.yaml" | head -1)
+    m=${m#"$real/"}
+    if [[ $m == models/*/model.json ]] && [ -f "$m" ] && [[ " ${cited[*]-} " != *" $m "* ]]; then cited+=("$m"); fi
   done
   models=$(for m in "${cited[@]-}"; do
     [ -n "$m" ] || continue
@@ -48,7 +54,7 @@ print('%016x' % h)" "$m")"
   n=$(cat "$run"/*/episodes.jsonl | wc -l)
   {
     echo "<!-- navbench table"
-    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}${COMPUTE_THREADS:+ --compute-threads $COMPUTE_THREADS}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
+    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}${COMPUTE_THREADS:+ --compute-threads $COMPUTE_THREADS}${MODELS:+ --models $MODELS}${SIM_CONFIG:+ --sim-config $SIM_CONFIG}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
     echo "revision: $(git rev-parse HEAD)"
     echo "models: ${models:-none}" | sed 's/, $//'
     echo "-->"
@@ -63,7 +69,8 @@ trap save EXIT
 # while a foreground child runs) and the records are saved once it stops.
 OMP_WAIT_POLICY=passive "$navbench" reproduce --table "$table" --preset "$preset" --data "runs/$preset-data" \
   --out "$run" --threads "${THREADS:-2}" --batch "${BATCH:-4}" --progress log --resume ${LIMIT:+--limit "$LIMIT"} \
-  ${AGENTS:+--agents "$AGENTS"} ${COMPUTE_THREADS:+--compute-threads "$COMPUTE_THREADS"} &
+  ${AGENTS:+--agents "$AGENTS"} ${COMPUTE_THREADS:+--compute-threads "$COMPUTE_THREADS"} \
+  ${MODELS:+--models "$MODELS"} ${SIM_CONFIG:+--sim-config "$SIM_CONFIG"} &
 pid=$!
 trap 'kill -TERM $pid 2> /dev/null; wait $pid; exit 143' TERM
 trap 'kill -INT $pid 2> /dev/null; wait $pid; exit 130' INT
