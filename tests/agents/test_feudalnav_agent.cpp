@@ -3,6 +3,7 @@
 // of every split (12) reproduce the records committed beside the weights
 // exactly; two workers in lockstep batches of 4 give the same records as one
 // worker alone (each worker keeps one torch thread).
+#include "support/CommittedRecords.h"
 #include "support/RunCli.h"
 #include "support/TestFiles.h"
 
@@ -13,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace navbench {
 namespace {
@@ -153,6 +155,23 @@ TEST(FeudalNavShipped, AMissingWayNetIsAClearError) {
                                                "/scenes --limit 1 --out " + out.string() + " --progress quiet");
   EXPECT_NE(r.code, 0);
   EXPECT_NE(r.output.find("waynet-C-rgbd-m"), std::string::npos) << r.output;
+}
+
+// Table 2's model (models/feudalnav_table2-cpu, scripts/table2-model.sh):
+// its own WayNets beside the shipped model's HLM and worker, which its
+// manifest names in ../feudalnav-cpu. Its row C, 3 RGBD-M, Det reproduces
+// the records committed beside it, alone and in batches.
+TEST(FeudalNavTable2Model, ItsRowReproducesItsCommittedRecords) {
+  const std::string model = std::string(NAVBENCH_SOURCE_DIR) + "/models/feudalnav_table2-cpu";
+  const fs::path cfg = fs::path(::testing::TempDir()) / "feudalnav_table2.yaml";
+  std::ofstream(cfg) << "model: " << model << "/model.json\nmpm: C\nwaynet: 3rgbd-m\nworker: det\n";
+  std::vector<fs::path> runs;
+  testing::expectCommittedRecords("feudalnav", model + "/quick_records.jsonl", kData, "feudalnav_table2", runs,
+                                  "--agent-config " + cfg.string());
+  ASSERT_EQ(runs.size(), 2u);
+  const testing::CliResult t = testing::runCli("table --table 2 " + runs[0].string(), false);
+  ASSERT_EQ(t.code, 0) << t.output;
+  EXPECT_NE(t.output.find("| C | 3 RGBD-M | Det |"), std::string::npos) << t.output;
 }
 
 }  // namespace
