@@ -6,8 +6,9 @@
 # model whose bytes changed, so its model is committed, not retrained.
 #  1. data: the 50 train homes, the `paper` demonstrations (runs/demosP) and
 #     their keypoint clusters, which the C map's WayNets learn on (runs/hlmP:
-#     the shipped HLM plus clusters.json; 25-50 min);
-#  2. train the eight WayNets into runs/t2model (resumes; 20-40 min);
+#     the shipped HLM plus clusters.json; 431 s on one core here);
+#  2. train the eight WayNets into runs/t2model (resumes; 1,208 s on two
+#     cores, 3,004 s on the one DD-PPO's training left free);
 #  3. `ship`: models/feudalnav_table2-cpu: the eight WayNets, a copy of the
 #     shipped H/RGBD-M one (git stores its bytes once), a manifest whose HLM
 #     and worker are the shipped model's (../feudalnav-cpu/...), and the
@@ -15,7 +16,7 @@
 #
 # Usage: scripts/table2-model.sh train | scripts/table2-model.sh ship
 set -euo pipefail
-[ $# -eq 1 ] || { sed -n '2,15p' "$0" >&2; exit 2; }
+[ $# -eq 1 ] || { sed -n '2,17p' "$0" >&2; exit 2; }
 root=$(cd "$(dirname "$0")/.." && pwd)
 navbench=${NAVBENCH:-$root/build/apps/navbench}
 cd "$root"
@@ -69,5 +70,5 @@ EOF
     cp "$quick/episodes.jsonl" "$out/quick_records.jsonl"
     echo "shipped $out ($(du -sh "$out" | cut -f1))"
     ;;
-  *) sed -n '2,15p' "$0" >&2; exit 2 ;;
+  *) sed -n '2,17p' "$0" >&2; exit 2 ;;
 esac
