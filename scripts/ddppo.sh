@@ -55,13 +55,7 @@ case $1 in
     rm -rf "$shipped"
     mv "$shipped.tmp" "$shipped"
     "$navbench" viz curve "$shipped" --out "$shipped/curve.png"
-    # The records test's episodes: the test suite's quick data (ctest makes it).
-    eval_data=${EVAL_DATA:-build/tests/eval_quick_data}
-    quick=runs/ddppo-records
-    rm -rf "$quick"
-    "$navbench" eval --agent ddppo --episodes "$eval_data/episodes/quick-s0-n3" --scenes "$eval_data/scenes" \
-      --limit 1 --threads 1 --progress quiet --out "$quick"
-    cp "$quick/episodes.jsonl" "$shipped/quick_records.jsonl"
+    bash scripts/quick-records.sh ddppo "$shipped/quick_records.jsonl"
     echo "shipped $(basename "$last") to $shipped"
     ;;
   *) sed -n '2,15p' "$0" >&2; exit 2 ;;

@@ -62,12 +62,8 @@ with open(sys.argv[2], "w") as f:
 EOF
     rm -rf "$out"
     mv "$out.tmp" "$out"
-    eval_data=${EVAL_DATA:-build/tests/eval_quick_data} quick=runs/table2-records
     printf 'model: %s/%s/model.json\nmpm: C\nwaynet: 3rgbd-m\nworker: det\n' "$(pwd -P)" "$out" > runs/table2-records.yaml
-    rm -rf "$quick"
-    "$navbench" eval --agent feudalnav --agent-config runs/table2-records.yaml --episodes "$eval_data/episodes/quick-s0-n3" \
-      --scenes "$eval_data/scenes" --limit 1 --threads 1 --progress quiet --out "$quick" > /dev/null
-    cp "$quick/episodes.jsonl" "$out/quick_records.jsonl"
+    bash scripts/quick-records.sh feudalnav "$out/quick_records.jsonl" --agent-config runs/table2-records.yaml
     echo "shipped $out ($(du -sh "$out" | cut -f1))"
     ;;
   *) sed -n '2,17p' "$0" >&2; exit 2 ;;
