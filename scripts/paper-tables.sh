@@ -13,18 +13,20 @@
 # such a run apart (runs/<preset>-table<N>-NAME/, results/<preset>/table<N>-NAME/):
 #   NAME=noise AGENTS=nrns MODELS=models/nrns_noise-cpu \
 #     SIM_CONFIG=configs/sim/nrns-noise.yaml bash scripts/paper-tables.sh 1 paper   # NRNS w/ noise
-# LIMIT (episodes per split) and COMMITTED (where records are kept) for
-# trials. A row whose model is still training (models/ddppo-cpu) belongs in
-# a later call: a resume refuses a model file whose bytes changed since the
+# LIMIT (episodes per split), COMMITTED (where records are kept), RUN (the
+# run directory) and DATA (homes and episodes; default runs/<preset>-data)
+# for trials and tests. A row whose model is still training belongs in a
+# later call: a resume refuses a model file whose bytes changed since the
 # run began.
 set -euo pipefail
-[ $# -eq 2 ] || { sed -n '2,13p' "$0" >&2; exit 2; }
+[ $# -eq 2 ] || { sed -n '/^set -euo/q;2,$p' "$0" >&2; exit 2; }
 table=$1 preset=$2
 root=$(cd "$(dirname "$0")/.." && pwd)
 navbench=${NAVBENCH:-$root/build/apps/navbench}
 cd "$root"
 suffix=${NAME:+-$NAME}${LIMIT:+-limit$LIMIT}
-run=runs/$preset-table$table$suffix committed=${COMMITTED:-results/$preset/table$table$suffix}
+run=${RUN:-runs/$preset-table$table$suffix} committed=${COMMITTED:-results/$preset/table$table$suffix}
+data=${DATA:-runs/$preset-data}
 mkdir -p "$run" "$committed"
 save() {
   bash scripts/committed-run.sh save "$run" "$committed"
@@ -54,7 +56,7 @@ print('%016x' % h)" "$m")"
   n=$(cat "$run"/*/episodes.jsonl | wc -l)
   {
     echo "<!-- navbench table"
-    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data runs/$preset-data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}${COMPUTE_THREADS:+ --compute-threads $COMPUTE_THREADS}${MODELS:+ --models $MODELS}${SIM_CONFIG:+ --sim-config $SIM_CONFIG}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
+    echo "made-by: scripts/paper-tables.sh $table $preset (navbench reproduce --table $table --preset $preset --data $data --threads ${THREADS:-2} --batch ${BATCH:-4} --resume${LIMIT:+ --limit $LIMIT}${AGENTS:+ --agents $AGENTS}${COMPUTE_THREADS:+ --compute-threads $COMPUTE_THREADS}${MODELS:+ --models $MODELS}${SIM_CONFIG:+ --sim-config $SIM_CONFIG}, its records restored from and saved to $committed), then navbench table --table $table over its rows; $n episode records so far"
     echo "revision: $(git rev-parse HEAD)"
     echo "models: ${models:-none}" | sed 's/, $//'
     echo "-->"
@@ -67,7 +69,7 @@ bash scripts/committed-run.sh restore "$committed" "$run"
 trap save EXIT
 # In the background, so that TERM and INT reach it now (bash defers a trap
 # while a foreground child runs) and the records are saved once it stops.
-OMP_WAIT_POLICY=passive "$navbench" reproduce --table "$table" --preset "$preset" --data "runs/$preset-data" \
+OMP_WAIT_POLICY=passive "$navbench" reproduce --table "$table" --preset "$preset" --data "$data" \
   --out "$run" --threads "${THREADS:-2}" --batch "${BATCH:-4}" --progress log --resume ${LIMIT:+--limit "$LIMIT"} \
   ${AGENTS:+--agents "$AGENTS"} ${COMPUTE_THREADS:+--compute-threads "$COMPUTE_THREADS"} \
   ${MODELS:+--models "$MODELS"} ${SIM_CONFIG:+--sim-config "$SIM_CONFIG"} &
