@@ -1,0 +1,35 @@
+agent: feudalnav
+agent_options:
+  model: $NAVBENCH_ROOT/models/feudalnav_table2-cpu/model.json
+  mpm: H
+  waynet: rgbd-m
+  worker: cl
+  torch_threads: 1
+  goal_every: 1
+  max_turns: 0
+  no_reversal: true
+privileged: false
+table_columns:
+  llw: Cl
+  mpm: H
+  waynet: RGBD-M
+episodes: $NAVBENCH_ROOT/runs/medium/data/episodes/medium-s0-n14
+episodes_count: 600
+episodes_fingerprint: 31d4fad618a65468
+scenes: $NAVBENCH_ROOT/runs/medium/data/scenes
+up: y
+limit_per_split: 0
+protocol:
+  max_steps: 500
+  success_radius_m: 1
+  forward_step_m: 0.25
+  turn_deg: 15
+  agent_height_m: 1.5
+  agent_radius_m: 0.1
+  camera_height_m: 1.25
+  camera_width: 640
+  camera_height_px: 480
+  camera_hfov_deg: 120
+episode_seed: splitmix64(fnv1a64("path_type/difficulty/scene_id/episode_id"))
+threads: 2
+batch: 4
