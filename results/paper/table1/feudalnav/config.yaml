@@ -31,5 +31,5 @@ protocol:
   camera_height_px: 480
   camera_hfov_deg: 120
 episode_seed: splitmix64(fnv1a64("path_type/difficulty/scene_id/episode_id"))
-threads: 1
+threads: 2
 batch: 4
