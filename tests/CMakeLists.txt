@@ -154,10 +154,13 @@ gtest_discover_tests(test_eval DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 600 FIXT
 add_test(NAME committed_run_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_committed_run.sh
   $<TARGET_FILE:navbench> ${NAVBENCH_EVAL_DATA})
 set_tests_properties(committed_run_script PROPERTIES FIXTURES_REQUIRED eval_quick TIMEOUT 300)
-# scripts/paper-tables.sh: a table run stopped by TERM, then resumed from its saved records.
-add_test(NAME paper_tables_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_paper_tables.sh
-  $<TARGET_FILE:navbench>)
-set_tests_properties(paper_tables_script PROPERTIES TIMEOUT 300)
+# scripts/paper-tables.sh: a table run stopped by TERM, then resumed from its saved
+# records. Its second row is bc_gru, which needs the torch agents.
+if(NAVBENCH_TORCH)
+  add_test(NAME paper_tables_script COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/scripts/test_paper_tables.sh
+    $<TARGET_FILE:navbench>)
+  set_tests_properties(paper_tables_script PROPERTIES TIMEOUT 300)
+endif()
 add_executable(test_trajectories eval/test_trajectories.cpp)
 target_include_directories(test_trajectories PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(test_trajectories PRIVATE navbench_warnings navbench_eval nlohmann_json::nlohmann_json
