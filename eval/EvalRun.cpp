@@ -287,7 +287,10 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   if (!o.sim_settings.isDefault()) session.sim_settings_json = simSettingsJson(o.sim_settings);
   session.ranks = shard.ranks;
   dir.checkModelFilesUnchanged(session.model_files);  // every rank: they fail together, before any barrier
-  if (lead) dir.writeProvenance(session);
+  // A resume of a finished row runs nothing: it leaves the provenance as the
+  // sittings that made the records wrote it, instead of adding an empty one.
+  const bool already_finished = dir.resumed() && total > 0 && outcome.skipped == total;
+  if (lead && !already_finished) dir.writeProvenance(session);
 
   outcome.stats = runEvaluation(spec, req);
   progress.finish();
@@ -302,7 +305,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
     outcome.stats = sumRankStats(per_rank);
     mergeRankLogs(dir.path(), o.fsync_each);
   }
-  dir.updateProvenance(outcome.stats, per_rank);
+  if (!already_finished) dir.updateProvenance(outcome.stats, per_rank);
 
   outcome.records = metrics::readRunDir(dir.path()).records;
   outcome.table = metrics::aggregate(outcome.records);

@@ -265,8 +265,15 @@ TEST(EvalQuick, KilledRunResumesToTheSameTable) {
   EXPECT_EQ(readFile(killed / "table.md"), readFile(ref / "table.md"));
   expectSameRecords(metrics::readRunDir(killed).records, metrics::readRunDir(ref).records);
   // The resumed session is recorded beside the first.
-  const auto prov = nlohmann::json::parse(readFile(killed / "provenance.json"));
-  EXPECT_EQ(prov["resumed_sessions"].size(), 1u);
+  const std::string provText = readFile(killed / "provenance.json");
+  const auto prov = nlohmann::json::parse(provText);
+  ASSERT_EQ(prov["resumed_sessions"].size(), 1u);
+  EXPECT_GT(prov["resumed_sessions"][0]["episodes_run"].get<int>(), 0);
+  // Resuming the finished run runs nothing and adds no session to its provenance.
+  const CliResult again = runCli(args);
+  ASSERT_EQ(again.status, 0) << again.err;
+  EXPECT_EQ(readFile(killed / "provenance.json"), provText);
+  EXPECT_EQ(readFile(killed / "table.csv"), readFile(ref / "table.csv"));
 }
 
 TEST(EvalQuick, TruncatedLastRecordIsRedone) {
