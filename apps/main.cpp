@@ -2,6 +2,7 @@
 #include "apps/Commands.h"
 #include "core/CrashReport.h"
 #include "core/Error.h"
+#include "core/GracefulStop.h"
 
 #include <cstdio>
 #include <exception>
@@ -43,6 +44,9 @@ int main(int argc, char** argv) {
   } catch (const navbench::Error& e) {
     std::fprintf(stderr, "navbench: error: %s\n", e.what());
     return 1;
+  } catch (const navbench::Interrupted& e) {
+    std::fprintf(stderr, "navbench: %s\n", e.what());
+    return 128 + e.signalNumber();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "navbench: unexpected error: %s\n", e.what());
     return 2;

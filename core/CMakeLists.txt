@@ -2,7 +2,7 @@
 # randomness, hashing, the parallel-for, terminal progress, the split vocabulary,
 # the JSON reader for user files).
 add_library(navbench_core Progress.cpp Split.cpp FileHash.cpp ProcessMemory.cpp Json.cpp AtomicFile.cpp ImageBatch.cpp
-  CrashReport.cpp)
+  CrashReport.cpp GracefulStop.cpp)
 navbench_include_root(navbench_core core)
 # nlohmann-json is PUBLIC: core/Json.h, the reader's header, includes it.
 target_link_libraries(navbench_core

@@ -8,6 +8,7 @@
 #include "metrics/Table.h"
 #include "metrics/Table.h"
 #include "core/Error.h"
+#include "core/GracefulStop.h"
 #include "core/Hash.h"
 
 #include <yaml-cpp/yaml.h>
@@ -292,6 +293,11 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   const bool already_finished = dir.resumed() && total > 0 && outcome.skipped == total;
   if (lead && !already_finished) dir.writeProvenance(session);
 
+  // INT or TERM lets the running episodes finish and this row's provenance
+  // and tables be written (below) before the run stops. Not across MPI
+  // ranks: there a signal ends the processes, as it always did.
+  std::optional<GracefulStop> graceful;
+  if (!sharded) graceful.emplace();
   outcome.stats = runEvaluation(spec, req);
   progress.finish();
   std::vector<EvalStats> per_rank;
@@ -313,6 +319,7 @@ EvalRunOutcome runEvalToDirectory(const EvalRunOptions& o) {
   for (auto& row : outcome.table) row.agent = rowLabel(row.agent, labels);
   metrics::writeSummary(dir.path(), outcome.records);
   writeTables(dir.path(), outcome.table);
+  throwIfStopRequested();
   return outcome;
 }
 

@@ -9,6 +9,7 @@
 #include "nav/ShortestPathFollower.h"
 #include "metrics/Spl.h"
 #include "core/Error.h"
+#include "core/GracefulStop.h"
 #include "core/Hash.h"
 #include "core/ParallelFor.h"
 #include "core/SeededRng.h"
@@ -357,7 +358,7 @@ EvalStats runEvaluation(const agents::AgentSpec& agent, const EvalRequest& reque
       worker.run(
         [&]() -> const EvalEpisode* {
           const size_t i = next.fetch_add(1);
-          return stop || i >= order.size() ? nullptr : &request.episodes[order[i]];
+          return stop || stopRequested() || i >= order.size() ? nullptr : &request.episodes[order[i]];
         },
         [&](const metrics::EpisodeResult& r, int s) {
           steps += s;

@@ -276,6 +276,41 @@ TEST(EvalQuick, KilledRunResumesToTheSameTable) {
   EXPECT_EQ(readFile(killed / "table.csv"), readFile(ref / "table.csv"));
 }
 
+TEST(EvalQuick, TermFinishesTheRunningEpisodesAndSavesTheRow) {
+  const fs::path ref = freshDir("term_ref");
+  const fs::path stopped = freshDir("term_run");
+  ASSERT_EQ(runCli(evalArgs("random", ref, "2")).status, 0);
+
+  const fs::path errFile = stopped.string() + ".err";
+  const pid_t pid = spawnCli(evalArgs("random", stopped, "2"), errFile);
+  const fs::path log = stopped / "episodes.jsonl";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(50);
+  while ((!fs::exists(log) || lineCount(log) < 3) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ::kill(pid, SIGTERM);
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  // It exits by itself, 128 + SIGTERM, instead of dying of the signal.
+  ASSERT_TRUE(WIFEXITED(st)) << "killed by signal " << (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+  ASSERT_EQ(WEXITSTATUS(st), 128 + SIGTERM) << readFile(errFile);
+  EXPECT_NE(readFile(errFile).find("--resume"), std::string::npos);
+  const size_t saved = metrics::readRunLog(log).records.size();
+  EXPECT_GE(saved, 3u);
+  EXPECT_LT(saved, metrics::readRunDir(ref).records.size()) << "the run finished before it could be stopped";
+  // The sitting's figures count exactly the records it wrote, and the row's table is written.
+  const auto prov = nlohmann::json::parse(readFile(stopped / "provenance.json"));
+  EXPECT_EQ(prov["episodes_run"].get<size_t>(), saved);
+  EXPECT_TRUE(fs::exists(stopped / "table.csv"));
+
+  auto args = evalArgs("random", stopped, "2");
+  args.push_back("--resume");
+  const CliResult r = runCli(args);
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(readFile(stopped / "table.csv"), readFile(ref / "table.csv"));
+  expectSameRecords(metrics::readRunDir(stopped).records, metrics::readRunDir(ref).records);
+}
+
 TEST(EvalQuick, TruncatedLastRecordIsRedone) {
   auto o = baseOptions("oracle", freshDir("trunc"));
   o.limit = 1;
