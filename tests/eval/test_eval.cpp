@@ -237,18 +237,25 @@ TEST(EvalQuick, SameResultsWithOneAndTwoThreads) {
   expectSameRecords(r1.records, r2.records);
 }
 
+/// Starts the CLI and returns once `log` holds `n` records (or after 50 s).
+pid_t spawnUntilRecords(const std::vector<std::string>& args, const fs::path& errFile, const fs::path& log,
+                        size_t n) {
+  const pid_t pid = spawnCli(args, errFile);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(50);
+  while ((!fs::exists(log) || lineCount(log) < n) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return pid;
+}
+
 TEST(EvalQuick, KilledRunResumesToTheSameTable) {
   const fs::path ref = freshDir("kill_ref");
   const fs::path killed = freshDir("kill_run");
   ASSERT_EQ(runCli(evalArgs("random", ref, "2")).status, 0);
 
   const fs::path errFile = killed.string() + ".err";
-  const pid_t pid = spawnCli(evalArgs("random", killed, "2"), errFile);
+  const pid_t pid = spawnUntilRecords(evalArgs("random", killed, "2"), errFile, killed / "episodes.jsonl", 3);
   const fs::path log = killed / "episodes.jsonl";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(50);
-  while ((!fs::exists(log) || lineCount(log) < 3) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
   ::kill(pid, SIGKILL);
   const CliResult k = waitCli(pid, errFile);
   ASSERT_EQ(k.status, 128 + SIGKILL) << "the run finished before it could be killed";
@@ -282,12 +289,8 @@ TEST(EvalQuick, TermFinishesTheRunningEpisodesAndSavesTheRow) {
   ASSERT_EQ(runCli(evalArgs("random", ref, "2")).status, 0);
 
   const fs::path errFile = stopped.string() + ".err";
-  const pid_t pid = spawnCli(evalArgs("random", stopped, "2"), errFile);
+  const pid_t pid = spawnUntilRecords(evalArgs("random", stopped, "2"), errFile, stopped / "episodes.jsonl", 3);
   const fs::path log = stopped / "episodes.jsonl";
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(50);
-  while ((!fs::exists(log) || lineCount(log) < 3) && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
   ::kill(pid, SIGTERM);
   int st = 0;
   ::waitpid(pid, &st, 0);
